@@ -6,11 +6,13 @@ target_link_libraries(kumite_test_support PUBLIC Catch2::Catch2 kumite_sim)
 
 add_executable(sim_tests
   sim/determinism_test.cpp
+  sim/joint_space_test.cpp
   sim/match_state_test.cpp
   sim/model_test.cpp
   sim/scoring_test.cpp
   sim/world_test.cpp)
 target_link_libraries(sim_tests PRIVATE kumite_test_support kumite_sim)
+target_include_directories(sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/sim)  # detail headers of the joint space
 catch_discover_tests(sim_tests TEST_PREFIX "sim: ")
 
 add_executable(control_tests

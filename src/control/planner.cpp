@@ -30,13 +30,15 @@ struct Planner::Impl {
   PlanTiming timing;
   int points, dim, horizon_frames;
   Eigen::VectorXd scale;
+  Model rollout_model;  // the model with the planner's own substep count; the worlds use it
   std::vector<std::unique_ptr<World>> worlds;
   std::optional<Cmaes> cma;
   std::optional<Plan> best;
   FighterTasks last_tasks{};
 
   Impl(const Model& m, int f, ThreadPool& p, std::uint64_t s)
-      : model(m), fighter(f), pool(p), seed(s), costs(m), points(m.paper.n_spline_points), dim(points * kBlock) {
+      : model(m), fighter(f), pool(p), seed(s), costs(m), points(m.paper.n_spline_points), dim(points * kBlock), rollout_model(m) {
+    rollout_model.physics.substeps = m.planner.rollout_substeps;
     timing.dt = m.paper.dt;
     timing.min_interval = m.planner.min_interval;
     timing.max_interval = m.planner.max_interval;
@@ -46,7 +48,7 @@ struct Planner::Impl {
       scale.segment(k * kBlock, kActuatedDof).setConstant(m.paper.sigma_pose);
       scale[k * kBlock + kActuatedDof] = m.planner.sigma_time;
     }
-    for (int w = 0; w < pool.size(); ++w) worlds.push_back(std::make_unique<World>(m));
+    for (int w = 0; w < pool.size(); ++w) worlds.push_back(std::make_unique<World>(rollout_model));
   }
 
   CmaesParams cmaParams() const {

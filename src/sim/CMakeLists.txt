@@ -2,6 +2,7 @@ add_library(kumite_sim STATIC
   action.cpp
   action_bytes.cpp
   actuators.cpp
+  joint_space.cpp
   bytes.cpp
   geometry.cpp
   kv_file.cpp

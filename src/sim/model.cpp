@@ -228,6 +228,7 @@ void loadParams(Model& m, const std::filesystem::path& path) {
   if (cov != "full" && cov != "diagonal") f.fail(pl, "cmaes_covariance", "must be full or diagonal, got '" + cov + "'");
   q.cmaes_diagonal = cov == "diagonal";
   q.explode_frames = count(pl, "explode_frames", 1, 100);
+  q.rollout_substeps = count(pl, "rollout_substeps", 1, 64);
 
   for (int level = 1; level <= 3; ++level) {
     const KvSection& s = f.section("ai", "level" + std::to_string(level));
@@ -372,6 +373,7 @@ void writeControl(const Model& m, ByteWriter& w) {
     w.f64(v);
   w.u8(planner.cmaes_diagonal ? 1 : 0);
   w.i32(planner.explode_frames);
+  w.i32(planner.rollout_substeps);
   for (const AiLevel& l : m.ai) {
     w.i32(l.generations);
     w.i32(l.reaction_frames);

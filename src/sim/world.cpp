@@ -21,6 +21,7 @@
 #include <cmath>
 
 #include "actuators.h"
+#include "joint_space.h"
 #include "kumite/sim/scoring.h"
 
 namespace kumite {
@@ -53,9 +54,12 @@ struct World::Impl {
   btAlignedObjectArray<btQuaternion> scratch_q;
   btAlignedObjectArray<btVector3> scratch_m;
   mutable btAlignedObjectArray<btVector3> link_omega, link_vel;  // scratch of computeLinkVelocities
+  std::array<detail::JointSpace, 2> joint_space;
+  std::vector<detail::BoneFrame> frames;    // scratch of applyActuators
+  std::vector<detail::JointDrive> drives;   // scratch of applyActuators
   MatchState book;  // the non-physics part of the state: frame, result, actions, hands, score
 
-  explicit Impl(const Model& m) : model(m) {
+  explicit Impl(const Model& m) : model(m), joint_space{detail::JointSpace(m), detail::JointSpace(m)}, frames(m.bones.size()), drives(m.bones.size()) {
     world.setGravity(btVector3(0, 0, m.physics.gravity));
     world.getSolverInfo().m_numIterations = m.physics.solver_iterations;
     world.getSolverInfo().m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
@@ -193,24 +197,47 @@ struct World::Impl {
     world.updateAabbs();
   }
 
+  // Fighter `f`'s mass matrix and gravity from its bones' frames now. Once per frame: the
+  // configuration moves little within one, and the drives only need M to be close.
+  void updateJointSpace(int f) {
+    const auto fi = static_cast<std::size_t>(f);
+    for (std::size_t i = 0; i < model.bones.size(); ++i) {
+      const btTransform& t = colliders[fi][i]->getWorldTransform();
+      detail::BoneFrame& fr = frames[i];
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) fr.rotation(r, c) = t.getBasis()[r][c];
+      fr.com = eig(t.getOrigin());
+      fr.pivot = fr.com - fr.rotation * model.bones[i].com();
+    }
+    joint_space[fi].update(frames, Eigen::Vector3d(0, 0, model.physics.gravity));
+  }
+
+  // Drives of fighter `f` for one substep, solved implicitly in its joint space.
   void applyActuators(int f, const Action& a, double h) {
-    btMultiBody& mb = *bodies[static_cast<std::size_t>(f)];
+    const auto fi = static_cast<std::size_t>(f);
+    btMultiBody& mb = *bodies[fi];
     mb.clearForcesAndTorques();
     for (std::size_t i = 0; i < model.bones.size(); ++i) {
       const Bone& b = model.bones[i];
       const int link = static_cast<int>(i);
       if (b.joint == JointType::Rail) {
-        mb.addJointTorque(link, detail::railForce(model.rail, mb.getJointPos(link), mb.getJointVel(link), a.railFraction(), h));
+        drives[i] = detail::railDrive(model.rail, mb.getJointPos(link), mb.getJointVel(link), a.railFraction(), h);
       } else if (b.joint == JointType::Ball) {
         const btScalar* p = mb.getJointPosMultiDof(link);
         const btScalar* w = mb.getJointVelMultiDof(link);
         const Eigen::Quaterniond q(p[3], p[0], p[1], p[2]);
         const Eigen::Vector3d target(a.targetRadians(b.first_dof), a.targetRadians(b.first_dof + 1), a.targetRadians(b.first_dof + 2));
-        const Eigen::Vector3d tau = detail::ballTorque(b, model.physics, q, Eigen::Vector3d(w[0], w[1], w[2]), target, h);
-        for (int d = 0; d < 3; ++d) mb.addJointTorqueMultiDof(link, d, tau[d]);
+        drives[i] = detail::ballDrive(b, model.physics, q, Eigen::Vector3d(w[0], w[1], w[2]), target, h);
       } else {
-        mb.addJointTorque(link, detail::hingeTorque(b, model.physics, mb.getJointPos(link), mb.getJointVel(link), a.targetRadians(b.first_dof), h));
+        drives[i] = detail::hingeDrive(b, model.physics, mb.getJointPos(link), mb.getJointVel(link), a.targetRadians(b.first_dof), h);
       }
+    }
+    detail::JointSpace& js = joint_space[fi];
+    const detail::CoordVector& tau = js.solve(drives);
+    for (std::size_t i = 0; i < model.bones.size(); ++i) {
+      const int link = static_cast<int>(i);
+      const int o = js.offset(link);
+      for (int d = 0; d < drives[i].dofs; ++d) mb.addJointTorqueMultiDof(link, d, tau[o + d]);
     }
   }
 
@@ -366,6 +393,8 @@ FrameEvents World::step(const Action& a, const Action& b) {
   w.book.fighters[1].action = b;
   const int n = model_.physics.substeps;
   const double h = model_.paper.dt / n;
+  w.updateJointSpace(0);
+  w.updateJointSpace(1);
   for (int s = 0; s < n; ++s) {
     std::array<std::array<BodyVel, 4>, 2> pre;
     for (int f = 0; f < 2; ++f) {

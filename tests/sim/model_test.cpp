@@ -89,13 +89,14 @@ TEST_CASE("a broken data file is refused naming the file, the field and the prob
       {"character.kv", "[bone hand_r]", "[bone fist_r]", "hand_r", "required"},
       {"character.kv", "[rail]", "[rails]", "character.kv", "unknown section"},
       {"character.kv", "speed_max = 1.0", "speed_max 1.0", "character.kv:", "expected 'key = value'"},
-      {"params.kv", "substeps = 6", "substeps = 0", "physics.substeps", "must be in [1, 64]"},
-      {"params.kv", "substeps = 6", "substeps = 6.5", "physics.substeps", "must be an integer"},
+      {"params.kv", "\nsubsteps = 3", "\nsubsteps = 0", "physics.substeps", "must be in [1, 64]"},
+      {"params.kv", "\nsubsteps = 3", "\nsubsteps = 6.5", "physics.substeps", "must be an integer"},
       {"params.kv", "tau_opponent_horizon_s = 0.15", "tau_opponent_horizon_s = 0.9", "paper.tau_opponent_horizon_s", "shorter than"},
       {"params.kv", "n_default_pose = 3", "n_default_pose = 13", "paper.n_default_pose", "room for CMA-ES"},
       {"params.kv", "hit_speed_full = 7.0", "hit_speed_full = 1.0", "score.hit_speed_full", "above hit_speed_min"},
       {"params.kv", "sigma_move_cm = 2", "sigma_move_cm = nan", "paper.sigma_move_cm", "finite number"},
       {"params.kv", "[score]", "[scoring]", "params.kv", "unknown section"},
+      {"params.kv", "rollout_substeps = 2", "rollout_substeps = 0", "planner.rollout_substeps", "must be in [1, 64]"},
   };
   for (const Case& c : cases) {
     const std::string msg = loadWithEdit(c.file, c.from, c.to);

@@ -106,7 +106,7 @@ TEST_CASE("a new hit needs the hand to separate first", "[score]") {
   w.load(s);
   CHECK(test::holdAndStep(w, 6).empty());
   // Marked touching but farther than the separation distance: it separates, then scores.
-  s = test::strikeState(m, HitTarget::Head, 5.0, m.score.separation_distance + 0.05);
+  s = test::strikeState(m, HitTarget::Head, 5.0, m.score.separation_distance + 0.08);  // > one substep of travel beyond it
   s.fighters[0].hands[1].touching = true;
   w.load(s);
   CHECK(test::holdAndStep(w, 6).size() == 1);

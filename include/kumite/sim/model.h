@@ -123,6 +123,7 @@ struct PlannerParams {
   double cmaes_rate_scale = 1.0;    ///< multiplies the tutorial's c_1 and c_μ
   bool cmaes_diagonal = false;      ///< learn only the diagonal of C
   int explode_frames = 3;           ///< rollout frames at the joint speed clamp that mark an explosion
+  int rollout_substeps = 2;         ///< Bullet steps per frame in the planner's rollouts (its own model of the world)
 };
 
 /// One difficulty level of the AI commander.
