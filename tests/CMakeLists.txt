@@ -17,6 +17,7 @@ catch_discover_tests(sim_tests TEST_PREFIX "sim: ")
 
 add_executable(control_tests
   control/ai_test.cpp
+  control/aim_test.cpp
   control/cmaes_test.cpp
   control/costs_test.cpp
   control/plan_test.cpp

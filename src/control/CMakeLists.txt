@@ -1,5 +1,6 @@
 add_library(kumite_control STATIC
   ai.cpp
+  aim.cpp
   cmaes.cpp
   costs.cpp
   plan.cpp

@@ -4,6 +4,8 @@
 
 #include "kumite/control/planner.h"
 
+#include "kumite/control/aim.h"
+
 #include <chrono>
 #include <cmath>
 
@@ -75,17 +77,33 @@ struct Planner::Impl {
   // A new task is a new search problem: the step size restarts at the task kind's σ (a
   // punch must explore far from the guard, a move must be precise); the mean, C and the
   // paths carry over.
-  void restartStepOnNewTask(const FighterTasks& tasks) {
+  // A hand with a new task is a new search problem: the CMA-ES step size restarts, and for
+  // a punch the mean of that arm's coordinates moves to the aimed arm of `default_params`.
+  void restartOnNewTask(const FighterTasks& tasks, const Eigen::VectorXd& default_params) {
     if (tasks == last_tasks) return;
     double sigma = 0;
+    Eigen::VectorXd mean = cma->mean();
+    bool moved = false;
     for (std::size_t h = 0; h < 2; ++h) {
       const Task& t = tasks[h];
       if (t == last_tasks[h]) continue;
       sigma = std::max(sigma, t.kind == TaskKind::Punch  ? model.planner.cmaes_sigma_punch
                               : t.kind == TaskKind::Move ? model.planner.cmaes_sigma_move
                                                          : model.planner.cmaes_sigma_null);
+      if (t.kind != TaskKind::Punch) continue;
+      for (std::size_t b = 0; b < model.bones.size(); ++b) {
+        if (costs.arm_side[b] != static_cast<int>(h)) continue;
+        const Bone& bone = model.bones[b];
+        for (int k = 0; k < points; ++k)
+          for (int d = 0; d < actuatedDof(bone.joint); ++d) {
+            const int i = k * kBlock + bone.first_dof + d;
+            mean[i] = default_params[i] / scale[i];
+          }
+        moved = true;
+      }
     }
     last_tasks = tasks;
+    if (moved) cma->setMean(mean);
     if (sigma > 0) cma->setSigma(sigma);
   }
 
@@ -151,11 +169,13 @@ struct Planner::Impl {
     const auto t0 = std::chrono::steady_clock::now();
     const FighterTasks tasks = activeTasks(given, s.frame, costs.task_frames);
     shiftForward(s);
-    restartStepOnNewTask(tasks);
+    // The default pose: the guard, with a punching arm aimed at its target (control/aim.h).
+    worlds[0]->load(s);
+    const Eigen::VectorXd default_params = Plan::constant(aimedGuard(*worlds[0], fighter, tasks), points, model.paper.tau_horizon, timing).params();
+    restartOnNewTask(tasks, default_params);
     const Plan::Targets start = startTargets(s);
     const Plan shifted_best = *best;
     const Eigen::VectorXd best_params = shifted_best.params();
-    const Eigen::VectorXd default_params = Plan::constant(model.guardTargets(), points, model.paper.tau_horizon, timing).params();
     const int lambda = model.paper.n_population;
     PlanResult r;
     double best_cost = kExploded * 10;
@@ -174,7 +194,9 @@ struct Planner::Impl {
       for (int k = 0; k < model.paper.n_last_best + model.paper.n_default_pose; ++k) {
         Rng rng = rngFor(static_cast<int>(x.size()));
         const Eigen::VectorXd& mean = k < model.paper.n_last_best ? best_params : default_params;
-        x.push_back(mean + standardNormal(rng, dim).cwiseProduct(scale));
+        // The first default-pose candidate of the first generation is the pose itself.
+        if (g == 0 && k == model.paper.n_last_best) x.push_back(mean);
+        else x.push_back(mean + standardNormal(rng, dim).cwiseProduct(scale));
         injected.push_back(true);
       }
       const int first_cma = static_cast<int>(x.size());

@@ -1,0 +1,25 @@
+#pragma once
+// The default pose of a fighter with a punch to throw: the guard, with each punching arm
+// aimed at its target. The planner samples n_default_pose candidates around this pose; for a
+// hand without a punch it is the paper's default pose, unchanged.
+//
+// Why: from the guard, a punch is ~6 σ_Pose away in the shoulder alone. Sampled around the
+// guard, no candidate of the first frames beats standing still and the hand never leaves
+// it (kumite-bench quality: the failed punches). Around the aimed arm the search starts in
+// the basin of the strike.
+
+#include "kumite/control/plan.h"
+#include "kumite/control/task.h"
+#include "kumite/sim/world.h"
+
+namespace kumite {
+
+/// Joint targets that point fighter `f`'s upper arm at `point` (world) from its shoulder
+/// with the elbow almost straight, written into `targets` for that arm (`hand` 0 left, 1
+/// right); the torso's current orientation is the shoulder's parent frame.
+void aimArm(const World& world, int f, int hand, const Eigen::Vector3d& point, Plan::Targets& targets);
+
+/// The guard pose with every arm whose hand has a Punch task in `tasks` aimed at it.
+Plan::Targets aimedGuard(const World& world, int f, const FighterTasks& tasks);
+
+}  // namespace kumite
