@@ -32,7 +32,7 @@ void AiCommander::decide(const World& world, const FighterTasks& opponent_tasks,
   const double wanted = 0.77 + 0.05 * std::sin(frame * 0.05 + static_cast<double>(seed_ % 7));
   rail = std::clamp((gap - wanted) * 6.0, -1.0, 1.0);
 
-  // Block an incoming punch with the hand nearer to the attacking hand, after the level's
+  // Block an incoming punch with the hand nearer to its line, after the level's
   // reaction time and with its chance (decided once per punch).
   for (int h = 0; h < 2; ++h) {
     const Task& incoming = opponent_tasks[static_cast<std::size_t>(h)];
@@ -42,20 +42,25 @@ void AiCommander::decide(const World& world, const FighterTasks& opponent_tasks,
       blocking_incoming_ = roll(11 + static_cast<std::uint64_t>(h)) < lv.block_chance;
     }
     if (!blocking_incoming_ || frame < incoming.start_frame + static_cast<std::uint32_t>(lv.reaction_frames)) continue;
-    const Eigen::Vector3d attacker = world.handPosition(them, h);
+    // Cover up: put a hand on the line from the target to the attacking shoulder, which
+    // every straight punch crosses, at the point of that line nearest to the hand (between
+    // 8 and 35 cm out), with the hand nearer to the line: the least travel, so the hand is
+    // there within the three or four frames a punch takes. (A fixed point 18 cm out cut the
+    // hit rate only from 96% to 90% in kumite-bench quality --only block; covering a head
+    // punch with both hands blocked less than one hand.)
     const Eigen::Vector3d guarded = punchPoint(world, me, incoming.target);
-    // Cover up: put the nearer hand 18 cm out on the line from the target to the attacking
-    // shoulder, which every straight punch crosses; it is close, so the hand gets there
-    // within the two or three frames a punch takes. (Covering a head punch with both hands
-    // blocked less in kumite-bench quality --only block: 17% of punches against 25%.)
-    const int blocker = (world.handPosition(me, 0) - attacker).norm() < (world.handPosition(me, 1) - attacker).norm() ? 0 : 1;
-    Task& t = tasks[static_cast<std::size_t>(blocker)];
-    if (t.kind == TaskKind::Punch && active(t)) continue;  // mid-punch: keep punching
-    if (t.kind == TaskKind::Move && active(t) && frame < t.start_frame + 4) continue;
     const int hand_bone = model_.hand[static_cast<std::size_t>(h)];
     const int shoulder = model_.bones[static_cast<std::size_t>(model_.bones[static_cast<std::size_t>(hand_bone)].parent)].parent;
     const Eigen::Vector3d line = (world.bonePose(them, shoulder).position - guarded).normalized();
-    t = Task::move(guarded + 0.18 * line, frame);
+    auto onLine = [&](int hand) {
+      const double s = std::clamp((world.handPosition(me, hand) - guarded).dot(line), 0.08, 0.35);
+      return Eigen::Vector3d(guarded + s * line);
+    };
+    const int blocker = (world.handPosition(me, 0) - onLine(0)).norm() < (world.handPosition(me, 1) - onLine(1)).norm() ? 0 : 1;
+    Task& t = tasks[static_cast<std::size_t>(blocker)];
+    if (t.kind == TaskKind::Punch && active(t)) continue;  // mid-punch: keep punching
+    if (t.kind == TaskKind::Move && active(t) && frame < t.start_frame + 4) continue;
+    t = Task::move(onLine(blocker), frame);
   }
 
   // Punch when the timer allows and the opponent is in reach, at the more open target.

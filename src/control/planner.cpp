@@ -78,7 +78,8 @@ struct Planner::Impl {
   // punch must explore far from the guard, a move must be precise); the mean, C and the
   // paths carry over.
   // A hand with a new task is a new search problem: the CMA-ES step size restarts, and for
-  // a punch the mean of that arm's coordinates moves to the aimed arm of `default_params`.
+  // a punch or a move the mean of that arm's coordinates moves to its pose in
+  // `default_params` (aimed or reaching).
   void restartOnNewTask(const FighterTasks& tasks, const Eigen::VectorXd& default_params) {
     if (tasks == last_tasks) return;
     double sigma = 0;
@@ -90,7 +91,7 @@ struct Planner::Impl {
       sigma = std::max(sigma, t.kind == TaskKind::Punch  ? model.planner.cmaes_sigma_punch
                               : t.kind == TaskKind::Move ? model.planner.cmaes_sigma_move
                                                          : model.planner.cmaes_sigma_null);
-      if (t.kind != TaskKind::Punch) continue;
+      if (t.kind == TaskKind::Null) continue;
       for (std::size_t b = 0; b < model.bones.size(); ++b) {
         if (costs.arm_side[b] != static_cast<int>(h)) continue;
         const Bone& bone = model.bones[b];
@@ -169,9 +170,10 @@ struct Planner::Impl {
     const auto t0 = std::chrono::steady_clock::now();
     const FighterTasks tasks = activeTasks(given, s.frame, costs.task_frames);
     shiftForward(s);
-    // The default pose: the guard, with a punching arm aimed at its target (control/aim.h).
+    // The default pose: the guard, with the arms of hands with tasks posed for them
+    // (control/aim.h).
     worlds[0]->load(s);
-    const Eigen::VectorXd default_params = Plan::constant(aimedGuard(*worlds[0], fighter, tasks), points, model.paper.tau_horizon, timing).params();
+    const Eigen::VectorXd default_params = Plan::constant(taskDefaultPose(*worlds[0], fighter, tasks), points, model.paper.tau_horizon, timing).params();
     restartOnNewTask(tasks, default_params);
     const Plan::Targets start = startTargets(s);
     const Plan shifted_best = *best;

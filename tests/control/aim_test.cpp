@@ -1,4 +1,4 @@
-// The aimed default pose of a punching arm.
+// The task default pose: a punching arm aimed, a moving arm reaching.
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -36,7 +36,7 @@ TEST_CASE("an aimed arm points the fist at the punch target", "[aim]") {
         w.load(initialState(m, distance));
         FighterTasks tasks{};
         tasks[static_cast<std::size_t>(hand)] = Task::punch(target, 0);
-        const Plan::Targets aimed = aimedGuard(w, 0, tasks);
+        const Plan::Targets aimed = taskDefaultPose(w, 0, tasks);
         CAPTURE(hand, static_cast<int>(target), distance);
         // The nearly straight elbow (10°) bends the fist a few degrees off the line.
         CHECK(aimError(m, aimed, hand, target, distance) < 8.0 * std::numbers::pi / 180);
@@ -45,14 +45,48 @@ TEST_CASE("an aimed arm points the fist at the punch target", "[aim]") {
       }
 }
 
+TEST_CASE("a reaching arm puts the hand centre on a reachable point", "[aim]") {
+  const Model& m = test::builtinModel();
+  World w(m);
+  w.load(initialState(m, 1.0));
+  const Eigen::Isometry3d frame = w.fighterFrame(0);
+  for (int hand = 0; hand < 2; ++hand)
+    for (const Eigen::Vector3d& offset : {Eigen::Vector3d(0.15, 0, 0), Eigen::Vector3d(0.05, 0.1, -0.12), Eigen::Vector3d(0.2, -0.1, 0.1)}) {
+      const Eigen::Vector3d point = w.handPosition(0, hand) + frame.linear() * offset;
+      FighterTasks tasks{};
+      tasks[static_cast<std::size_t>(hand)] = Task::move(point, 0);
+      MatchState s = initialState(m, 1.0);
+      setFighterPose(m, s.fighters[0], taskDefaultPose(w, 0, tasks));
+      World posed(m);
+      posed.load(s);
+      CAPTURE(hand, offset.transpose());
+      CHECK((posed.handPosition(0, hand) - point).norm() < 0.002);
+    }
+}
+
+TEST_CASE("an unreachable point stretches the arm towards it", "[aim]") {
+  const Model& m = test::builtinModel();
+  World w(m);
+  w.load(initialState(m, 1.0));
+  const Eigen::Vector3d point = w.handPosition(0, 1) + w.fighterFrame(0).linear() * Eigen::Vector3d(1.5, 0, 0);
+  FighterTasks tasks{};
+  tasks[1] = Task::move(point, 0);
+  MatchState s = initialState(m, 1.0);
+  setFighterPose(m, s.fighters[0], taskDefaultPose(w, 0, tasks));
+  World posed(m);
+  posed.load(s);
+  const double before = (w.handPosition(0, 1) - point).norm();
+  const double after = (posed.handPosition(0, 1) - point).norm();
+  CHECK(after < before - 0.2);
+}
+
 TEST_CASE("aiming changes only the punching arm's targets", "[aim]") {
   const Model& m = test::builtinModel();
   World w(m);
   w.load(initialState(m, 0.8));
   FighterTasks tasks{};
   tasks[1] = Task::punch(HitTarget::Head, 0);
-  tasks[0] = Task::move(Eigen::Vector3d(0, 0, 1.5), 0);  // a move is not aimed
-  const Plan::Targets aimed = aimedGuard(w, 0, tasks);
+  const Plan::Targets aimed = taskDefaultPose(w, 0, tasks);
   const Plan::Targets guard = m.guardTargets();
   const CostModel costs(m);
   int changed = 0;

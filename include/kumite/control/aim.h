@@ -1,12 +1,12 @@
 #pragma once
-// The default pose of a fighter with a punch to throw: the guard, with each punching arm
-// aimed at its target. The planner samples n_default_pose candidates around this pose; for a
-// hand without a punch it is the paper's default pose, unchanged.
+// The default pose of a fighter with tasks: the guard, with each punching arm aimed at its
+// target and each moving arm reaching its target. The planner samples n_default_pose
+// candidates around this pose; for a hand without a task it is the paper's default pose.
 //
 // Why: from the guard, a punch is ~6 σ_Pose away in the shoulder alone. Sampled around the
 // guard, no candidate of the first frames beats standing still and the hand never leaves
 // it (kumite-bench quality: the failed punches). Around the aimed arm the search starts in
-// the basin of the strike.
+// the basin of the strike; around the reaching arm a move starts where it ends.
 
 #include "kumite/control/plan.h"
 #include "kumite/control/task.h"
@@ -19,7 +19,13 @@ namespace kumite {
 /// right); the torso's current orientation is the shoulder's parent frame.
 void aimArm(const World& world, int f, int hand, const Eigen::Vector3d& point, Plan::Targets& targets);
 
-/// The guard pose with every arm whose hand has a Punch task in `tasks` aimed at it.
-Plan::Targets aimedGuard(const World& world, int f, const FighterTasks& tasks);
+/// Joint targets that put fighter `f`'s `hand` centre at `point` (world), found by damped
+/// least squares on the shoulder and elbow from the guard (the torso held as it is now; the
+/// wrist straight). An unreachable point gives the arm stretched towards it.
+void reachArm(const World& world, int f, int hand, const Eigen::Vector3d& point, Plan::Targets& targets);
+
+/// The guard pose with every arm whose hand has a Punch task aimed at its target and every
+/// arm whose hand has a Move task reaching its target.
+Plan::Targets taskDefaultPose(const World& world, int f, const FighterTasks& tasks);
 
 }  // namespace kumite
