@@ -13,14 +13,25 @@ namespace {
 // arm's full length and arrives before the elbow locks.
 constexpr double kAimElbow = 10.0 * std::numbers::pi / 180.0;
 
+// Bone indices of one arm, hand up to the shoulder's parent (the torso).
+struct ArmBones {
+  int hand, elbow, shoulder, parent;
+};
+
+ArmBones armBones(const Model& m, int hand) {
+  ArmBones a{};
+  a.hand = m.hand[static_cast<std::size_t>(hand)];
+  a.elbow = m.bones[static_cast<std::size_t>(a.hand)].parent;
+  a.shoulder = m.bones[static_cast<std::size_t>(a.elbow)].parent;
+  a.parent = m.bones[static_cast<std::size_t>(a.shoulder)].parent;
+  return a;
+}
+
 }  // namespace
 
 void aimArm(const World& world, int f, int hand, const Eigen::Vector3d& point, Plan::Targets& targets) {
   const Model& m = world.model();
-  const int hand_bone = m.hand[static_cast<std::size_t>(hand)];
-  const int elbow = m.bones[static_cast<std::size_t>(hand_bone)].parent;
-  const int shoulder = m.bones[static_cast<std::size_t>(elbow)].parent;
-  const int parent = m.bones[static_cast<std::size_t>(shoulder)].parent;
+  const auto [hand_bone, elbow, shoulder, parent] = armBones(m, hand);
   const Eigen::Quaterniond parent_rot = world.bonePose(f, parent).orientation;
   const Eigen::Vector3d from = world.bonePose(f, shoulder).position;
   const Eigen::Vector3d dir = (parent_rot.conjugate() * (point - from)).normalized();
@@ -64,10 +75,7 @@ struct ArmChain {
 
 void reachArm(const World& world, int f, int hand, const Eigen::Vector3d& point, Plan::Targets& targets) {
   const Model& m = world.model();
-  const int hand_bone = m.hand[static_cast<std::size_t>(hand)];
-  const int elbow = m.bones[static_cast<std::size_t>(hand_bone)].parent;
-  const int shoulder = m.bones[static_cast<std::size_t>(elbow)].parent;
-  const int parent = m.bones[static_cast<std::size_t>(shoulder)].parent;
+  const auto [hand_bone, elbow, shoulder, parent] = armBones(m, hand);
   const BonePose pp = world.bonePose(f, parent);
   const ArmChain arm{&m.bones[static_cast<std::size_t>(shoulder)], &m.bones[static_cast<std::size_t>(elbow)],
                      &m.bones[static_cast<std::size_t>(hand_bone)], pp.orientation.conjugate() * (point - pp.position)};
