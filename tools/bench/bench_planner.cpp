@@ -1,5 +1,6 @@
 #include <cstdio>
 #include <iostream>
+#include <numeric>
 #include <sstream>
 #include <thread>
 
@@ -52,6 +53,7 @@ Timing timePlanner(const Model& m, int threads, int frames) {
 int runPlannerBench(const std::vector<std::string>& args) {
   po::options_description opts("kumite-bench planner: planning cost at the paper's budget");
   opts.add_options()("help,h", "show this help")("frames", po::value<int>()->default_value(60)->value_name("N"), "planning frames to time per thread count")(
+      "repeat", po::value<int>()->default_value(3)->value_name("R"), "runs per thread count; the fastest is reported (the work is identical, the machine is not)")(
       "json", po::value<std::string>()->value_name("FILE"), "also write the numbers as JSON");
   app::addDataOption(opts);
   const auto vm = app::parseArgs(args, opts);
@@ -61,6 +63,8 @@ int runPlannerBench(const std::vector<std::string>& args) {
   }
   const int frames = vm["frames"].as<int>();
   if (frames < 5 || frames > 100000) throw app::UsageError("--frames must be between 5 and 100000");
+  const int repeat = vm["repeat"].as<int>();
+  if (repeat < 1 || repeat > 100) throw app::UsageError("--repeat must be between 1 and 100");
   const Model m = app::loadModelFrom(vm);
   const int horizon = static_cast<int>(std::lround(m.paper.tau_horizon / m.paper.dt));
   std::printf("planner: fighter 0 punching a passive guard at 0.75 m, %d generations x %d candidates x %d-frame rollouts (%.2f s)\n",
@@ -69,14 +73,29 @@ int runPlannerBench(const std::vector<std::string>& args) {
   const double frame_ms = 1000.0 * m.paper.dt;
   std::ostringstream json;
   json << "{\"frames\": " << frames << ", \"generations_budget\": " << m.paper.n_cmaes_updates << ", \"population\": " << m.paper.n_population
-       << ", \"horizon_frames\": " << horizon << ", \"runs\": [";
-  app::Progress progress("thread counts", 2, app::stderrIsTerminal());
+       << ", \"horizon_frames\": " << horizon << ", \"repeat\": " << repeat << ", \"runs\": [";
+  app::Progress progress("runs", static_cast<std::uint64_t>(2 * repeat), app::stderrIsTerminal());
   std::vector<Timing> runs;
+  std::vector<std::pair<double, double>> spread;  // slowest and fastest mean per thread count
+  std::uint64_t done = 0;
   for (int threads : {1, 2}) {
-    runs.push_back(timePlanner(m, threads, frames));
-    progress.update(static_cast<std::uint64_t>(runs.size()));
+    Timing best;
+    double best_mean = 0, worst_mean = 0;
+    for (int r = 0; r < repeat; ++r) {
+      Timing t = timePlanner(m, threads, frames);
+      const double mean = std::accumulate(t.ms.begin(), t.ms.end(), 0.0) / static_cast<double>(t.ms.size());
+      if (r == 0 || mean < best_mean) {
+        best = std::move(t);
+        best_mean = mean;
+      }
+      worst_mean = std::max(worst_mean, mean);
+      progress.update(++done);
+    }
+    runs.push_back(std::move(best));
+    spread.emplace_back(worst_mean, best_mean);
   }
   progress.finish();
+  std::printf("  fastest of %d runs per thread count\n", repeat);
   std::printf("%8s %12s %12s %12s %14s %10s %16s %16s\n", "threads", "ms/frame", "p95 ms", "gens/frame", "rollouts/s", "physics",
               "1 planner speed", "2 planners speed");
   for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -88,11 +107,12 @@ int runPlannerBench(const std::vector<std::string>& args) {
     // The fastest game speed at which the planner keeps up: one frame of game time must
     // not take less wall time than planning it (two planners plan one after the other).
     const double one = std::min(1.0, frame_ms / mean), two = std::min(1.0, frame_ms / (2 * mean));
-    std::printf("%8d %12.1f %12.1f %12.1f %14.0f %9.0f%% %15.2fx %15.2fx\n", t.threads, mean, p95, t.generations, t.rollouts_per_s,
-                100 * t.physics_share, one, two);
+    std::printf("%8d %12.1f %12.1f %12.1f %14.0f %9.0f%% %15.2fx %15.2fx   (slowest run %.1f ms)\n", t.threads, mean, p95, t.generations,
+                t.rollouts_per_s, 100 * t.physics_share, one, two, spread[i].first);
     json << (i ? ", " : "") << "{\"threads\": " << t.threads << ", \"ms_per_frame\": " << mean << ", \"p95_ms\": " << p95
          << ", \"generations_per_frame\": " << t.generations << ", \"rollouts_per_s\": " << t.rollouts_per_s
-         << ", \"physics_share\": " << t.physics_share << ", \"speed_one_planner\": " << one << ", \"speed_two_planners\": " << two << "}";
+         << ", \"physics_share\": " << t.physics_share << ", \"speed_one_planner\": " << one << ", \"speed_two_planners\": " << two
+         << ", \"slowest_run_ms_per_frame\": " << spread[i].first << "}";
   }
   std::printf("  real time allows %.1f ms per frame; the share of planning time inside World::step shows what limits it\n", frame_ms);
   json << "]}\n";
