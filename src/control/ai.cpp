@@ -56,12 +56,33 @@ void AiCommander::decide(const World& world, const FighterTasks& opponent_tasks,
       const double s = std::clamp((world.handPosition(me, hand) - guarded).dot(line), 0.08, 0.35);
       return Eigen::Vector3d(guarded + s * line);
     };
-    const int blocker = (world.handPosition(me, 0) - onLine(0)).norm() < (world.handPosition(me, 1) - onLine(1)).norm() ? 0 : 1;
+    // A hand in the middle of its own punch keeps punching; the other one covers.
+    auto punching = [&](int hand) { return tasks[static_cast<std::size_t>(hand)].kind == TaskKind::Punch && active(tasks[static_cast<std::size_t>(hand)]); };
+    int blocker = (world.handPosition(me, 0) - onLine(0)).norm() < (world.handPosition(me, 1) - onLine(1)).norm() ? 0 : 1;
+    if (punching(blocker)) blocker = 1 - blocker;
+    if (punching(blocker)) continue;
     Task& t = tasks[static_cast<std::size_t>(blocker)];
-    if (t.kind == TaskKind::Punch && active(t)) continue;  // mid-punch: keep punching
     if (t.kind == TaskKind::Move && active(t) && frame < t.start_frame + 4) continue;
     t = Task::move(onLine(blocker), frame);
   }
+
+  // Between punches, hold a cover: a free hand on the line from the own head to the
+  // opponent's shoulder on that side, the line its straight punch takes. A punch lands in
+  // four frames from a guard in reach, faster than a hand can get to the line after seeing
+  // it start (kumite-bench quality --only block), so a cover is taken in advance. Decided
+  // per hand for each 15-frame segment with the level's chance.
+  if (gap < 0.9)
+    for (int h = 0; h < 2; ++h) {
+      Task& t = tasks[static_cast<std::size_t>(h)];
+      if (active(t) && !(t.kind == TaskKind::Move && frame >= t.start_frame + 10)) continue;
+      const std::uint64_t segment = frame / 15;
+      if (unit(mix64(seed_ ^ mix64(segment * 0x51ull + 61 + static_cast<std::uint64_t>(h)))) >= lv.cover_chance) continue;
+      const int their_hand = model_.hand[static_cast<std::size_t>(1 - h)];
+      const int shoulder = model_.bones[static_cast<std::size_t>(model_.bones[static_cast<std::size_t>(their_hand)].parent)].parent;
+      const Eigen::Vector3d head = punchPoint(world, me, HitTarget::Head);
+      const Eigen::Vector3d line = (world.bonePose(them, shoulder).position - head).normalized();
+      t = Task::move(head + 0.2 * line, frame);
+    }
 
   // Punch when the timer allows and the opponent is in reach, at the more open target.
   const bool busy = (tasks[0].kind == TaskKind::Punch && active(tasks[0])) || (tasks[1].kind == TaskKind::Punch && active(tasks[1]));

@@ -238,6 +238,8 @@ void loadParams(Model& m, const std::filesystem::path& path) {
     l.punch_interval = count(s, "punch_interval", 1, 3000);
     l.block_chance = f.number(s, "block_chance");
     if (l.block_chance < 0 || l.block_chance > 1) f.fail(s, "block_chance", "must be in [0, 1]");
+    l.cover_chance = f.number(s, "cover_chance");
+    if (l.cover_chance < 0 || l.cover_chance > 1) f.fail(s, "cover_chance", "must be in [0, 1]");
   }
   f.rejectUnused();
 }
@@ -379,6 +381,7 @@ void writeControl(const Model& m, ByteWriter& w) {
     w.i32(l.reaction_frames);
     w.i32(l.punch_interval);
     w.f64(l.block_chance);
+    w.f64(l.cover_chance);
   }
 }
 

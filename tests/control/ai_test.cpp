@@ -28,7 +28,8 @@ TEST_CASE("the AI commander steps in to striking range and punches", "[ai]") {
 }
 
 TEST_CASE("the AI commander blocks an incoming punch with a Move of its other hand", "[ai]") {
-  const Model& m = test::builtinModel();
+  Model m = test::builtinModel();
+  for (auto& level : m.ai) level.cover_chance = 0.0;  // a Move here is a block, not a cover
   World w(m);
   w.load(initialState(m, 0.75));
   AiCommander ai(m, 1, 3, 9);  // level 3 blocks 85% of punches after 2 frames
@@ -45,6 +46,39 @@ TEST_CASE("the AI commander blocks an incoming punch with a Move of its other ha
     blocked += tasks[0].kind == TaskKind::Move || tasks[1].kind == TaskKind::Move;
   }
   CHECK(blocked >= 6);
+}
+
+TEST_CASE("the AI commander holds a cover on the opponent's punch lines between punches", "[ai]") {
+  Model m = test::builtinModel();
+  for (auto& level : m.ai) level.cover_chance = 1.0, level.punch_interval = 1 << 20;
+  World w(m);
+  w.load(initialState(m, 0.76));
+  AiCommander ai(m, 1, 3, 5);
+  FighterTasks tasks{};
+  tasks[0] = Task::punch(HitTarget::Head, 0);  // its own first punch takes one hand
+  double rail = 0;
+  ai.decide(w, {}, tasks, rail);
+  const Eigen::Vector3d head = w.boneCenter(1, m.head);
+  int covers = 0;
+  for (int h = 0; h < 2; ++h) {
+    const Task& t = tasks[static_cast<std::size_t>(h)];
+    if (t.kind != TaskKind::Move) continue;
+    ++covers;
+    // On the line from its head to the opponent's shoulder on that side, 20 cm out.
+    const int shoulder = m.bones[static_cast<std::size_t>(m.bones[static_cast<std::size_t>(m.hand[static_cast<std::size_t>(1 - h)])].parent)].parent;
+    const Eigen::Vector3d line = (w.bonePose(0, shoulder).position - head).normalized();
+    CHECK((t.position - (head + 0.2 * line)).norm() < 0.02);
+  }
+  CHECK(covers == 1);                        // the punching hand keeps punching
+  CHECK(tasks[0].kind == TaskKind::Punch);
+
+  // With no chance of covering, the free hands stay free.
+  for (auto& level : m.ai) level.cover_chance = 0.0;
+  AiCommander idle(m, 1, 3, 5);
+  FighterTasks none{};
+  idle.decide(w, {}, none, rail);
+  CHECK(none[0].kind != TaskKind::Move);
+  CHECK(none[1].kind != TaskKind::Move);
 }
 
 TEST_CASE("an AI-against-AI headless match of 300 frames scores points for both sides", "[ai]") {

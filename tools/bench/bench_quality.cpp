@@ -10,7 +10,11 @@
 //   reported separately).
 // - Punch, blocking AI: the same, the opponent commanded by the level-3 AI set to cover up
 //   against every punch (block chance 1; it sees the punch task as a player sees the HUD)
-//   and moved by its own planner.
+//   and to hold its cover between punches (cover chance 1), not to punch itself (its own
+//   punches would take a hand out of the defence and mix counter-attacks into the measure),
+//   moved by its own planner. The punch starts after 15 frames in reach, the time the AI
+//   has between punches in a match to take its cover; the fighter punching holds its
+//   guard (Null tasks) until then.
 
 #include <cstdio>
 #include <iostream>
@@ -32,6 +36,7 @@ namespace {
 double unit(std::uint64_t h) { return static_cast<double>(h >> 11) * 0x1.0p-53; }
 
 constexpr double kPunchDistance = 0.76;  // m between the pelvises
+constexpr int kCoverLead = 15;           // frames the blocking AI has before the punch
 
 struct MoveTrial {
   double end_error = 0;
@@ -76,16 +81,21 @@ PunchTrial punchTrial(const Model& m, const Model& blocker, ThreadPool& pool, in
   const int hand = trial % 2;
   const HitTarget target = (trial / 2) % 2 ? HitTarget::Chest : HitTarget::Head;
   FighterTasks tasks{}, opp_tasks{};
-  tasks[static_cast<std::size_t>(hand)] = Task::punch(target, 0);
   double opp_rail = 0;
   std::vector<Action> shared0, shared1;
   PunchTrial r;
-  const int frames = static_cast<int>(std::lround(m.paper.tau_max_task / m.paper.dt));
+  // Against the blocking AI the punch comes after kCoverLead frames in reach, the time the
+  // AI has between punches in a match to take its cover.
+  const int lead = blocking ? kCoverLead : 0;
+  const int frames = lead + static_cast<int>(std::lround(m.paper.tau_max_task / m.paper.dt));
   for (int f = 0; f < frames && !r.scored; ++f) {
+    if (f == lead) tasks[static_cast<std::size_t>(hand)] = Task::punch(target, static_cast<std::uint32_t>(f));
     const MatchState s = w.save();
     Action b = Action::guard(m);
     if (blocking) {
       ai.decide(w, tasks, opp_tasks, opp_rail);
+      for (Task& t : opp_tasks)
+        if (t.kind == TaskKind::Punch) t = Task{};  // it only defends
       opp_rail = 0;  // keep the distance fixed: the trial measures blocking, not footwork
       b = opp.plan(s, opp_tasks, opp_rail, shared0, PlanBudget{m.ai[2].generations, 0}).action;
       shared1 = opp.prediction(opp.opponentFrames(), opp_rail);
@@ -98,7 +108,7 @@ PunchTrial punchTrial(const Model& m, const Model& blocker, ThreadPool& pool, in
         r.scored = true;
         r.speed = h.speed;
         r.points = h.points;
-        r.frame = f;
+        r.frame = f - lead;
       }
     }
   }
@@ -154,8 +164,9 @@ int runQualityBench(const std::vector<std::string>& args) {
   if (!only.empty() && only != "move" && only != "punch" && only != "block") throw app::UsageError("--only must be move, punch or block");
   const Model m = app::loadModelFrom(vm);
   ThreadPool pool(vm["threads"].as<int>());
-  Model blocker = m;  // the blocking AI: level 3, covering up against every punch
+  Model blocker = m;  // the blocking AI: level 3, covering up against every punch, never punching
   blocker.ai[2].block_chance = 1.0;
+  blocker.ai[2].cover_chance = 1.0;
   std::ostringstream json;
   json << "{\"trials\": " << trials << ", \"cmaes\": {\"sigma_punch\": " << m.planner.cmaes_sigma_punch << ", \"sigma_move\": " << m.planner.cmaes_sigma_move << ", \"rate_scale\": " << m.planner.cmaes_rate_scale
        << ", \"covariance\": \"" << (m.planner.cmaes_diagonal ? "diagonal" : "full") << "\"}";

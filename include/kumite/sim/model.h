@@ -132,6 +132,7 @@ struct AiLevel {
   int reaction_frames = 3;   ///< frames before it reacts to an incoming punch
   int punch_interval = 20;   ///< frames between its punches (at least)
   double block_chance = 0.5; ///< probability that it blocks an incoming punch
+  double cover_chance = 0.0; ///< probability that a free hand holds a cover over the next 15 frames
 };
 
 /// Everything constant about a match: character, rail and parameters.
