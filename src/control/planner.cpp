@@ -32,7 +32,7 @@ struct Planner::Impl {
   PlanTiming timing;
   int points, dim, horizon_frames;
   Eigen::VectorXd scale;
-  Model rollout_model;  // the model with the planner's own substep count; the worlds use it
+  Model rollout_model;  // the model with the planner's own substeps and solver iterations; the worlds use it
   std::vector<std::unique_ptr<World>> worlds;
   std::optional<Cmaes> cma;
   std::optional<Plan> best;
@@ -41,6 +41,7 @@ struct Planner::Impl {
   Impl(const Model& m, int f, ThreadPool& p, std::uint64_t s)
       : model(m), fighter(f), pool(p), seed(s), costs(m), points(m.paper.n_spline_points), dim(points * kBlock), rollout_model(m) {
     rollout_model.physics.substeps = m.planner.rollout_substeps;
+    rollout_model.physics.solver_iterations = m.planner.rollout_solver_iterations;
     timing.dt = m.paper.dt;
     timing.min_interval = m.planner.min_interval;
     timing.max_interval = m.planner.max_interval;

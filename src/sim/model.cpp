@@ -229,6 +229,7 @@ void loadParams(Model& m, const std::filesystem::path& path) {
   q.cmaes_diagonal = cov == "diagonal";
   q.explode_frames = count(pl, "explode_frames", 1, 100);
   q.rollout_substeps = count(pl, "rollout_substeps", 1, 64);
+  q.rollout_solver_iterations = count(pl, "rollout_solver_iterations", 1, 200);
 
   for (int level = 1; level <= 3; ++level) {
     const KvSection& s = f.section("ai", "level" + std::to_string(level));
@@ -376,6 +377,7 @@ void writeControl(const Model& m, ByteWriter& w) {
   w.u8(planner.cmaes_diagonal ? 1 : 0);
   w.i32(planner.explode_frames);
   w.i32(planner.rollout_substeps);
+  w.i32(planner.rollout_solver_iterations);
   for (const AiLevel& l : m.ai) {
     w.i32(l.generations);
     w.i32(l.reaction_frames);

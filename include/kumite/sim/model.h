@@ -124,6 +124,7 @@ struct PlannerParams {
   bool cmaes_diagonal = false;      ///< learn only the diagonal of C
   int explode_frames = 3;           ///< rollout frames at the joint speed clamp that mark an explosion
   int rollout_substeps = 2;         ///< Bullet steps per frame in the planner's rollouts (its own model of the world)
+  int rollout_solver_iterations = 4;  ///< constraint solver iterations in the planner's rollouts
 };
 
 /// One difficulty level of the AI commander.
