@@ -49,7 +49,10 @@ int runPhysicsBench(const std::vector<std::string>& args) {
     }
   }
   World w(model);
-  double best_step = 1e9, best_load = 1e9;
+  // Best (least disturbed) time of a load alone and of a load plus a step, each over the
+  // repeats; the step's cost is their difference. Taking the minimum of each separately
+  // keeps one stall in a load pass from making the difference negative.
+  double best_load = 1e9, best_load_step = 1e9;
   app::Progress progress("repeats", static_cast<std::uint64_t>(repeat), app::stderrIsTerminal());
   for (int r = 0; r < repeat; ++r) {
     // Frame cost: load each recorded state and step it (the planner's pattern).
@@ -61,12 +64,13 @@ int runPhysicsBench(const std::vector<std::string>& args) {
       w.load(states[i]);
       w.step(actions[i].first, actions[i].second);
     }
-    const double step_s = nowSeconds() - t0 - load_s;
+    const double load_step_s = nowSeconds() - t0;
     best_load = std::min(best_load, load_s / static_cast<double>(states.size()));
-    best_step = std::min(best_step, step_s / static_cast<double>(states.size()));
+    best_load_step = std::min(best_load_step, load_step_s / static_cast<double>(states.size()));
     progress.update(static_cast<std::uint64_t>(r + 1));
   }
   progress.finish();
+  const double best_step = std::max(0.0, best_load_step - best_load);
   const double us_frame = best_step * 1e6, us_sub = us_frame / model.physics.substeps, us_load = best_load * 1e6;
   std::printf("physics: two fighters, random scenario at 0.8 m, %zu frames (%d with fighter-fighter contact), best of %d\n",
               states.size(), contact_frames, repeat);
