@@ -32,7 +32,7 @@ void AiCommander::decide(const World& world, const FighterTasks& opponent_tasks,
   const double wanted = 0.77 + 0.05 * std::sin(frame * 0.05 + static_cast<double>(seed_ % 7));
   rail = std::clamp((gap - wanted) * 6.0, -1.0, 1.0);
 
-  // Block an incoming punch with the hand nearer to its line, after the level's
+  // Block an incoming punch with the hand nearer to its path, after the level's
   // reaction time and with its chance (decided once per punch).
   for (int h = 0; h < 2; ++h) {
     const Task& incoming = opponent_tasks[static_cast<std::size_t>(h)];
@@ -42,18 +42,19 @@ void AiCommander::decide(const World& world, const FighterTasks& opponent_tasks,
       blocking_incoming_ = roll(11 + static_cast<std::uint64_t>(h)) < lv.block_chance;
     }
     if (!blocking_incoming_ || frame < incoming.start_frame + static_cast<std::uint32_t>(lv.reaction_frames)) continue;
-    // Cover up: put a hand on the line from the target to the attacking shoulder, which
-    // every straight punch crosses, at the point of that line nearest to the hand (between
-    // 8 and 35 cm out), with the hand nearer to the line: the least travel, so the hand is
-    // there within the three or four frames a punch takes. (A fixed point 18 cm out cut the
-    // hit rate only from 96% to 90% in kumite-bench quality --only block; covering a head
-    // punch with both hands blocked less than one hand.)
+    // Intercept: every frame, put a hand on the segment from the target to the attacking
+    // fist where it is now, at the point nearest to the hand (at least 8 cm out, short of the
+    // fist), with the hand nearer to it: the fist has to pass there, and the hand tracks the
+    // fist's real path rather than the straight line an optimizer steers around. With the
+    // cover held, kumite-bench quality --only block: 70% of punches score; with a fixed point
+    // on the target-to-shoulder line 88%, with both hands intercepting 78%, re-aimed every
+    // other frame 74%; without the cover 100%.
     const Eigen::Vector3d guarded = punchPoint(world, me, incoming.target);
-    const int hand_bone = model_.hand[static_cast<std::size_t>(h)];
-    const int shoulder = model_.bones[static_cast<std::size_t>(model_.bones[static_cast<std::size_t>(hand_bone)].parent)].parent;
-    const Eigen::Vector3d line = (world.bonePose(them, shoulder).position - guarded).normalized();
+    const Eigen::Vector3d fist = world.handPosition(them, h);
+    const Eigen::Vector3d line = (fist - guarded).normalized();
+    const double reach = std::max(0.08, (fist - guarded).norm() - 0.05);
     auto onLine = [&](int hand) {
-      const double s = std::clamp((world.handPosition(me, hand) - guarded).dot(line), 0.08, 0.35);
+      const double s = std::clamp((world.handPosition(me, hand) - guarded).dot(line), 0.08, reach);
       return Eigen::Vector3d(guarded + s * line);
     };
     // A hand in the middle of its own punch keeps punching; the other one covers.
@@ -62,7 +63,6 @@ void AiCommander::decide(const World& world, const FighterTasks& opponent_tasks,
     if (punching(blocker)) blocker = 1 - blocker;
     if (punching(blocker)) continue;
     Task& t = tasks[static_cast<std::size_t>(blocker)];
-    if (t.kind == TaskKind::Move && active(t) && frame < t.start_frame + 4) continue;
     t = Task::move(onLine(blocker), frame);
   }
 
