@@ -5,6 +5,9 @@ add_library(kumite_control STATIC
   costs.cpp
   plan.cpp
   planner.cpp
-  rng.cpp
   thread_pool.cpp)
-target_link_libraries(kumite_control PUBLIC kumite_sim Threads::Threads)
+target_link_libraries(kumite_control PUBLIC kumite_sim kumite_rng Threads::Threads)
+
+# The named random streams stand alone (no Bullet): the network conditioner uses them too.
+add_library(kumite_rng STATIC rng.cpp)
+target_link_libraries(kumite_rng PUBLIC kumite_options)

@@ -173,13 +173,7 @@ struct LocalSession::Impl {
     status.planner.generations = r.stats[static_cast<std::size_t>(config.local_fighter)].generations;
     status.planner.generations_budget = budgetFor(config.local_fighter).generations;
     status.planner.budget_ms = budgetFor(config.local_fighter).wall_cap_ms;
-    for (const Hit& h : ev.hits) {
-      SessionEvent e;
-      e.kind = SessionEvent::Kind::Hit;
-      e.hit = h;
-      e.frame = h.frame;
-      events.push_back(e);
-    }
+    for (const Hit& h : ev.hits) events.push_back(SessionEvent::ofHit(h));
     if (ev.match_over) {
       SessionEvent e;
       e.kind = SessionEvent::Kind::MatchOver;

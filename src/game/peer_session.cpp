@@ -224,13 +224,7 @@ bool PeerSession::Impl::stepOne() {
   cur = world.save();
   if (config.perturb_frame >= 0 && cur.frame == static_cast<std::uint64_t>(config.perturb_frame)) perturb();
   remember(cur);
-  for (const Hit& h : ev.hits) {
-    SessionEvent e;
-    e.kind = SessionEvent::Kind::Hit;
-    e.hit = h;
-    e.frame = h.frame;
-    events.push_back(e);
-  }
+  for (const Hit& h : ev.hits) events.push_back(SessionEvent::ofHit(h));
   hashFrame(cur);
   net::expireTasks(tasks, cur, me, own->next(), task_frames);
   const net::RttEstimator& rtt = link->rtt();

@@ -13,6 +13,7 @@
 
 #include "kumite/control/cmaes.h"
 #include "kumite/control/rng.h"
+#include "kumite/control/test_functions.h"
 
 using namespace kumite;
 
@@ -20,25 +21,9 @@ namespace {
 
 using Objective = std::function<double(const Eigen::VectorXd&)>;
 
-double sphere(const Eigen::VectorXd& x) { return x.squaredNorm(); }
-
-// Condition 1e6: f = Σ 10^(6(i−1)/(n−1)) x_i².
-double ellipsoid(const Eigen::VectorXd& x) {
-  const auto n = x.size();
-  double f = 0;
-  for (Eigen::Index i = 0; i < n; ++i)
-    f += std::pow(10.0, 6.0 * static_cast<double>(i) / static_cast<double>(n - 1)) * x[i] * x[i];
-  return f;
-}
-
-double rosenbrock(const Eigen::VectorXd& x) {
-  double f = 0;
-  for (Eigen::Index i = 0; i + 1 < x.size(); ++i) {
-    const double a = x[i] * x[i] - x[i + 1], b = x[i] - 1;
-    f += 100 * a * a + b * b;
-  }
-  return f;
-}
+using test_functions::ellipsoid;
+using test_functions::rosenbrock;
+using test_functions::sphere;
 
 std::vector<double> evaluate(const Objective& f, const std::vector<Eigen::VectorXd>& x) {
   std::vector<double> out;

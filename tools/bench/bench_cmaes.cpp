@@ -22,6 +22,7 @@
 #include <stdexcept>
 
 #include "kumite/control/cmaes.h"
+#include "kumite/control/test_functions.h"
 
 namespace po = boost::program_options;
 
@@ -30,25 +31,9 @@ namespace {
 
 constexpr double kTarget = 1e-10;
 
-double sphere(const Eigen::VectorXd& x) { return x.squaredNorm(); }
-
-// Condition 1e6: f = Σ 10^(6(i−1)/(n−1)) x_i².
-double ellipsoid(const Eigen::VectorXd& x) {
-  const auto n = x.size();
-  double f = 0;
-  for (Eigen::Index i = 0; i < n; ++i)
-    f += std::pow(10.0, n > 1 ? 6.0 * static_cast<double>(i) / static_cast<double>(n - 1) : 0.0) * x[i] * x[i];
-  return f;
-}
-
-double rosenbrock(const Eigen::VectorXd& x) {
-  double f = 0;
-  for (Eigen::Index i = 0; i + 1 < x.size(); ++i) {
-    const double a = x[i] * x[i] - x[i + 1], b = x[i] - 1;
-    f += 100 * a * a + b * b;
-  }
-  return f;
-}
+using test_functions::ellipsoid;
+using test_functions::rosenbrock;
+using test_functions::sphere;
 
 struct Problem {
   std::function<double(const Eigen::VectorXd&)> f;

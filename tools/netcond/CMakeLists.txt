@@ -1,7 +1,7 @@
 # kumite-netcond: a seeded UDP network conditioner. The proxy is a library so the tests can
 # run it in-process; main.cpp is the command line.
 add_library(kumite_netcond STATIC conditioner.cpp)
-target_link_libraries(kumite_netcond PUBLIC kumite_options)
+target_link_libraries(kumite_netcond PUBLIC kumite_options kumite_rng)
 target_include_directories(kumite_netcond PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 
 add_executable(kumite-netcond main.cpp)

@@ -56,13 +56,6 @@ int udpSocket() {
 bool probability(double p) { return p >= 0 && p <= 1; }
 bool delay(double ms) { return ms >= 0 && ms <= kMaxDelayMs; }
 
-std::uint64_t streamSeed(std::uint64_t seed, int direction) {
-  SplitMix64 sm(seed);
-  std::uint64_t s = sm.next();
-  for (int i = 0; i < direction; ++i) s = sm.next();
-  return s;
-}
-
 }  // namespace
 
 std::string Faults::problem() const {
@@ -76,10 +69,10 @@ std::string Faults::problem() const {
 }
 
 FaultModel::FaultModel(const Faults& faults)
-    : faults_(faults), streams_{Xoshiro256(streamSeed(faults.seed, 0)), Xoshiro256(streamSeed(faults.seed, 1))} {}
+    : faults_(faults), streams_{Rng(faults.seed, 0), Rng(faults.seed, 1)} {}
 
 Decision FaultModel::next(Direction direction) {
-  Xoshiro256& rng = streams_[static_cast<std::size_t>(direction)];
+  Rng& rng = streams_[static_cast<std::size_t>(direction)];
   // Always four draws, so one datagram's fate never shifts the next one's.
   const double u_loss = rng.uniform(), u_jitter = rng.uniform(), u_reorder = rng.uniform(), u_duplicate = rng.uniform();
   Decision d;

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "random.h"
+#include "kumite/control/rng.h"
 
 namespace kumite::netcond {
 
@@ -61,7 +61,7 @@ class FaultModel {
 
  private:
   Faults faults_;
-  std::array<Xoshiro256, 2> streams_;
+  std::array<Rng, 2> streams_;  // one named stream per direction: Rng(seed, direction)
 };
 
 /// Counts of one direction.

@@ -23,6 +23,15 @@ struct SessionEvent {
   Hit hit;               ///< Kind::Hit
   std::uint32_t frame = 0;
   std::string text;      ///< human-readable detail (reason, fields that differed, ...)
+
+  /// The event of a scoring hit, at the hit's frame.
+  static SessionEvent ofHit(const Hit& h) {
+    SessionEvent e;
+    e.kind = Kind::Hit;
+    e.hit = h;
+    e.frame = h.frame;
+    return e;
+  }
 };
 
 /// Planner figures for the F3 overlay.
