@@ -57,7 +57,7 @@ void AiCommander::decide(const World& world, const FighterTasks& opponent_tasks,
       const double s = std::clamp((world.handPosition(me, hand) - guarded).dot(line), 0.08, reach);
       return Eigen::Vector3d(guarded + s * line);
     };
-    // A hand in the middle of its own punch keeps punching; the other one covers.
+    // A hand in the middle of its own punch keeps punching; the other one blocks.
     auto punching = [&](int hand) { return tasks[static_cast<std::size_t>(hand)].kind == TaskKind::Punch && active(tasks[static_cast<std::size_t>(hand)]); };
     int blocker = (world.handPosition(me, 0) - onLine(0)).norm() < (world.handPosition(me, 1) - onLine(1)).norm() ? 0 : 1;
     if (punching(blocker)) blocker = 1 - blocker;

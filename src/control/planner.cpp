@@ -4,11 +4,10 @@
 
 #include "kumite/control/planner.h"
 
-#include "kumite/control/aim.h"
-
 #include <chrono>
 #include <cmath>
 
+#include "kumite/control/aim.h"
 #include "kumite/control/cmaes.h"
 
 namespace kumite {
@@ -75,12 +74,9 @@ struct Planner::Impl {
     return Cmaes(mean_params.cwiseQuotient(scale), model.planner.cmaes_sigma_null, p);
   }
 
-  // A new task is a new search problem: the step size restarts at the task kind's σ (a
-  // punch must explore far from the guard, a move must be precise); the mean, C and the
-  // paths carry over.
-  // A hand with a new task is a new search problem: the CMA-ES step size restarts, and for
-  // a punch or a move the mean of that arm's coordinates moves to its pose in
-  // `default_params` (aimed or reaching).
+  // A hand with a new task is a new search problem: the CMA-ES step size restarts at the
+  // task kind's σ, and for a punch or a move the mean of that arm's coordinates moves to its
+  // pose in `default_params` (aimed or reaching); C and the paths carry over.
   void restartOnNewTask(const FighterTasks& tasks, const Eigen::VectorXd& default_params) {
     if (tasks == last_tasks) return;
     double sigma = 0;

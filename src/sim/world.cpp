@@ -55,7 +55,7 @@ struct World::Impl {
   btAlignedObjectArray<btVector3> scratch_m;
   mutable btAlignedObjectArray<btVector3> link_omega, link_vel;  // scratch of computeLinkVelocities
   std::array<detail::JointSpace, 2> joint_space;
-  std::vector<detail::BoneFrame> frames;    // scratch of applyActuators
+  std::vector<detail::BoneFrame> frames;    // scratch of updateJointSpace
   std::vector<detail::JointDrive> drives;   // scratch of applyActuators
   MatchState book;  // the non-physics part of the state: frame, result, actions, hands, score
 

@@ -116,8 +116,8 @@ struct PlannerParams {
   double sigma_time = 0.1;          ///< s: σ of knot intervals (seeding and CMA-ES scaling)
   double min_interval = 1.0 / 30;   ///< s: shortest knot interval
   double max_interval = 0.6;        ///< s: longest knot interval
-  double cmaes_sigma_punch = 3.0;   ///< CMA-ES step size when a Punch starts, in units of σ_Pose / σ_time
-  double cmaes_sigma_move = 0.3;    ///< the same when a Move starts
+  double cmaes_sigma_punch = 0.4;   ///< CMA-ES step size when a Punch starts, in units of σ_Pose / σ_time
+  double cmaes_sigma_move = 0.1;    ///< the same when a Move starts
   double cmaes_sigma_null = 0.5;    ///< the same at the start and when tasks end
   double hand_relax_sigma_scale = 10;  ///< multiplies σ_HandRelaxPosition in the punch cost
   double cmaes_rate_scale = 1.0;    ///< multiplies the tutorial's c_1 and c_μ
