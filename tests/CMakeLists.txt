@@ -10,6 +10,7 @@ add_executable(sim_tests
   sim/match_state_test.cpp
   sim/model_test.cpp
   sim/scoring_test.cpp
+  sim/track_test.cpp
   sim/world_test.cpp)
 target_link_libraries(sim_tests PRIVATE kumite_test_support kumite_sim)
 target_include_directories(sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/sim)  # detail headers of the joint space

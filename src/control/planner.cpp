@@ -32,7 +32,8 @@ struct Planner::Impl {
   int points, dim, horizon_frames;
   Eigen::VectorXd scale;
   Model rollout_model;  // the model with the planner's own substeps and solver iterations; the worlds use it
-  std::vector<std::unique_ptr<World>> worlds;
+  std::vector<std::unique_ptr<World>> worlds;  // one per worker; the opponent follows a track in them unless [planner] rollout_opponent = simulate
+  std::unique_ptr<World> predictor;           // simulates both fighters once per frame to record the opponent's track
   std::optional<Cmaes> cma;
   std::optional<Plan> best;
   FighterTasks last_tasks{};
@@ -50,7 +51,9 @@ struct Planner::Impl {
       scale.segment(k * kBlock, kActuatedDof).setConstant(m.paper.sigma_pose);
       scale[k * kBlock + kActuatedDof] = m.planner.sigma_time;
     }
-    for (int w = 0; w < pool.size(); ++w) worlds.push_back(std::make_unique<World>(rollout_model));
+    const int track_fighter = m.planner.rollout_opponent_track ? 1 - f : -1;
+    for (int w = 0; w < pool.size(); ++w) worlds.push_back(std::make_unique<World>(rollout_model, track_fighter));
+    if (track_fighter >= 0) predictor = std::make_unique<World>(rollout_model);
   }
 
   CmaesParams cmaParams() const {
@@ -135,17 +138,39 @@ struct Planner::Impl {
     cma->setCovariance(out);
   }
 
+  // The opponent's action in rollout frame `i`: its shared plan, then its last targets held.
+  static const Action& opponentAction(const MatchState& s, int opp, const std::vector<Action>& opponent, int i) {
+    if (opponent.empty()) return s.fighters[static_cast<std::size_t>(opp)].action;
+    return opponent[std::min<std::size_t>(static_cast<std::size_t>(i), opponent.size() - 1)];
+  }
+
+  // The opponent's motion over the horizon, predicted once: both fighters simulated, the
+  // opponent by its shared plan then held targets, this fighter by `own` (the shifted best).
+  std::shared_ptr<const FighterTrack> predictOpponent(const MatchState& s, const Plan& own, double rail, const std::vector<Action>& opponent,
+                                                      double& physics_ms) const {
+    World& w = *predictor;
+    w.load(s);
+    w.recordTrack(1 - fighter);
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < horizon_frames; ++i) {
+      const Action a = own.actionForFrame(i, rail);
+      const Action& opp = opponentAction(s, 1 - fighter, opponent, i);
+      if (!(fighter == 0 ? w.step(a, opp) : w.step(opp, a)).stepped) break;
+    }
+    physics_ms += msSince(t0);
+    return std::make_shared<const FighterTrack>(w.takeTrack());
+  }
+
   double rollout(World& w, const MatchState& s, const Plan& plan, const FighterTasks& tasks, double rail,
                  const std::vector<Action>& opponent, double& physics_ms, bool& exploded) const {
     w.load(s);
-    const auto opp_hold = s.fighters[static_cast<std::size_t>(1 - fighter)].action;
     RolloutMemory memory;
     double total = 0;
     int visited = 0, saturated = 0;
     exploded = false;
     for (int i = 0; i < horizon_frames; ++i) {
       const Action own = plan.actionForFrame(i, rail);
-      const Action& opp = opponent.empty() ? opp_hold : opponent[std::min<std::size_t>(static_cast<std::size_t>(i), opponent.size() - 1)];
+      const Action& opp = opponentAction(s, 1 - fighter, opponent, i);
       const auto t0 = std::chrono::steady_clock::now();
       const FrameEvents ev = fighter == 0 ? w.step(own, opp) : w.step(opp, own);
       physics_ms += msSince(t0);
@@ -180,6 +205,10 @@ struct Planner::Impl {
     double best_cost = kExploded * 10;
     Plan best_plan = shifted_best;
     std::vector<double> physics(static_cast<std::size_t>(pool.size()), 0.0);
+    if (predictor) {
+      const auto track = predictOpponent(s, shifted_best, rail, opponent, physics[0]);
+      for (auto& w : worlds) w->followTrack(track);
+    }
     for (int g = 0; g < std::max(1, budget.generations); ++g) {
       // Population: the shifted best itself (first generation only: it is deterministic),
       // n_last_best around it, n_default_pose around the guard, the rest from CMA-ES.

@@ -230,6 +230,9 @@ void loadParams(Model& m, const std::filesystem::path& path) {
   q.explode_frames = count(pl, "explode_frames", 1, 100);
   q.rollout_substeps = count(pl, "rollout_substeps", 1, 64);
   q.rollout_solver_iterations = count(pl, "rollout_solver_iterations", 1, 200);
+  const std::string opp = f.word(pl, "rollout_opponent");
+  if (opp != "track" && opp != "simulate") f.fail(pl, "rollout_opponent", "must be track or simulate, got '" + opp + "'");
+  q.rollout_opponent_track = opp == "track";
 
   for (int level = 1; level <= 3; ++level) {
     const KvSection& s = f.section("ai", "level" + std::to_string(level));
@@ -378,6 +381,7 @@ void writeControl(const Model& m, ByteWriter& w) {
   w.i32(planner.explode_frames);
   w.i32(planner.rollout_substeps);
   w.i32(planner.rollout_solver_iterations);
+  w.u8(planner.rollout_opponent_track ? 1 : 0);
   for (const AiLevel& l : m.ai) {
     w.i32(l.generations);
     w.i32(l.reaction_frames);

@@ -19,6 +19,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "actuators.h"
 #include "joint_space.h"
@@ -58,8 +60,18 @@ struct World::Impl {
   std::vector<detail::BoneFrame> frames;    // scratch of updateJointSpace
   std::vector<detail::JointDrive> drives;   // scratch of applyActuators
   MatchState book;  // the non-physics part of the state: frame, result, actions, hands, score
+  // The track fighter (-1: none) is out of the dynamics: its multibody only computes its
+  // links' transforms and velocities from the track, and static copies of its bones (the
+  // obstacles) stand in its place in the collision world.
+  int track_fighter;
+  std::vector<std::unique_ptr<btCollisionObject>> obstacles;
+  std::shared_ptr<const FighterTrack> track;
+  int recording = -1;  // fighter being recorded, -1: none
+  FighterTrack recorded;
+  FighterState coords_scratch;  // a track entry on its way into or out of Bullet
 
-  explicit Impl(const Model& m) : model(m), joint_space{detail::JointSpace(m), detail::JointSpace(m)}, frames(m.bones.size()), drives(m.bones.size()) {
+  Impl(const Model& m, int tf)
+      : model(m), joint_space{detail::JointSpace(m), detail::JointSpace(m)}, frames(m.bones.size()), drives(m.bones.size()), track_fighter(tf) {
     world.setGravity(btVector3(0, 0, m.physics.gravity));
     world.getSolverInfo().m_numIterations = m.physics.solver_iterations;
     world.getSolverInfo().m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
@@ -77,7 +89,9 @@ struct World::Impl {
   }
 
   ~Impl() {
+    for (auto& o : obstacles) world.removeCollisionObject(o.get());
     for (int f = 0; f < 2; ++f) {
+      if (f == track_fighter) continue;
       for (auto& c : colliders[static_cast<std::size_t>(f)]) world.removeCollisionObject(c.get());
       world.removeMultiBody(bodies[static_cast<std::size_t>(f)].get());
     }
@@ -109,16 +123,26 @@ struct World::Impl {
     mb->setCanSleep(false);
     mb->setHasSelfCollision(true);  // adjacent bones are excluded by disableParentCollision above
     mb->setMaxCoordinateVelocity(model.physics.max_joint_speed);
-    world.addMultiBody(mb.get());
+    const bool simulated = f != track_fighter;
+    if (simulated) world.addMultiBody(mb.get());
     for (int i = 0; i < n; ++i) {
       auto c = std::make_unique<btMultiBodyLinkCollider>(mb.get(), i);
       c->setCollisionShape(shapes[static_cast<std::size_t>(i)].get());
       c->setFriction(model.physics.friction);
       c->setActivationState(DISABLE_DEACTIVATION);
       c->setUserIndex(f * kBoneSlots + i);
-      world.addCollisionObject(c.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+      if (simulated) world.addCollisionObject(c.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
       mb->getLink(i).m_collider = c.get();
       colliders[fi].push_back(std::move(c));
+      if (simulated) continue;
+      // Static: the solver treats it as immovable, and the filter keeps obstacle pairs out.
+      auto o = std::make_unique<btCollisionObject>();
+      o->setCollisionShape(shapes[static_cast<std::size_t>(i)].get());
+      o->setFriction(model.physics.friction);
+      o->setCollisionFlags(o->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
+      o->setUserIndex(f * kBoneSlots + i);
+      world.addCollisionObject(o.get(), btBroadphaseProxy::StaticFilter, btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+      obstacles.push_back(std::move(o));
     }
     bodies[fi] = std::move(mb);
   }
@@ -181,6 +205,44 @@ struct World::Impl {
     }
   }
 
+  // Doubles per track entry.
+  int trackStride() const { return 2 + model.jointCoordCount() + kActuatedDof; }
+
+  // Appends fighter `f`'s physics to the recording.
+  void recordEntry(int f) {
+    getPhysics(f, coords_scratch);
+    std::vector<double>& c = recorded.coords;
+    c.push_back(coords_scratch.rail_pos);
+    c.push_back(coords_scratch.rail_vel);
+    c.insert(c.end(), coords_scratch.joint_pos.begin(), coords_scratch.joint_pos.end());
+    c.insert(c.end(), coords_scratch.joint_vel.begin(), coords_scratch.joint_vel.end());
+  }
+
+  // Puts the track fighter where the track has it at substep `substep` of the current frame,
+  // and the obstacles with it. Without a track it stays where it is.
+  void followEntry(int substep) {
+    if (!track || track->entries() == 0) return;
+    const long k = (static_cast<long>(book.frame) - static_cast<long>(track->first_frame)) * track->substeps + substep;
+    const long e = std::clamp<long>(k, 0, track->entries() - 1);
+    const double* c = track->coords.data() + e * track->stride;
+    const auto np = static_cast<std::size_t>(model.jointCoordCount());
+    coords_scratch.rail_pos = c[0];
+    coords_scratch.rail_vel = c[1];
+    coords_scratch.joint_pos.assign(c + 2, c + 2 + np);
+    coords_scratch.joint_vel.assign(c + 2 + np, c + 2 + np + kActuatedDof);
+    setPhysics(track_fighter, coords_scratch);
+    placeTrackFighter();
+  }
+
+  // The track fighter's links and obstacles at its current joint coordinates.
+  void placeTrackFighter() {
+    btMultiBody& mb = *bodies[static_cast<std::size_t>(track_fighter)];
+    mb.forwardKinematics(scratch_q, scratch_m);
+    mb.updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
+    const auto& links = colliders[static_cast<std::size_t>(track_fighter)];
+    for (std::size_t i = 0; i < obstacles.size(); ++i) obstacles[i]->setWorldTransform(links[i]->getWorldTransform());
+  }
+
   void resetCaches() {
     for (auto& mb : bodies) {
       mb->clearForcesAndTorques();
@@ -188,6 +250,7 @@ struct World::Impl {
       mb->forwardKinematics(scratch_q, scratch_m);
       mb->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
     }
+    if (track_fighter >= 0) placeTrackFighter();
     btOverlappingPairCache* cache = broadphase.getOverlappingPairCache();
     btBroadphasePairArray& pairs = cache->getOverlappingPairArray();
     while (pairs.size() > 0) {
@@ -368,7 +431,11 @@ struct World::Impl {
   }
 };
 
-World::World(const Model& model) : model_(model), impl_(std::make_unique<Impl>(model)) { load(initialState(model)); }
+World::World(const Model& model, int track_fighter) : model_(model) {
+  if (track_fighter < -1 || track_fighter > 1) throw std::invalid_argument("World: track fighter must be 0, 1 or -1, got " + std::to_string(track_fighter));
+  impl_ = std::make_unique<Impl>(model, track_fighter);
+  load(initialState(model));
+}
 
 World::~World() = default;
 
@@ -393,9 +460,11 @@ FrameEvents World::step(const Action& a, const Action& b) {
   w.book.fighters[1].action = b;
   const int n = model_.physics.substeps;
   const double h = model_.paper.dt / n;
-  w.updateJointSpace(0);
-  w.updateJointSpace(1);
+  const int tf = w.track_fighter;
+  for (int f = 0; f < 2; ++f)
+    if (f != tf) w.updateJointSpace(f);
   for (int s = 0; s < n; ++s) {
+    if (tf >= 0) w.followEntry(s);
     std::array<std::array<BodyVel, 4>, 2> pre;
     for (int f = 0; f < 2; ++f) {
       auto& p = pre[static_cast<std::size_t>(f)];
@@ -405,16 +474,49 @@ FrameEvents World::step(const Action& a, const Action& b) {
       p[2] = w.linkVelocity(f, model_.head);
       p[3] = w.linkVelocity(f, model_.torso);
     }
-    w.applyActuators(0, a, h);
-    w.applyActuators(1, b, h);
+    if (tf != 0) w.applyActuators(0, a, h);
+    if (tf != 1) w.applyActuators(1, b, h);
     w.world.stepSimulation(h, 0, h);
     w.scoreContacts(pre, ev);
+    if (w.recording >= 0) w.recordEntry(w.recording);
   }
+  if (tf >= 0) w.followEntry(n);
   w.book.frame += 1;
   ev.stepped = true;
   w.book.result = decideResult(model_.score, w.book.fighters[0].score, w.book.fighters[1].score);
   ev.match_over = w.book.result != MatchResult::Running;
   return ev;
+}
+
+void World::recordTrack(int f) {
+  if (f != 0 && f != 1) throw std::invalid_argument("World::recordTrack: fighter must be 0 or 1, got " + std::to_string(f));
+  Impl& w = *impl_;
+  w.recording = f;
+  w.recorded = FighterTrack{};
+  w.recorded.fighter = f;
+  w.recorded.substeps = model_.physics.substeps;
+  w.recorded.first_frame = w.book.frame;
+  w.recorded.stride = w.trackStride();
+  w.recordEntry(f);
+}
+
+FighterTrack World::takeTrack() {
+  impl_->recording = -1;
+  return std::move(impl_->recorded);
+}
+
+void World::followTrack(std::shared_ptr<const FighterTrack> track) {
+  Impl& w = *impl_;
+  if (track) {
+    if (w.track_fighter < 0) throw std::invalid_argument("World::followTrack: this World simulates both fighters (no track fighter)");
+    if (track->fighter != w.track_fighter)
+      throw std::invalid_argument("World::followTrack: the track is fighter " + std::to_string(track->fighter) + "'s, this World's track fighter is " + std::to_string(w.track_fighter));
+    if (track->substeps != model_.physics.substeps)
+      throw std::invalid_argument("World::followTrack: the track has " + std::to_string(track->substeps) + " substeps per frame, this World steps " + std::to_string(model_.physics.substeps));
+    if (track->stride != w.trackStride() || track->coords.size() % static_cast<std::size_t>(w.trackStride()) != 0)
+      throw std::invalid_argument("World::followTrack: the track's entries do not fit this model");
+  }
+  w.track = std::move(track);
 }
 
 std::uint32_t World::frame() const { return impl_->book.frame; }

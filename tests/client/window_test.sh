@@ -183,15 +183,16 @@ else
   at_most "red pixels before it" "$(count "$scratch/hit-2.png" shade $red 40 $scene)" 20
 fi
 
-# --- The end of a match (first to 10 in a copied data folder): the result screen; R restarts.
+# --- The end of a match (first to 3 in a copied data folder, so that any scoring hit of
+# either side ends it): the result screen; R restarts.
 cp -r "$data" "$scratch/data"
-sed -i 's/^points_to_win = [0-9]*/points_to_win = 10/' "$scratch/data/params.kv"
+sed -i 's/^points_to_win = [0-9]*/points_to_win = 3/' "$scratch/data/params.kv"
 printf 'frame 1 click left head\nframe 12 report\nframe 12 screenshot %s\nframe 12 press R\nframe 12 report\n' \
   "$scratch/over.png" >"$scratch/over.txt"
 run over --data "$scratch/data" --distance 0.7 --frames 12 --script "$scratch/over.txt" ||
   fail "match-over run failed: $(cat "$scratch/over.err")"
 l=$(line over 1)
-[[ $(field "$l" result) == *_wins || $(field "$l" result) == draw ]] || fail "no winner after 12 frames at first to 10: $l"
+[[ $(field "$l" result) == *_wins || $(field "$l" result) == draw ]] || fail "no winner after 12 frames at first to 3: $l"
 at_least "white result text on the match-over screen" "$(count "$scratch/over.png" near 255 255 255 40 330 220 630 320)" 100
 at_most "white pixels there during the match" "$(count "$scratch/base.png" near 255 255 255 40 330 220 630 320)" 10
 l=$(line over 2)

@@ -98,6 +98,7 @@ TEST_CASE("a broken data file is refused naming the file, the field and the prob
       {"params.kv", "[score]", "[scoring]", "params.kv", "unknown section"},
       {"params.kv", "rollout_substeps = 2", "rollout_substeps = 0", "planner.rollout_substeps", "must be in [1, 64]"},
       {"params.kv", "rollout_solver_iterations = 4", "rollout_solver_iterations = -1", "planner.rollout_solver_iterations", "must be in [1, 200]"},
+      {"params.kv", "rollout_opponent = track", "rollout_opponent = ghost", "planner.rollout_opponent", "must be track or simulate"},
       {"params.kv", "cover_chance = 0.6", "cover_chance = 1.5", "ai.level3.cover_chance", "must be in [0, 1]"},
   };
   for (const Case& c : cases) {

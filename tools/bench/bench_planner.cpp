@@ -96,7 +96,7 @@ int runPlannerBench(const std::vector<std::string>& args) {
   }
   progress.finish();
   std::printf("  fastest of %d runs per thread count\n", repeat);
-  std::printf("%8s %12s %12s %12s %14s %10s %16s %16s\n", "threads", "ms/frame", "p95 ms", "gens/frame", "rollouts/s", "physics",
+  std::printf("%8s %12s %12s %12s %12s %14s %10s %16s %16s\n", "threads", "ms/frame", "frame used", "p95 ms", "gens/frame", "rollouts/s", "physics",
               "1 planner speed", "2 planners speed");
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const Timing& t = runs[i];
@@ -107,10 +107,11 @@ int runPlannerBench(const std::vector<std::string>& args) {
     // The fastest game speed at which the planner keeps up: one frame of game time must
     // not take less wall time than planning it (two planners plan one after the other).
     const double one = std::min(1.0, frame_ms / mean), two = std::min(1.0, frame_ms / (2 * mean));
-    std::printf("%8d %12.1f %12.1f %12.1f %14.0f %9.0f%% %15.2fx %15.2fx   (slowest run %.1f ms)\n", t.threads, mean, p95, t.generations,
+    // Frame used: planning time over one frame of real time (below 100%: headroom at 1.0x).
+    std::printf("%8d %12.1f %11.0f%% %12.1f %12.1f %14.0f %9.0f%% %15.2fx %15.2fx   (slowest run %.1f ms)\n", t.threads, mean, 100 * mean / frame_ms, p95, t.generations,
                 t.rollouts_per_s, 100 * t.physics_share, one, two, spread[i].first);
     json << (i ? ", " : "") << "{\"threads\": " << t.threads << ", \"ms_per_frame\": " << mean << ", \"p95_ms\": " << p95
-         << ", \"generations_per_frame\": " << t.generations << ", \"rollouts_per_s\": " << t.rollouts_per_s
+         << ", \"frame_used\": " << mean / frame_ms << ", \"generations_per_frame\": " << t.generations << ", \"rollouts_per_s\": " << t.rollouts_per_s
          << ", \"physics_share\": " << t.physics_share << ", \"speed_one_planner\": " << one << ", \"speed_two_planners\": " << two
          << ", \"slowest_run_ms_per_frame\": " << spread[i].first << "}";
   }

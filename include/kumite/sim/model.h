@@ -125,6 +125,7 @@ struct PlannerParams {
   int explode_frames = 3;           ///< rollout frames at the joint speed clamp that mark an explosion
   int rollout_substeps = 2;         ///< Bullet steps per frame in the planner's rollouts (its own model of the world)
   int rollout_solver_iterations = 4;  ///< constraint solver iterations in the planner's rollouts
+  bool rollout_opponent_track = true;  ///< rollouts move the opponent along one predicted track (World's track fighter) instead of simulating it
 };
 
 /// One difficulty level of the AI commander.

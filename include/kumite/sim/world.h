@@ -60,11 +60,31 @@ struct RayHit {
   double fraction = 0;  ///< along the ray, 0..1
 };
 
+/// One fighter's motion through a run of frames, substep by substep: recorded by one World
+/// (recordTrack, takeTrack) and followed in another (a World built with that fighter as its
+/// track fighter), where the fighter then moves along it as a solid obstacle instead of being
+/// simulated. The planner's rollouts use it: the opponent's predicted motion is simulated once
+/// per frame, not once per candidate.
+struct FighterTrack {
+  int fighter = 1;                ///< whose motion this is
+  int substeps = 1;               ///< Bullet steps per frame when it was recorded
+  std::uint32_t first_frame = 0;  ///< frame of the state it starts at
+  int stride = 0;                 ///< doubles per entry
+  /// Entry k * substeps + s is the state at the start of substep s of frame first_frame + k
+  /// (entry 0: the state recording started at). Each entry: rail position, rail velocity,
+  /// joint_pos, joint_vel (FighterState's layout).
+  std::vector<double> coords;
+  /// Number of entries.
+  int entries() const { return stride > 0 ? static_cast<int>(coords.size()) / stride : 0; }
+};
+
 /// A simulation of two fighters. Not copyable; make one per thread.
 class World {
  public:
   /// Builds the Bullet world for `model` (which must outlive the World) in the initial state.
-  explicit World(const Model& model);
+  /// With `track_fighter` 0 or 1, that fighter is not simulated: it follows the track given to
+  /// followTrack (held still until then), pushes the other fighter and is not pushed back.
+  explicit World(const Model& model, int track_fighter = -1);
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;
@@ -76,6 +96,15 @@ class World {
   /// Steps one frame (Model substeps) with fighter 0 doing `a` and fighter 1 doing `b`.
   /// Does nothing once the match is over.
   FrameEvents step(const Action& a, const Action& b);
+
+  /// Starts recording fighter `f`'s motion at the current state; every later step adds to it.
+  void recordTrack(int f);
+  /// The motion recorded since recordTrack; recording stops.
+  FighterTrack takeTrack();
+  /// The track fighter follows `track` from the next step on, looked up by frame and held at
+  /// its last entry past the end. Throws std::invalid_argument if this World has no track
+  /// fighter or `track` is another fighter's, or was recorded at other substeps.
+  void followTrack(std::shared_ptr<const FighterTrack> track);
 
   /// The model this world was built from.
   const Model& model() const { return model_; }

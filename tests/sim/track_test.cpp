@@ -1,0 +1,155 @@
+// FighterTrack: one World records a fighter's motion, another plays it back with that fighter
+// out of the dynamics.
+
+#include <catch2/catch.hpp>
+
+#include "kumite/sim/scenario.h"
+#include "kumite/sim/world.h"
+#include "../support.h"
+#include "strike.h"
+
+using namespace kumite;
+
+namespace {
+
+// Steps `frames` frames of the random scenario from `w`'s state; the states after each frame.
+std::vector<MatchState> runRandom(World& w, int frames, std::uint64_t seed) {
+  std::vector<MatchState> out;
+  for (int i = 0; i < frames; ++i) {
+    const std::uint32_t f = w.frame();
+    w.step(scenarioAction(w.model(), Scenario::Random, seed, 0, f), scenarioAction(w.model(), Scenario::Random, seed, 1, f));
+    out.push_back(w.save());
+  }
+  return out;
+}
+
+// The same rail and joint coordinates, bit for bit.
+bool samePhysics(const FighterState& a, const FighterState& b) {
+  return a.rail_pos == b.rail_pos && a.rail_vel == b.rail_vel && a.joint_pos == b.joint_pos && a.joint_vel == b.joint_vel;
+}
+
+}  // namespace
+
+TEST_CASE("a recorded track holds one entry per substep plus the start", "[track]") {
+  const Model& m = test::builtinModel();
+  World w(m);
+  w.load(initialState(m, 2.0));
+  w.recordTrack(1);
+  runRandom(w, 7, 3);
+  const FighterTrack t = w.takeTrack();
+  CHECK(t.fighter == 1);
+  CHECK(t.substeps == m.physics.substeps);
+  CHECK(t.first_frame == 0);
+  CHECK(t.entries() == 1 + 7 * m.physics.substeps);
+  // Recording stopped: more steps add nothing, and a new recording starts afresh.
+  runRandom(w, 2, 3);
+  w.recordTrack(1);
+  CHECK(w.takeTrack().entries() == 1);
+}
+
+TEST_CASE("a track fighter follows its recorded motion bit for bit", "[track]") {
+  const Model& m = test::builtinModel();
+  const MatchState start = initialState(m, 2.0);  // far apart: no contact between the fighters
+  World rec(m);
+  rec.load(start);
+  rec.recordTrack(1);
+  const std::vector<MatchState> truth = runRandom(rec, 40, 11);
+  auto track = std::make_shared<const FighterTrack>(rec.takeTrack());
+
+  World follow(m, 1);
+  follow.load(start);
+  follow.followTrack(track);
+  const std::vector<MatchState> got = runRandom(follow, 40, 11);
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    INFO("frame " << i);
+    REQUIRE(samePhysics(got[i].fighters[1], truth[i].fighters[1]));
+    // Fighter 0 never touched fighter 1, so it moves as it did with fighter 1 simulated.
+    CHECK(got[i].fighters[0].joint_pos.size() == truth[i].fighters[0].joint_pos.size());
+    for (std::size_t k = 0; k < truth[i].fighters[0].joint_pos.size(); ++k)
+      CHECK(got[i].fighters[0].joint_pos[k] == Approx(truth[i].fighters[0].joint_pos[k]).margin(1e-9));
+  }
+  // Past its end the track holds its last entry.
+  const MatchState last = follow.save();
+  runRandom(follow, 3, 11);
+  CHECK(samePhysics(follow.save().fighters[1], last.fighters[1]));
+}
+
+TEST_CASE("a punch on a track fighter scores and stops, and does not push it", "[track]") {
+  const Model& m = test::builtinModel();
+  const MatchState strike = test::strikeState(m, HitTarget::Head, 5.0);
+  // Fighter 1's motion alone: the same state with fighter 0 far back on its rail.
+  MatchState alone = strike;
+  alone.fighters[0].rail_pos -= 0.8;
+  alone.fighters[0].rail_vel = 0;
+  alone.fighters[0].action.rail = 0;
+  World rec(m);
+  rec.load(alone);
+  rec.recordTrack(1);
+  std::vector<MatchState> truth;
+  for (int i = 0; i < 3; ++i) {
+    const MatchState s = rec.save();
+    rec.step(s.fighters[0].action, s.fighters[1].action);
+    truth.push_back(rec.save());
+  }
+  auto track = std::make_shared<const FighterTrack>(rec.takeTrack());
+
+  World follow(m, 1);
+  follow.load(strike);
+  follow.followTrack(track);
+  std::vector<Hit> hits;
+  // Three frames: the hit, and the hand held off the head (it then bounces on: the head does
+  // not give way as a simulated one would).
+  for (int i = 0; i < 3; ++i) {
+    const MatchState s = follow.save();
+    const FrameEvents ev = follow.step(s.fighters[0].action, s.fighters[1].action);
+    hits.insert(hits.end(), ev.hits.begin(), ev.hits.end());
+    REQUIRE(samePhysics(follow.save().fighters[1], truth[static_cast<std::size_t>(i)].fighters[1]));
+    const double gap = capsuleDistance(follow.boneCapsule(0, m.hand[1]), follow.boneCapsule(1, m.head));
+    CHECK(gap > -0.03);  // the hand stops at the head instead of passing into it
+  }
+  REQUIRE(hits.size() == 1);
+  CHECK(hits[0].fighter == 0);
+  CHECK(hits[0].target == HitTarget::Head);
+  CHECK(hits[0].speed > 3.0);
+  CHECK(follow.score(0) == hits[0].points);
+}
+
+TEST_CASE("two worlds following one track compute the same bytes", "[track]") {
+  const Model& m = test::builtinModel();
+  const MatchState start = initialState(m, 0.8);  // in reach: the fighters touch
+  World rec(m);
+  rec.load(start);
+  rec.recordTrack(0);
+  runRandom(rec, 30, 5);
+  auto track = std::make_shared<const FighterTrack>(rec.takeTrack());
+  std::vector<std::vector<std::uint8_t>> bytes;
+  for (int run = 0; run < 2; ++run) {
+    World follow(m, 0);
+    if (run == 1) runRandom(follow, 13, 99);  // a different history first
+    follow.load(start);
+    follow.followTrack(track);
+    runRandom(follow, 30, 5);
+    bytes.push_back(follow.save().toBytes(m));
+  }
+  CHECK(bytes[0] == bytes[1]);
+}
+
+TEST_CASE("followTrack refuses tracks that do not fit the world", "[track]") {
+  const Model& m = test::builtinModel();
+  CHECK_THROWS_AS(World(m, 2), std::invalid_argument);
+  World rec(m);
+  rec.recordTrack(1);
+  rec.step(Action::guard(m), Action::guard(m));
+  auto track = std::make_shared<const FighterTrack>(rec.takeTrack());
+  World both(m);
+  CHECK_THROWS_WITH(both.followTrack(track), Catch::Contains("no track fighter"));
+  World other(m, 0);
+  CHECK_THROWS_WITH(other.followTrack(track), Catch::Contains("fighter 1's"));
+  Model coarse = m;
+  coarse.physics.substeps = m.physics.substeps + 1;
+  World wrong(coarse, 1);
+  CHECK_THROWS_WITH(wrong.followTrack(track), Catch::Contains("substeps"));
+  World ok(m, 1);
+  CHECK_NOTHROW(ok.followTrack(track));
+  CHECK_NOTHROW(ok.followTrack(nullptr));
+}
