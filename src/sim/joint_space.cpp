@@ -89,8 +89,17 @@ const CoordVector& JointSpace::solve(const std::vector<JointDrive>& drives) {
       accel_[i] = rhs_[i] + (clamped_[k] ? held_[i] : muscle_[i]);
       if (!clamped_[k]) a(i, i) += muscle_h_[i];
     }
-    llt_.compute(a);
-    accel_ = llt_.solve(accel_);
+    // The first pass sees the same matrix in every substep of a frame (M is updated once per
+    // frame, the drive gains are constant) unless a joint limit engages: factor it once.
+    Eigen::LLT<CoordMatrix>& llt = pass == 0 ? first_llt_ : llt_;
+    if (pass != 0 || !first_factored_ || a != first_matrix_) {
+      llt.compute(a);
+      if (pass == 0) {
+        first_matrix_ = a;
+        first_factored_ = true;
+      }
+    }
+    accel_ = llt.solve(accel_);
     bool changed = false;
     for (int i = 0; i < kCoords; ++i) {
       const auto k = static_cast<std::size_t>(i);

@@ -70,7 +70,9 @@ class JointSpace {
   CoordVector gravity_, rhs_, accel_, torque_;
   CoordVector muscle_, muscle_h_, muscle_max_, held_;
   std::array<bool, kCoords> clamped_{};
-  Eigen::LLT<CoordMatrix> llt_;
+  Eigen::LLT<CoordMatrix> llt_, first_llt_;  // first_llt_ factors first_matrix_, the unclamped system
+  CoordMatrix first_matrix_;
+  bool first_factored_ = false;
 };
 
 }  // namespace kumite::detail

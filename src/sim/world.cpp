@@ -221,7 +221,10 @@ struct World::Impl {
   // Puts the track fighter where the track has it at substep `substep` of the current frame,
   // and the obstacles with it. Without a track it stays where it is.
   void followEntry(int substep) {
-    if (!track || track->entries() == 0) return;
+    if (!track || track->entries() == 0) {
+      placeTrackFighter();
+      return;
+    }
     const long k = (static_cast<long>(book.frame) - static_cast<long>(track->first_frame)) * track->substeps + substep;
     const long e = std::clamp<long>(k, 0, track->entries() - 1);
     const double* c = track->coords.data() + e * track->stride;
@@ -243,14 +246,20 @@ struct World::Impl {
     for (std::size_t i = 0; i < obstacles.size(); ++i) obstacles[i]->setWorldTransform(links[i]->getWorldTransform());
   }
 
-  void resetCaches() {
-    for (auto& mb : bodies) {
-      mb->clearForcesAndTorques();
-      mb->clearConstraintForces();
-      mb->forwardKinematics(scratch_q, scratch_m);
-      mb->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
+  // `place_track`: also place the track fighter at its current coordinates (step() places it
+  // from the track right after, so it skips this).
+  void resetCaches(bool place_track = true) {
+    for (int f = 0; f < 2; ++f) {
+      btMultiBody& mb = *bodies[static_cast<std::size_t>(f)];
+      mb.clearForcesAndTorques();
+      mb.clearConstraintForces();
+      if (f == track_fighter) {
+        if (place_track) placeTrackFighter();
+        continue;
+      }
+      mb.forwardKinematics(scratch_q, scratch_m);
+      mb.updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
     }
-    if (track_fighter >= 0) placeTrackFighter();
     btOverlappingPairCache* cache = broadphase.getOverlappingPairCache();
     btBroadphasePairArray& pairs = cache->getOverlappingPairArray();
     while (pairs.size() > 0) {
@@ -455,7 +464,7 @@ FrameEvents World::step(const Action& a, const Action& b) {
   FrameEvents ev;
   Impl& w = *impl_;
   if (w.book.result != MatchResult::Running) return ev;
-  w.resetCaches();
+  w.resetCaches(false);
   w.book.fighters[0].action = a;
   w.book.fighters[1].action = b;
   const int n = model_.physics.substeps;
