@@ -3,6 +3,8 @@
 // few generations of rolling-horizon CMA-ES over the plan's 51 parameters, each candidate
 // scored by simulating the horizon on a private World, with the paper's population
 // seeding. One Planner per fighter; the CMA-ES state carries over from frame to frame.
+// The opponent's motion is simulated once per frame and followed by every candidate's
+// rollout (World's track fighter) unless [planner] rollout_opponent = simulate.
 
 #include <cstdint>
 #include <memory>
