@@ -97,6 +97,7 @@ void PeerLink::refuse(PeerId id, const std::string& reason, std::vector<LinkEven
   r.reason = reason.substr(0, kMaxReasonBytes);
   sendTo(id, r);
   transport_.disconnect(id);
+  conns_[id].leaving = true;
   LinkEvent e;
   e.text = "refused " + conns_[id].address + ": " + reason;
   out.push_back(std::move(e));
@@ -104,6 +105,7 @@ void PeerLink::refuse(PeerId id, const std::string& reason, std::vector<LinkEven
 
 void PeerLink::drop(PeerId id, const std::string& reason, std::vector<LinkEvent>& out) {
   transport_.disconnect(id);
+  conns_[id].leaving = true;
   LinkEvent e;
   e.text = "dropped " + conns_[id].address + ": " + reason;
   out.push_back(std::move(e));
@@ -141,7 +143,16 @@ std::vector<LinkEvent> PeerLink::service(int timeout_ms) {
   }
   if (!closed_ && (started_ || candidate_since_ || !config_.host)) probe();
   if (config_.host && !started_ && candidate_since_ && !closed_) finishHostHandshake(out);
+  if (config_.host) dropSilent(out);
   return out;
+}
+
+void PeerLink::dropSilent(std::vector<LinkEvent>& out) {
+  const auto now = Clock::now();
+  std::vector<PeerId> silent;
+  for (const auto& [id, c] : conns_)
+    if (!c.said_hello && !c.leaving && now - c.since > std::chrono::milliseconds(config_.timeout_ms)) silent.push_back(id);
+  for (PeerId id : silent) drop(id, "said no Hello in " + std::to_string(config_.timeout_ms) + " ms", out);
 }
 
 void PeerLink::onConnected(const TransportEvent& e, std::vector<LinkEvent>& out) {
@@ -220,6 +231,9 @@ void PeerLink::onStrangerMessage(PeerId id, Conn& conn, const Message& m, std::v
     out.push_back(std::move(ev));
     return;
   }
+  // A joiner probes right after its Hello, unreliably on the other channel: when the Hello is
+  // lost and repeated, a Ping or Pong can come first. Only other messages give a stranger away.
+  if (!conn.said_hello && (std::holds_alternative<Ping>(m) || std::holds_alternative<Pong>(m))) return;
   if (!conn.said_hello) return drop(id, std::string("sent ") + std::string(messageName(typeOf(m))) + " before its Hello", out);
   if (id != opponent_) return drop(id, "only the opponent may send " + std::string(messageName(typeOf(m))), out);
   // The candidate, between its Hello and the Welcome: only probes make sense.

@@ -96,6 +96,7 @@ class PeerLink {
   struct Conn {
     std::string address;
     bool said_hello = false;
+    bool leaving = false;  // dropped: the disconnect is under way
     std::chrono::steady_clock::time_point since;
   };
 
@@ -107,6 +108,8 @@ class PeerLink {
   void refuse(PeerId id, const std::string& reason, std::vector<LinkEvent>& out);
   void drop(PeerId id, const std::string& reason, std::vector<LinkEvent>& out);
   void probe();
+  // Host: drops connections that said no Hello within the timeout (a stranger holding a slot).
+  void dropSilent(std::vector<LinkEvent>& out);
   void finishHostHandshake(std::vector<LinkEvent>& out);
   bool sendTo(PeerId id, const Message& m);
   std::uint64_t nowUs() const;

@@ -224,7 +224,12 @@ void PeerSession::Impl::maybeConclude() {
 void PeerSession::Impl::finish(RecordEnd kind, const std::string& reason, bool agreed, SessionEvent::Kind event_kind) {
   if (leaving || phase == Phase::Ended) return;
   leaving = true;
-  linger_until = Clock::now() + kLinger;
+  // After an agreed end the opponent may still be waiting for our final hash or goodbye: on a
+  // lossy path ENet's repeats can take longer than kLinger, and leaving early made the
+  // opponent time out with the final state unconfirmed. Stay until the disconnect is
+  // acknowledged (all reliable data delivered), for as long as a silent opponent is waited for.
+  linger_until = Clock::now() + (agreed ? std::chrono::duration_cast<Clock::duration>(std::chrono::milliseconds(config.timeout_ms))
+                                        : std::chrono::duration_cast<Clock::duration>(kLinger));
   end_kind = kind;
   sum.end = recordEndName(kind);
   sum.reason = reason;

@@ -7,6 +7,7 @@ add_executable(game_tests
   hash_checks_test.cpp
   lockstep_test.cpp
   match_record_test.cpp
+  peer_link_test.cpp
   peer_session_test.cpp)
 target_link_libraries(game_tests PRIVATE kumite_test_support kumite_peer)
 catch_discover_tests(game_tests TEST_PREFIX "game: " PROPERTIES TIMEOUT 120)
