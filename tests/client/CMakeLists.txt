@@ -30,3 +30,9 @@ add_test(NAME "client: window, screenshots and scripted input"
                  ${CMAKE_CURRENT_SOURCE_DIR}/../../data)
 # 77: Xvfb is not installed (the test cannot run here, which is not a failure).
 set_tests_properties("client: window, screenshots and scripted input" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+# Under ASan the window test runs without the leak check: Mesa's software GL under Xvfb keeps
+# LLVM allocations until exit, in a module unloaded before LeakSanitizer can name it (so no
+# suppression matches). Memory errors are still caught; the client's unit tests keep it.
+if(KUMITE_SANITIZE)
+  set_property(TEST "client: window, screenshots and scripted input" APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()
