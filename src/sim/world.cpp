@@ -61,10 +61,10 @@ struct World::Impl {
   std::vector<detail::JointDrive> drives;   // scratch of applyActuators
   MatchState book;  // the non-physics part of the state: frame, result, actions, hands, score
   // The track fighter (-1: none) is out of the dynamics: its multibody only computes its
-  // links' transforms and velocities from the track, and static copies of its bones (the
+  // links' transforms and velocities from the track, and kinematic copies of its bones (the
   // obstacles) stand in its place in the collision world.
   int track_fighter;
-  std::vector<std::unique_ptr<btCollisionObject>> obstacles;
+  std::vector<std::unique_ptr<btRigidBody>> obstacles;
   std::shared_ptr<const FighterTrack> track;
   int recording = -1;  // fighter being recorded, -1: none
   FighterTrack recorded;
@@ -89,7 +89,7 @@ struct World::Impl {
   }
 
   ~Impl() {
-    for (auto& o : obstacles) world.removeCollisionObject(o.get());
+    for (auto& o : obstacles) world.removeRigidBody(o.get());
     for (int f = 0; f < 2; ++f) {
       if (f == track_fighter) continue;
       for (auto& c : colliders[static_cast<std::size_t>(f)]) world.removeCollisionObject(c.get());
@@ -135,13 +135,14 @@ struct World::Impl {
       mb->getLink(i).m_collider = c.get();
       colliders[fi].push_back(std::move(c));
       if (simulated) continue;
-      // Static: the solver treats it as immovable, and the filter keeps obstacle pairs out.
-      auto o = std::make_unique<btCollisionObject>();
-      o->setCollisionShape(shapes[static_cast<std::size_t>(i)].get());
+      // Kinematic: the solver treats it as immovable but moving with the track's velocity; the
+      // filter keeps obstacle pairs out.
+      auto o = std::make_unique<btRigidBody>(btRigidBody::btRigidBodyConstructionInfo(0, nullptr, shapes[static_cast<std::size_t>(i)].get()));
       o->setFriction(model.physics.friction);
-      o->setCollisionFlags(o->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
+      o->setCollisionFlags(o->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+      o->setActivationState(DISABLE_DEACTIVATION);
       o->setUserIndex(f * kBoneSlots + i);
-      world.addCollisionObject(o.get(), btBroadphaseProxy::StaticFilter, btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+      world.addRigidBody(o.get(), btBroadphaseProxy::StaticFilter, btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
       obstacles.push_back(std::move(o));
     }
     bodies[fi] = std::move(mb);
@@ -243,7 +244,18 @@ struct World::Impl {
     mb.forwardKinematics(scratch_q, scratch_m);
     mb.updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
     const auto& links = colliders[static_cast<std::size_t>(track_fighter)];
-    for (std::size_t i = 0; i < obstacles.size(); ++i) obstacles[i]->setWorldTransform(links[i]->getWorldTransform());
+    computeLinkVelocities(track_fighter);
+    // Bullet takes a kinematic body's velocity from its interpolation transform to its world
+    // transform over the step: put the former where the track's velocity comes from.
+    const double h = model.paper.dt / model.physics.substeps;
+    for (std::size_t i = 0; i < obstacles.size(); ++i) {
+      const btTransform& t = links[i]->getWorldTransform();
+      const BodyVel v = linkVelocity(track_fighter, static_cast<int>(i));
+      btTransform before;
+      btTransformUtil::integrateTransform(t, -bt(v.linear), -bt(v.angular), h, before);
+      obstacles[i]->setWorldTransform(t);
+      obstacles[i]->setInterpolationWorldTransform(before);
+    }
   }
 
   // `place_track`: also place the track fighter at its current coordinates (step() places it

@@ -114,6 +114,35 @@ TEST_CASE("a punch on a track fighter scores and stops, and does not push it", "
   CHECK(follow.score(0) == hits[0].points);
 }
 
+TEST_CASE("a track fighter pushes what it runs into with its own speed", "[track]") {
+  const Model& m = test::builtinModel();
+  // Fighter 0's hand 3 cm from fighter 1's head, both at rest; fighter 1 then steps in at
+  // full rail speed and its head runs into the hand.
+  MatchState s = test::strikeState(m, HitTarget::Head, 0.0);
+  s.fighters[0].action.rail = 0;
+  s.fighters[1].rail_vel = m.rail.speed_max;
+  s.fighters[1].action.rail = Action::kRailScale;
+  MatchState alone = s;
+  alone.fighters[0].rail_pos -= 0.8;
+  World rec(m);
+  rec.load(alone);
+  rec.recordTrack(1);
+  for (int i = 0; i < 4; ++i) rec.step(alone.fighters[0].action, alone.fighters[1].action);
+  auto track = std::make_shared<const FighterTrack>(rec.takeTrack());
+
+  World follow(m, 1);
+  follow.load(s);
+  follow.followTrack(track);
+  double fastest = 0;  // the hand's speed away from fighter 1 (world -x: fighter 1 faces -x)
+  for (int i = 0; i < 4; ++i) {
+    follow.step(s.fighters[0].action, s.fighters[1].action);
+    fastest = std::max(fastest, -follow.boneVelocity(0, m.hand[1]).linear.x());
+  }
+  // Moving with the track's velocity the head carries the hand along at about its own speed;
+  // a motionless obstacle only pushes it out of the overlap (measured: 0.43 m/s, against 1.36).
+  CHECK(fastest > 0.6 * m.rail.speed_max);
+}
+
 TEST_CASE("two worlds following one track compute the same bytes", "[track]") {
   const Model& m = test::builtinModel();
   const MatchState start = initialState(m, 0.8);  // in reach: the fighters touch

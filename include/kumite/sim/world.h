@@ -62,9 +62,9 @@ struct RayHit {
 
 /// One fighter's motion through a run of frames, substep by substep: recorded by one World
 /// (recordTrack, takeTrack) and followed in another (a World built with that fighter as its
-/// track fighter), where the fighter then moves along it as a solid obstacle instead of being
-/// simulated. The planner's rollouts use it: the opponent's predicted motion is simulated once
-/// per frame, not once per candidate.
+/// track fighter), where the fighter then moves along it as a solid obstacle, with the track's
+/// velocity, instead of being simulated. The planner's rollouts use it: the opponent's
+/// predicted motion is simulated once per frame, not once per candidate.
 struct FighterTrack {
   int fighter = 1;                ///< whose motion this is
   int substeps = 1;               ///< Bullet steps per frame when it was recorded
