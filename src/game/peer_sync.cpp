@@ -228,8 +228,7 @@ void PeerSession::Impl::finish(RecordEnd kind, const std::string& reason, bool a
   // lossy path ENet's repeats can take longer than kLinger, and leaving early made the
   // opponent time out with the final state unconfirmed. Stay until the disconnect is
   // acknowledged (all reliable data delivered), for as long as a silent opponent is waited for.
-  linger_until = Clock::now() + (agreed ? std::chrono::duration_cast<Clock::duration>(std::chrono::milliseconds(config.timeout_ms))
-                                        : std::chrono::duration_cast<Clock::duration>(kLinger));
+  linger_until = Clock::now() + (agreed ? std::chrono::milliseconds(config.timeout_ms) : kLinger);
   end_kind = kind;
   sum.end = recordEndName(kind);
   sum.reason = reason;
