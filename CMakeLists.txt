@@ -8,6 +8,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
+include(GNUInstallDirs)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 option(KUMITE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -29,9 +30,10 @@ add_library(kumite_options INTERFACE)
 target_compile_features(kumite_options INTERFACE cxx_std_20)
 target_compile_options(kumite_options INTERFACE
   -ffp-contract=off -fno-fast-math
-  -Wall -Wextra -Wpedantic -Wshadow -Wconversion-null -Wnon-virtual-dtor
+  # $<GNU:...>: warnings only GCC knows (clang, used for the fuzz targets, would warn about them).
+  -Wall -Wextra -Wpedantic -Wshadow $<$<CXX_COMPILER_ID:GNU>:-Wconversion-null> -Wnon-virtual-dtor
   -Wold-style-cast -Wcast-align -Woverloaded-virtual
-  -Wimplicit-fallthrough -Wmisleading-indentation -Wduplicated-cond -Wlogical-op)
+  -Wimplicit-fallthrough -Wmisleading-indentation $<$<CXX_COMPILER_ID:GNU>:-Wduplicated-cond> $<$<CXX_COMPILER_ID:GNU>:-Wlogical-op>)
 if(KUMITE_WERROR)
   target_compile_options(kumite_options INTERFACE -Werror)
 endif()
@@ -42,7 +44,15 @@ endif()
 target_include_directories(kumite_options INTERFACE ${PROJECT_SOURCE_DIR}/include)
 target_compile_definitions(kumite_options INTERFACE KUMITE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
+# Internal headers are included by folder ("net/wire.h", "game/lockstep.h", "client/hud.h"),
+# from the project root and src/. Only include/ is public: a target that includes internal
+# headers links this PRIVATE, so the two roots never leak to the targets that use it.
+add_library(kumite_internal INTERFACE)
+target_include_directories(kumite_internal INTERFACE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+
+add_subdirectory(src/version)
 add_subdirectory(src/sim)
+add_subdirectory(src/command_line)
 add_subdirectory(src/control)
 add_subdirectory(src/game)
 add_subdirectory(net)
@@ -51,6 +61,7 @@ if(KUMITE_BUILD_CLIENT)
 endif()
 add_subdirectory(src/app)
 add_subdirectory(tools)
+add_subdirectory(tools/packaging)
 
 enable_testing()
 add_subdirectory(tests)

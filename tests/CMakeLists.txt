@@ -27,6 +27,11 @@ target_link_libraries(control_tests PRIVATE kumite_test_support kumite_game)
 catch_discover_tests(control_tests TEST_PREFIX "control: " PROPERTIES TIMEOUT 900)
 
 add_test(NAME "app: kumite command line" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_test.sh $<TARGET_FILE:kumite> ${PROJECT_SOURCE_DIR}/data)
+# Installing and packaging (tools/packaging): into a temporary prefix, and the .deb.
+add_test(NAME "app: cmake --install into a prefix, run from elsewhere"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+add_test(NAME "app: the .deb package" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/deb_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties("app: the .deb package" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 add_subdirectory(net)
 add_subdirectory(game)

@@ -6,32 +6,7 @@
 #include <fstream>
 #include <iostream>
 
-namespace po = boost::program_options;
-
 namespace kumite::app {
-
-po::variables_map parseArgs(const std::vector<std::string>& args, const po::options_description& options,
-                            const po::positional_options_description* positional) {
-  po::variables_map vm;
-  try {
-    auto parser = po::command_line_parser(args).options(options);
-    if (positional) parser.positional(*positional);
-    po::store(parser.run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    throw UsageError(e.what());
-  }
-  return vm;
-}
-
-void addDataOption(po::options_description& options) {
-  options.add_options()("data", po::value<std::string>()->value_name("DIR"),
-                        "data folder holding character.kv and params.kv (default: the built-in data/)");
-}
-
-Model loadModelFrom(const po::variables_map& vm) {
-  return loadModel(vm.count("data") ? std::filesystem::path(vm["data"].as<std::string>()) : defaultDataDir());
-}
 
 bool stderrIsTerminal() { return isatty(STDERR_FILENO) == 1; }
 

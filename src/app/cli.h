@@ -1,34 +1,22 @@
 #pragma once
-// Shared command-line plumbing for Kumite's programs: option errors, the data folder,
-// progress lines and JSON output.
+// Plumbing for Kumite's programs: progress lines, JSON output, files; and the parsing they
+// share with the window (kumite/command_line.h) under the names the programs use.
 
-#include <boost/program_options.hpp>
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include "kumite/sim/model.h"
+#include "kumite/command_line.h"
 
 namespace kumite::app {
 
-/// A problem with the command line: printed with a hint to --help, exit code 2.
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-/// Parses `args` against `options` (and positional names), rejecting unknown options.
-/// Throws UsageError with Boost's message made readable.
-boost::program_options::variables_map parseArgs(const std::vector<std::string>& args,
-                                                const boost::program_options::options_description& options,
-                                                const boost::program_options::positional_options_description* positional = nullptr);
-
-/// Adds --data DIR to `options`.
-void addDataOption(boost::program_options::options_description& options);
-/// Loads the model from --data (or the built-in data folder).
-Model loadModelFrom(const boost::program_options::variables_map& vm);
+using kumite::addDataOption;
+using kumite::loadModelFrom;
+using kumite::nearestWord;
+using kumite::parseArgs;
+using kumite::UsageError;
 
 /// Prints "label: done/total (pct) ETA" to stderr at most a few times a second.
 class Progress {

@@ -7,39 +7,95 @@
 
 #include "cli.h"
 #include "headless.h"
-#include "peer_main.h"
 #include "kumite/sim/errors.h"
+#include "kumite/version.h"
+#include "peer_main.h"
 #if KUMITE_HAS_CLIENT
 #include "client/client_main.h"
 #endif
 
 namespace {
 
-[[maybe_unused]] void usage() {
+/// One subcommand: `kumite NAME ...`; `run` gets the whole command line after the program name.
+struct Command {
+  std::string name;
+  std::string usage;  ///< what follows "kumite" in the usage lines
+  std::string summary;
+  int (*run)(const std::vector<std::string>&);
+};
+
+const std::vector<Command>& commands() {
+  static const std::vector<Command> kCommands = {
+      {"host", "host [--port P] [--headless --ai LEVEL]", "internet play: wait for a joiner", kumite::app::runPeer},
+      {"join", "join HOST[:PORT] [--headless --ai LEVEL]", "internet play: join a host", kumite::app::runPeer},
+  };
+  return kCommands;
+}
+
+void printOverview() {
   std::cout << "kumite: a two-player martial-arts game with intelligent middle-level control\n\n"
-               "usage:\n"
-               "  kumite --headless [--frames N] [--seed S] [--scenario NAME]   a match without a window\n"
-               "  kumite --headless --help                                     every option of a headless match\n"
-               "  kumite host [--port P] [--headless --ai LEVEL]               internet play: wait for a joiner\n"
-               "  kumite join HOST[:PORT] [--headless --ai LEVEL]              internet play: join a host\n\n"
-               "Every program accepts --data DIR to use another data folder.\n";
+               "usage:\n";
+  const auto line = [](const std::string& usage, const std::string& summary) {
+    std::printf("  kumite %-52s %s\n", usage.c_str(), summary.c_str());
+  };
+#if KUMITE_HAS_CLIENT
+  line("", "the main menu: play the AI, host, join, settings");
+  line("--ai LEVEL [options]", "a match against the AI in a window, without the menu");
+#endif
+  line("--headless [--frames N] [--seed S] [--ai LEVEL]", "a match without a window");
+  for (const auto& c : commands()) line(c.usage, c.summary);
+  line("--version", "print the version and exit");
+  std::cout << "\nEvery mode has --help (e.g. 'kumite host --help'); every program accepts --data DIR.\n";
+}
+
+/// The first word is not an option, so it must name a command.
+const Command& commandNamed(const std::string& word) {
+  std::vector<std::string> names;
+  for (const auto& c : commands()) {
+    if (c.name == word) return c;
+    names.push_back(c.name);
+  }
+  std::string message = "unknown command '" + word + "'";
+  const std::string near = kumite::app::nearestWord(word, names);
+  if (!near.empty()) {
+    message += "; did you mean 'kumite " + near + "'?";
+  } else {
+    message += " (commands:";
+    for (const auto& n : names) message += " " + n;
+    message += ")";
+  }
+  throw kumite::app::UsageError(message);
+}
+
+int run(const std::vector<std::string>& args) {
+  if (kumite::wantsVersion(args)) {
+    std::cout << kumite::versionLine("kumite") << "\n";
+    return 0;
+  }
+  if (!args.empty() && !args.front().empty() && args.front()[0] != '-') return commandNamed(args.front()).run(args);
+  bool headless = false, help = false;
+  for (const auto& a : args) {
+    headless |= a == "--headless";
+    help |= a == "--help" || a == "-h";
+  }
+  if (headless) return kumite::app::runHeadless(args);
+  if (help) printOverview();
+#if KUMITE_HAS_CLIENT
+  // No mode named: the main menu, which hands back a mode's command line to run here.
+  if (kumite::client::menuFirst(args)) return kumite::client::runMenuLoop(args, run);
+  if (help) std::cout << "\n";
+  return kumite::client::runClient(args);  // the main job: a local match against the AI in a window
+#else
+  if (help) return 0;
+  throw kumite::app::UsageError("this build has no window: use --headless, or a command with --headless");
+#endif
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::vector<std::string> args(argv + 1, argv + argc);
   try {
-    if (!args.empty() && (args.front() == "host" || args.front() == "join")) return kumite::app::runPeer(args);
-    bool headless = false;
-    for (const auto& a : args) headless |= a == "--headless";
-    if (headless) return kumite::app::runHeadless(args);
-#if KUMITE_HAS_CLIENT
-    return kumite::client::runClient(args);  // the main job: a local match against the AI in a window
-#else
-    usage();
-    return 2;
-#endif
+    return run(std::vector<std::string>(argv + 1, argv + argc));
   } catch (const kumite::app::UsageError& e) {
     std::fprintf(stderr, "kumite: %s\nTry 'kumite --help'.\n", e.what());
     return 2;

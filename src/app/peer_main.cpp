@@ -76,7 +76,8 @@ std::string defaultName(bool host) {
 // sees the rest; true for those that take a value.
 const std::map<std::string, bool>& windowOptions() {
   static const std::map<std::string, bool> options = {{"--size", true},         {"--palette", true}, {"--script", true},
-                                                      {"--swap-buttons", false}, {"--mute", false},   {"--no-hud", false}};
+                                                      {"--swap-buttons", false}, {"--mute", false},   {"--no-hud", false},
+                                                      {"--fullscreen", false},   {"--volume", true},  {"--script-start", true}};
   return options;
 }
 
@@ -97,12 +98,7 @@ PeerOptions parsePeer(const std::vector<std::string>& args, const po::options_de
     pos.add("address", 1);
     all.add_options()("address", po::value<std::string>(), "HOST[:PORT]");
   }
-  try {
-    po::store(po::command_line_parser(own).options(all).positional(pos).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    throw UsageError(e.what());
-  }
+  vm = parseArgs(own, all, &pos);
   PeerOptions p;
   PeerSessionConfig& c = p.config;
   c.host = host;

@@ -1,10 +1,12 @@
 # The SFML client (issue 4). Needs: the simulation (kumite_sim), the local Session backend
-# (kumite_game), the command-line plumbing (kumite_cli), SFML 2.5, OpenGL and Xlib (to check
+# (kumite_game), the shared command-line parsing (kumite_command_line), SFML 2.5, OpenGL and Xlib (to check
 # for a display before SFML aborts without one).
-# Debian packages: libsfml-dev libx11-dev libgl-dev (and fonts-dejavu-core at run time).
+# Debian packages: libsfml-dev libx11-dev libgl-dev libfontconfig-dev (and fonts-dejavu-core, or
+# any scalable font, at run time).
 find_package(SFML 2.5 COMPONENTS graphics window system audio REQUIRED)
 find_package(OpenGL REQUIRED)
 find_package(X11 REQUIRED)
+find_package(Fontconfig REQUIRED)
 
 add_library(kumite_client STATIC
   camera.cpp
@@ -15,6 +17,7 @@ add_library(kumite_client STATIC
   controls.cpp
   display_check.cpp
   effects.cpp
+  font_lookup.cpp
   game_speed.cpp
   help_text.cpp
   highlights.cpp
@@ -22,14 +25,17 @@ add_library(kumite_client STATIC
   hud.cpp
   input_event.cpp
   interpolate.cpp
+  key_bindings.cpp
+  menu.cpp
+  menu_window.cpp
   palette.cpp
   picking.cpp
   scene_renderer.cpp
   screenshot.cpp
   script.cpp
-  script_input.cpp)
-# Headers are included as "client/...", "app/cli.h": the src/ folder is the include root.
-target_include_directories(kumite_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+  script_input.cpp
+  settings_file.cpp)
+# Headers are included as "client/...": kumite_internal gives the src/ root, privately.
 target_link_libraries(kumite_client
-  PUBLIC kumite_sim kumite_game kumite_cli sfml-graphics sfml-window sfml-system sfml-audio
-  PRIVATE OpenGL::GL X11::X11)
+  PUBLIC kumite_sim kumite_game kumite_command_line sfml-graphics sfml-window sfml-system sfml-audio
+  PRIVATE kumite_internal OpenGL::GL X11::X11 Fontconfig::Fontconfig)

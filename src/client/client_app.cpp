@@ -4,7 +4,9 @@
 #include <SFML/System/Err.hpp>
 #include <SFML/System/Sleep.hpp>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <numbers>
 #include <sstream>
 
@@ -12,6 +14,7 @@
 #include "client/interpolate.h"
 #include "client/screenshot.h"
 #include "client/script_input.h"
+#include "client/settings_file.h"
 
 namespace kumite::client {
 namespace {
@@ -66,31 +69,79 @@ ClientApp::ClientApp(Session& session, LocalSession* stepper, HitSounds& sounds,
       picker_(view_, session.localFighter()),
       controls_(session, camera_, picker_, ControlsConfig{options.swap_buttons}),
       sounds_(sounds) {
-  // SFML warns on sf::err() when the context is not exactly what was asked for (Xvfb has no
-  // multisampling); it still works, so keep that out of the player's terminal.
-  std::ostringstream log;
-  std::streambuf* old = sf::err().rdbuf(log.rdbuf());
-  window_.create(sf::VideoMode(options.size.width, options.size.height), "Kumite - you vs " + opponent_name_,
-                 sf::Style::Titlebar | sf::Style::Close | sf::Style::Resize, glSettings());
-  sf::err().rdbuf(old);
-  window_.setVerticalSyncEnabled(true);
-  window_.setKeyRepeatEnabled(false);  // held keys are states (W/S, A/D), not repeats
-  const sf::Vector2u size = window_.getSize();
-  controls_.setViewport({int(size.x), int(size.y)});
-  renderer_ = std::make_unique<SceneRenderer>(window_.getSettings().stencilBits > 0);
-  if (!sounds_.available() && !options.mute)
+  windowed_size_ = options.size;
+  openWindow(options.fullscreen);
+  sounds_.setVolume(options.volume);
+  if (!sounds_.available() && !options.mute && options.volume > 0)
     std::fprintf(stderr, "kumite: playing without sound (%s)\n", sounds_.problem().c_str());
-  if (!hud_.hasFont()) std::fprintf(stderr, "kumite: DejaVu Sans not found (install fonts-dejavu-core); the HUD shows no text\n");
+  // A HUD without words hides the scores' meaning, the help and every warning: refuse it.
+  if (options.hud && !hud_.hasFont())
+    throw std::runtime_error("no scalable font found by fontconfig (install fonts-dejavu-core), or play with --no-hud");
   last_frame_ = session_.current().frame;
   refreshView(1);
 }
 
 ClientApp::~ClientApp() = default;
 
-void ClientApp::input(const InputEvent& e) {
+void ClientApp::openWindow(bool fullscreen) {
+  // SFML warns on sf::err() when the context is not exactly what was asked for (Xvfb has no
+  // multisampling); it still works, so keep that out of the player's terminal.
+  std::ostringstream log;
+  std::streambuf* old = sf::err().rdbuf(log.rdbuf());
+  const std::string title = "Kumite - you vs " + opponent_name_;
+  if (fullscreen)
+    window_.create(sf::VideoMode::getDesktopMode(), title, sf::Style::Fullscreen, glSettings());
+  else
+    window_.create(sf::VideoMode(windowed_size_.width, windowed_size_.height), title,
+                   sf::Style::Titlebar | sf::Style::Close | sf::Style::Resize, glSettings());
+  sf::err().rdbuf(old);
+  fullscreen_ = fullscreen;
+  window_.setVerticalSyncEnabled(true);
+  window_.setKeyRepeatEnabled(false);  // held keys are states (W/S, A/D), not repeats
+  const sf::Vector2u size = window_.getSize();
+  window_.setView(sf::View(sf::FloatRect(0, 0, float(size.x), float(size.y))));
+  controls_.setViewport({int(size.x), int(size.y)});
+  // A new window is a new GL context: the renderer's buffers are made again in it.
+  renderer_ = std::make_unique<SceneRenderer>(window_.getSettings().stencilBits > 0);
+}
+
+void ClientApp::input(const InputEvent& original) {
+  InputEvent e = original;
+  if (e.kind == InputKind::KeyDown || e.kind == InputKind::KeyUp) {
+    e.key = options_.keys.translate(e.key);  // the player's bindings (settings file, --keys.NAME)
+    if (e.key == sf::Keyboard::Unknown) return;
+    if (e.key == sf::Keyboard::F11) {
+      if (e.kind == InputKind::KeyDown) openWindow(!fullscreen_);
+      return;
+    }
+  }
   if (e.kind == InputKind::MouseMove || e.kind == InputKind::MouseDown || e.kind == InputKind::MouseUp) mouse_ = {e.x, e.y};
-  if (e.kind == InputKind::Resized) window_.setView(sf::View(sf::FloatRect(0, 0, float(e.x), float(e.y))));
+  if (e.kind == InputKind::Resized) {
+    window_.setView(sf::View(sf::FloatRect(0, 0, float(e.x), float(e.y))));
+    if (!fullscreen_ && e.x >= 320 && e.y >= 320) windowed_size_ = {unsigned(e.x), unsigned(e.y)};
+  }
   controls_.handle(e);
+}
+
+void ClientApp::saveSettings() const {
+  // Only what the player changed in the window: a one-off --speed on the command line is
+  // not made permanent.
+  if (options_.settings_file.empty()) return;
+  std::vector<std::pair<std::string, std::string>> changes;
+  if (std::abs(session_.gameSpeed() - options_.speed) > 1e-9) {
+    char speed[32];
+    std::snprintf(speed, sizeof speed, "%g", session_.gameSpeed());
+    changes.emplace_back("speed", speed);
+  }
+  if (fullscreen_ != options_.fullscreen) changes.emplace_back("fullscreen", fullscreen_ ? "true" : "false");
+  if (windowed_size_.width != options_.size.width || windowed_size_.height != options_.size.height)
+    changes.emplace_back("size", std::to_string(windowed_size_.width) + "x" + std::to_string(windowed_size_.height));
+  if (changes.empty()) return;
+  try {
+    client::saveSettings(options_.settings_file, changes);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "kumite: settings not saved: %s\n", e.what());
+  }
 }
 
 void ClientApp::refreshView(double blend) {
@@ -128,6 +179,7 @@ void ClientApp::drainSessionEvents(double wall_now) {
         break;
       case SessionEvent::Kind::DesyncCorrected:
         notices_.push_back({"desync corrected: " + e.text, wall_now + kNoticeSeconds});
+        desync_warning_until_ = wall_now + kNoticeSeconds;
         break;
       case SessionEvent::Kind::PeerLost: notices_.push_back({"opponent lost: " + e.text, wall_now + 3600}); break;
       case SessionEvent::Kind::Message: notices_.push_back({e.text, wall_now + kNoticeSeconds}); break;
@@ -144,11 +196,12 @@ void ClientApp::report() const {
   const int me = session_.localFighter();
   std::printf(
       "script frame=%u left=%s right=%s rail=%g yaw=%.1f pitch=%.1f distance=%.2f view=%s speed=%.2f paused=%d help=%d "
-      "overlay=%d muted=%d score=%d:%d result=%s\n",
+      "overlay=%d muted=%d score=%d:%d result=%s fullscreen=%d window=%ux%u\n",
       s.frame, taskWord(tasks[0]).c_str(), taskWord(tasks[1]).c_str(), controls_.rail(), a.yaw * 180 / std::numbers::pi,
       a.pitch * 180 / std::numbers::pi, a.distance, viewName(camera_.view()), session_.gameSpeed(), session_.paused() ? 1 : 0,
       controls_.ui().help ? 1 : 0, controls_.ui().overlay ? 1 : 0, controls_.ui().muted ? 1 : 0,
-      s.fighters[static_cast<std::size_t>(me)].score, s.fighters[static_cast<std::size_t>(1 - me)].score, resultName(s.result));
+      s.fighters[static_cast<std::size_t>(me)].score, s.fighters[static_cast<std::size_t>(1 - me)].score, resultName(s.result),
+      fullscreen_ ? 1 : 0, window_.getSize().x, window_.getSize().y);
   std::fflush(stdout);
 }
 
@@ -185,6 +238,17 @@ bool ClientApp::screenshot(const std::string& path) {
   if (saveScreenshot(window_, path)) return true;
   std::fprintf(stderr, "kumite: cannot write the screenshot %s\n", path.c_str());
   return false;
+}
+
+void ClientApp::keyScreenshot() {
+  controls_.ui().screenshot = false;
+  const std::string path = screenshotPath(screenshotFolder(), std::time(nullptr)).string();
+  // The notice stays long enough to read the path; stdout gets it too, for scripts.
+  if (screenshot(path)) {
+    notices_.push_back({"screenshot saved to " + path, wall_ + 4});
+    std::printf("screenshot %s\n", path.c_str());
+    std::fflush(stdout);
+  }
 }
 
 void ClientApp::render() {
@@ -230,6 +294,8 @@ void ClientApp::render() {
     if (const auto px = camera_.project(p.anchor + Eigen::Vector3d(0, 0, p.rise()), vp))
       hud.popups.push_back({*px, p.points, p.colour, p.alpha()});
   for (const auto& n : notices_) hud.notices.push_back(n.first);
+  hud.network = hud.status.input_delay > 0 || hud.status.rtt_ms > 0;  // only peers have either
+  hud.desync_corrected = wall_ < desync_warning_until_;
   window_.pushGLStates();
   window_.setView(sf::View(sf::FloatRect(0, 0, float(vp.width), float(vp.height))));
   hud_.draw(window_, hud);
@@ -263,17 +329,14 @@ int ClientApp::play() {
     effects_.update(dt);
     refreshView(session_.blend());
     render();
-    if (controls_.ui().screenshot) {
-      controls_.ui().screenshot = false;
-      const std::string path = "kumite-" + std::to_string(session_.current().frame) + ".png";
-      if (screenshot(path)) notices_.push_back({"saved " + path, wall_ + 2});
-    }
+    if (controls_.ui().screenshot) keyScreenshot();
     window_.display();
     timing_.frame_ms += (dt * 1000 - timing_.frame_ms) * 0.1;
     // Where vsync does nothing (Xvfb, some drivers), do not spin a core at thousands of fps.
     const double busy = clock.getElapsedTime().asSeconds();
     if (busy < 0.004) sf::sleep(sf::seconds(float(0.004 - busy)));
   }
+  saveSettings();
   return failed_ ? 1 : 0;
 }
 
@@ -297,6 +360,10 @@ int ClientApp::runFrames(long long frames) {
     advanceScriptClock(0);
     drainSessionEvents(wall_);
     effects_.update(dt);
+    if (controls_.ui().screenshot) {
+      render();
+      keyScreenshot();
+    }
   }
   refreshView(1);
   if (!options_.screenshot.empty()) {

@@ -46,7 +46,9 @@ class ClientApp {
   int runFrames(long long frames);
 
  private:
-  void input(const InputEvent& e);
+  void openWindow(bool fullscreen);  // (re)creates the window: at start and on F11
+  void input(const InputEvent& original);
+  void saveSettings() const;  // what the player changed in the window, to the settings file
   void refreshView(double blend);
   void drainSessionEvents(double wall_now);
   void runScript();
@@ -56,6 +58,7 @@ class ClientApp {
   void render();
   void pollWindow(bool player_input);
   bool screenshot(const std::string& path);
+  void keyScreenshot();  // F12: a timestamped PNG in the pictures folder
 
   Session& session_;
   LocalSession* stepper_;
@@ -83,6 +86,9 @@ class ClientApp {
   double idle_frames_ = 0;                               // frames of time passed while the match stood still
   std::uint32_t script_clock_ = 0;                       // see script.h
   bool failed_ = false;
+  bool fullscreen_ = false;
+  double desync_warning_until_ = -1;  // wall time the "desync corrected" warning shows until
+  WindowSize windowed_size_;  // the size the window has (or will have again) out of fullscreen
 };
 
 }  // namespace kumite::client

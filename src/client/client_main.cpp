@@ -3,74 +3,76 @@
 #include <cstdio>
 #include <iostream>
 
-#include "app/cli.h"
+#include "kumite/command_line.h"
 #include "client/client_app.h"
 #include "client/client_options.h"
 #include "client/display_check.h"
 #include "client/help_text.h"
 #include "client/hit_sound.h"
+#include "client/menu_window.h"
 #include "client/script.h"
+#include "client/settings_file.h"
 #include "kumite/game/local_session.h"
 
 namespace kumite::client {
 namespace {
 
 void printHelp(const ClientOptions& o) {
-  std::cout << "kumite: a two-player martial-arts game with intelligent middle-level control\n\n"
-               "usage: kumite [options]          a match against the AI in a window\n"
-               "       kumite --headless --help  a match without a window\n\n"
-            << o.help_text << "\ncontrols (also on the Esc screen):\n";
+  // main() has printed the overview of every mode above this.
+  std::cout << o.help_text << "\ncontrols (also on the Esc screen):\n";
   for (const auto& [input, action] : controlsHelp(o.swap_buttons)) std::cout << "  " << input << ": " << action << "\n";
   std::cout << "\nexit codes: 0 done, 1 error, 2 bad command line or script, 3 bad data, 4 no display\n";
 }
 
 std::vector<ScriptCommand> scriptOf(const ClientOptions& o) {
   if (o.script.empty()) return {};
+  std::vector<ScriptCommand> all;
   try {
-    return loadScript(o.script);
+    all = loadScript(o.script);
   } catch (const ScriptError& e) {
-    throw app::UsageError(std::string("--script ") + e.what());
+    throw UsageError(std::string("--script ") + e.what());
   }
+  // --script-start F (from the menu): the frames before F were the menu's; F is frame 0.
+  std::vector<ScriptCommand> rest;
+  for (ScriptCommand c : all)
+    if (c.frame >= o.script_start) {
+      c.frame -= o.script_start;
+      rest.push_back(c);
+    }
+  return rest;
 }
 
 }  // namespace
 
 int runSessionWindow(const std::vector<std::string>& window_args, const std::function<Session&()>& make,
                      const std::string& opponent_name) {
-  const ClientOptions o = parseClientOptions(window_args);
-  if (o.frames) throw app::UsageError("--frames and --screenshot step a local match; a network match runs in real time");
+  const ClientOptions o = parseClientOptions(window_args, settingsPath());
+  if (o.frames) throw UsageError("--frames and --screenshot step a local match; a network match runs in real time");
   std::vector<ScriptCommand> script = scriptOf(o);
   if (const auto problem = displayProblem()) {
     std::fprintf(stderr, "kumite: no display available (%s); try --headless --ai LEVEL\n", problem->c_str());
     return 4;
   }
-  HitSounds sounds(!o.mute);
+  HitSounds sounds(!o.mute && o.volume > 0);
   Session& session = make();
   ClientApp app(session, nullptr, sounds, o, std::move(script), opponent_name);
   return app.play();
 }
 
 int runClient(const std::vector<std::string>& args) {
-  const ClientOptions o = parseClientOptions(args);
+  const ClientOptions o = parseClientOptions(args, settingsPath());
   if (o.help) {
     printHelp(o);
     return 0;
   }
   const Model model = loadModel(o.data ? std::filesystem::path(*o.data) : defaultDataDir());
-  std::vector<ScriptCommand> script;
-  if (!o.script.empty()) {
-    try {
-      script = loadScript(o.script);
-    } catch (const ScriptError& e) {
-      throw app::UsageError(std::string("--script ") + e.what());
-    }
-  }
+  std::vector<ScriptCommand> script = scriptOf(o);
   // SFML 2.5 aborts when it cannot open a display: ask Xlib first.
   if (const auto problem = displayProblem()) {
     std::fprintf(stderr, "kumite: no display available (%s); try 'kumite --headless'\n", problem->c_str());
     return 4;
   }
-  HitSounds sounds(!o.mute);
+  HitSounds sounds(!o.mute && o.volume > 0);
   LocalSessionConfig config;
   config.ai_level = o.ai_level;
   config.seed = o.seed;
@@ -82,6 +84,36 @@ int runClient(const std::vector<std::string>& args) {
   LocalSession session(model, config);
   ClientApp app(session, &session, sounds, o, std::move(script), "AI level " + std::to_string(o.ai_level));
   return o.frames ? app.runFrames(*o.frames) : app.play();
+}
+
+}  // namespace kumite::client
+
+namespace kumite::client {
+
+int runMenuLoop(const std::vector<std::string>& args, const std::function<int(const std::vector<std::string>&)>& run_mode) {
+  for (;;) {
+    // Read again each time: the settings page and the last match may have changed the file.
+    const ClientOptions o = parseClientOptions(args, settingsPath());
+    const std::vector<ScriptCommand> script = scriptOf(o);
+    if (const auto problem = displayProblem()) {
+      std::fprintf(stderr, "kumite: no display available (%s); try 'kumite --headless'\n", problem->c_str());
+      return 4;
+    }
+    const MenuResult r = runMenu(o, script, menuModes());
+    if (!r.mode) return 0;
+    std::vector<std::string> mode = *r.mode;
+    mode.insert(mode.end(), args.begin(), args.end());  // the window's options and the script go along
+    if (!o.script.empty()) mode.insert(mode.end(), {"--script-start", std::to_string(o.script_start + r.script_frames)});
+    const int code = run_mode(mode);
+    if (!o.script.empty() || code == 4) return code;  // a scripted run is one pass through the menu
+  }
+}
+
+std::vector<MenuMode> menuModes() {
+  // Hook for the modes other parts add to the main menu, e.g.
+  //   {"Watch a match", {"spectate"}}, {"Replays", {"replay"}}
+  // (their command lines, as typed after "kumite").
+  return {};
 }
 
 }  // namespace kumite::client

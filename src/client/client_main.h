@@ -5,13 +5,14 @@
 #include <string>
 #include <vector>
 
+#include "client/menu.h"
 #include "kumite/game/session.h"
 
 namespace kumite::client {
 
 /// Runs the client with `args` (the command line without the program name) and returns the
 /// exit code: 0 done, 1 a screenshot could not be written, 4 no display. Throws
-/// app::UsageError for a bad command line or script and DataError for bad data, for main()
+/// UsageError for a bad command line or script and DataError for bad data, for main()
 /// to report as it does for every mode.
 int runClient(const std::vector<std::string>& args);
 
@@ -19,8 +20,17 @@ int runClient(const std::vector<std::string>& args);
 /// are the window's own options (--size, --palette, --swap-buttons, --mute, --no-hud,
 /// --script); `make` is called once the display and the sounds are ready and returns the
 /// session, which the caller owns and may still use afterwards. Returns 0, or 4 without a
-/// display; throws app::UsageError for a bad option.
+/// display; throws UsageError for a bad option.
 int runSessionWindow(const std::vector<std::string>& window_args, const std::function<Session&()>& make,
                      const std::string& opponent_name);
+
+/// `kumite` without a mode (menuFirst): the main menu in a window, then the chosen mode's
+/// command line through `run_mode` (main's dispatcher), then the menu again when the mode
+/// ends; with --script, one pass (the mode gets the rest of the script). Returns 0 when the
+/// player quits, else the mode's exit code of a scripted run, or 4 without a display.
+int runMenuLoop(const std::vector<std::string>& args, const std::function<int(const std::vector<std::string>&)>& run_mode);
+
+/// The modes other parts of the game add to the main menu (spectate, replays).
+std::vector<MenuMode> menuModes();
 
 }  // namespace kumite::client

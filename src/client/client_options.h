@@ -1,12 +1,15 @@
 #pragma once
-// The command line of `kumite` with no subcommand: a local match against the AI in a window.
-// Parsing is pure (no window, no display), so the tests check every rule without X.
+// The command line of `kumite` with no subcommand: a local match against the AI in a window,
+// over the player's settings file. Parsing is pure (no window, no display), so the tests
+// check every rule without X.
 
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "client/key_bindings.h"
 #include "client/palette.h"
 
 namespace kumite::client {
@@ -28,17 +31,25 @@ struct ClientOptions {
   PaletteKind palette = PaletteKind::Standard;
   WindowSize size;
   bool mute = false;
+  int volume = 100;         ///< sound volume, 0-100 %
+  bool fullscreen = false;  ///< start fullscreen (F11 switches)
+  KeyBindings keys;
+  std::vector<std::string> recent_hosts;  ///< join addresses used last, newest first (settings file only)
+  std::filesystem::path settings_file;  ///< where the settings were read from (and changes go); empty: none
   bool hud = true;                  ///< false: draw the scene alone (--no-hud)
   std::string screenshot;           ///< write a PNG here after the frames (empty: none)
   std::optional<long long> frames;  ///< step this many frames deterministically, then exit
   std::string script;               ///< synthetic input events (empty: none)
+  std::uint32_t script_start = 0;   ///< --script-start: the script's frame that is this run's frame 0
   std::optional<std::string> data;  ///< --data DIR
   std::string help_text;            ///< the option list, for --help
 };
 
-/// Parses `args` (the command line without the program name). Throws app::UsageError for
-/// unknown options and values out of range, with a message naming the option.
-ClientOptions parseClientOptions(const std::vector<std::string>& args);
+/// Parses `args` (the command line without the program name) over the settings file
+/// `settings` (settings_file.h; none when empty or missing): the command line wins. Throws
+/// app::UsageError for unknown options and values out of range, with a message naming the
+/// option and, for the file's, the file.
+ClientOptions parseClientOptions(const std::vector<std::string>& args, const std::filesystem::path& settings = {});
 
 /// Parses "WxH" (e.g. "1280x720"); nullopt unless both are in 320..7680.
 std::optional<WindowSize> parseWindowSize(const std::string& text);

@@ -96,13 +96,15 @@ HitSounds::HitSounds(bool enabled) {
 
 HitSounds::~HitSounds() = default;
 
+void HitSounds::setVolume(int percent) { volume_ = static_cast<float>(std::clamp(percent, 0, 100)) / 100.f; }
+
 void HitSounds::play(int points, bool by_local) {
   if (!impl_) return;
   const std::size_t which = points >= 7 ? 2 : points >= 4 ? 1 : 0;
   sf::Sound& v = impl_->voices[impl_->next];
   impl_->next = (impl_->next + 1) % impl_->voices.size();
   v.setBuffer(impl_->buffers[which]);
-  v.setVolume(by_local ? 100.f : 70.f);
+  v.setVolume((by_local ? 100.f : 70.f) * volume_);
   v.setPitch(by_local ? 1.0f : 0.85f);
   v.play();
 }

@@ -30,11 +30,14 @@ class HitSounds {
   /// Plays the sound of a hit of `points` (1 to 10); `by_local` (a hit the player scored)
   /// plays louder and higher than a hit taken, so the two sound apart.
   void play(int points, bool by_local);
+  /// Sets the volume of every later sound, 0 to 100 % (--volume, the settings file).
+  void setVolume(int percent);
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::string problem_;
+  float volume_ = 1;  // 0..1
 };
 
 }  // namespace kumite::client

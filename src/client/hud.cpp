@@ -6,22 +6,15 @@
 #include <cmath>
 #include <cstdio>
 
+#include "client/font_lookup.h"
 #include "client/help_text.h"
 
 namespace kumite::client {
 namespace {
 
-const char* const kFontDirs[] = {"/usr/share/fonts/truetype/dejavu/", "/usr/share/fonts/TTF/", "/usr/share/fonts/dejavu/"};
-
-bool loadFont(sf::Font& font, const char* file) {
-  for (const char* dir : kFontDirs) {
-    const std::string path = std::string(dir) + file;
-    if (std::FILE* f = std::fopen(path.c_str(), "rb")) {  // SFML logs missing files; look first
-      std::fclose(f);
-      if (font.loadFromFile(path)) return true;
-    }
-  }
-  return false;
+bool loadFont(sf::Font& font, FontRole role) {
+  const auto file = findFont(role);
+  return file && font.loadFromFile(file->string());
 }
 
 sf::Color sfColour(const Rgb& c, double alpha = 1) {
@@ -55,9 +48,9 @@ std::string taskLabel(const Task& task) {
 }
 
 Hud::Hud() {
-  has_font_ = loadFont(regular_, "DejaVuSans.ttf");
-  has_bold_ = loadFont(bold_, "DejaVuSans-Bold.ttf");
-  has_mono_ = loadFont(mono_, "DejaVuSansMono.ttf");
+  has_font_ = loadFont(regular_, FontRole::Regular);
+  has_bold_ = loadFont(bold_, FontRole::Bold);
+  has_mono_ = loadFont(mono_, FontRole::Mono);
 }
 
 void Hud::text(sf::RenderTarget& t, const std::string& s, float x, float y, unsigned size, const Rgb& c, bool bold, float align,
@@ -162,6 +155,22 @@ void Hud::overlay(sf::RenderTarget& t, const HudInput& in) const {
     text(t, lines[i], x + 8 * s, y + 6 * s + lh * float(i), unsigned(14 * s), kGrey, false, 0, 1, true);
 }
 
+void Hud::networkLine(sf::RenderTarget& t, const HudInput& in) const {
+  const float s = std::max(0.6f, float(in.viewport.height) / 720.f);
+  const SessionStatus& st = in.status;
+  const std::string line = "round trip " + (st.rtt_ms > 0 ? fixed(st.rtt_ms, 0) + " ms" : std::string("measuring")) +
+                           "   input delay " + std::to_string(st.input_delay) + (st.input_delay == 1 ? " frame" : " frames");
+  text(t, line, float(in.viewport.width) / 2, 40 * s, unsigned(15 * s), kGrey, false, 0.5f);
+}
+
+void Hud::warning(sf::RenderTarget& t, const HudInput& in, const std::string& s, float y) const {
+  // A band in the hit colour across the middle: seen even while watching the fighters.
+  const float sc = std::max(0.6f, float(in.viewport.height) / 720.f);
+  const float w = 620 * sc, h = 40 * sc, x = (float(in.viewport.width) - w) / 2;
+  rect(t, x, y, w, h, sfColour(in.palette.hit, 0.85));
+  text(t, s, x + w / 2, y + 8 * sc, unsigned(20 * sc), in.palette.text, true, 0.5f);
+}
+
 void Hud::draw(sf::RenderTarget& t, const HudInput& in) const {
   const float s = std::max(0.6f, float(in.viewport.height) / 720.f);
   const float W = float(in.viewport.width), H = float(in.viewport.height);
@@ -196,8 +205,10 @@ void Hud::draw(sf::RenderTarget& t, const HudInput& in) const {
 
   for (std::size_t i = 0; i < in.notices.size(); ++i)
     text(t, in.notices[i], W / 2, 110 * s + 24 * s * float(i), unsigned(17 * s), in.palette.move, false, 0.5f);
+  if (in.network) networkLine(t, in);
   if (in.status.waiting)
-    text(t, "waiting for opponent\xE2\x80\xA6", W / 2, H * 0.3f, unsigned(26 * s), in.palette.text, true, 0.5f);
+    warning(t, in, in.network ? "opponent's actions are late: waiting\xE2\x80\xA6" : "waiting for opponent\xE2\x80\xA6", H * 0.3f);
+  if (in.desync_corrected) warning(t, in, "desync corrected: the host's state was loaded", H * 0.3f + 48 * s);
   if (in.overlay) overlay(t, in);
 
   if (in.state.result != MatchResult::Running && !in.help)

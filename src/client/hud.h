@@ -1,8 +1,8 @@
 #pragma once
 // The 2D layer over the scene, drawn with SFML: both scores, the hands' tasks, game speed,
 // points popping up at hits, the hit flash, the pause/help and match-over screens, "waiting
-// for opponent", and the F3 overlay. Text uses DejaVu Sans (Debian's fonts-dejavu-core);
-// without it the HUD still draws its panels and score bars, only without words.
+// for opponent", and the F3 overlay. Text uses DejaVu Sans (Debian's fonts-dejavu-core), or
+// whichever sans font fontconfig finds without it (font_lookup.h).
 
 #include <SFML/Graphics/Font.hpp>
 #include <SFML/Graphics/RenderTarget.hpp>
@@ -54,12 +54,14 @@ struct HudInput {
   std::vector<ScreenPopup> popups;
   double flash = 0;
   std::vector<std::string> notices;  ///< recent session messages (desync, peer lost)
+  bool network = false;              ///< a network match: the round trip and input delay are shown
+  bool desync_corrected = false;     ///< a desync was corrected a moment ago: a warning is shown
 };
 
 /// The HUD's fonts and drawing.
 class Hud {
  public:
-  /// Loads the fonts (missing fonts are not an error).
+  /// Loads the fonts; without any, hasFont() is false and the window refuses to start.
   Hud();
   /// True if text can be drawn.
   bool hasFont() const { return has_font_; }
@@ -74,6 +76,8 @@ class Hud {
   void helpScreen(sf::RenderTarget& t, const HudInput& in) const;
   void matchOverScreen(sf::RenderTarget& t, const HudInput& in) const;
   void overlay(sf::RenderTarget& t, const HudInput& in) const;
+  void networkLine(sf::RenderTarget& t, const HudInput& in) const;
+  void warning(sf::RenderTarget& t, const HudInput& in, const std::string& s, float y) const;
 
   sf::Font regular_, bold_, mono_;
   bool has_font_ = false, has_bold_ = false, has_mono_ = false;

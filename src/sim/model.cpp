@@ -393,8 +393,6 @@ void writeControl(const Model& m, ByteWriter& w) {
 
 }  // namespace
 
-std::filesystem::path defaultDataDir() { return KUMITE_DATA_DIR; }
-
 Model loadModel(const std::filesystem::path& dir) {
   if (!std::filesystem::is_directory(dir)) throw DataError(dir.string(), 0, "", "is not a data folder (no such directory)");
   Model m;

@@ -38,6 +38,23 @@ expect 2 "--scenario must be" -- --headless --scenario dance
 expect 2 "--distance must be" -- --headless --distance 9
 expect 3 "no such directory" -- --headless --data "$scratch/none"
 
+# Unknown commands and stray words are refused, naming them (and the likely command), exit 2.
+expect 2 "unknown command 'hots'; did you mean 'kumite host'\?" -- hots
+expect 2 "unknown command 'jion'; did you mean 'kumite join'\?" -- jion --headless --ai 1
+expect 2 "unknown command 'dance' \(commands: host join" -- dance
+expect 2 "unexpected argument 'x.kmr'" -- --headless x.kmr
+expect 2 "unexpected arguments 'extra', 'words'" -- --headless --frames 5 extra words
+expect 2 "unexpected argument 'stray'" -- host --headless --ai 1 stray
+expect 2 "unexpected argument 'b'" -- join a b --headless --ai 1
+expect 2 "needs the host's address" -- join --headless --ai 1
+# an option's value is not a stray word
+expect 0 "^frame=5 " -- --headless --frames 5 --quiet
+# --version, anywhere before "--", with the project version (and the commit in a checkout)
+expect 0 "^kumite [0-9]+\.[0-9]+\.[0-9]+( \(git [0-9a-f]{12}(-dirty)?\))?$" -- --version
+expect 0 "^kumite [0-9]+\.[0-9]+\.[0-9]+" -- host --version
+# the overview names every command
+expect 0 "kumite host .*kumite join HOST" -- --help
+
 # --data DIR is used: a copy with another substep count gives another hash.
 cp -r "$data" "$scratch/data"
 sed -i 's/^substeps = [0-9]*/substeps = 7/' "$scratch/data/params.kv"

@@ -9,12 +9,14 @@ add_executable(client_tests
   controls_test.cpp
   drawing_test.cpp
   interpolate_test.cpp
+  menu_test.cpp
   options_test.cpp
   palette_test.cpp
   picking_test.cpp
   script_test.cpp
+  settings_test.cpp
   recording_session.cpp)
-target_link_libraries(client_tests PRIVATE kumite_test_support kumite_client)
+target_link_libraries(client_tests PRIVATE kumite_test_support kumite_client kumite_internal)
 target_include_directories(client_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 catch_discover_tests(client_tests TEST_PREFIX "client: ")
 
@@ -30,9 +32,19 @@ add_test(NAME "client: window, screenshots and scripted input"
                  ${CMAKE_CURRENT_SOURCE_DIR}/../../data)
 # 77: Xvfb is not installed (the test cannot run here, which is not a failure).
 set_tests_properties("client: window, screenshots and scripted input" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+add_test(NAME "client: settings saved and read, F11, F12 to the pictures folder, key bindings, fonts"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/settings_window_test.sh ${KUMITE_CLIENT_BINARY} $<TARGET_FILE:png_probe>)
+set_tests_properties("client: settings saved and read, F11, F12 to the pictures folder, key bindings, fonts"
+                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+add_test(NAME "client: the main menu reaches the modes and saves settings"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/menu_window_test.sh ${KUMITE_CLIENT_BINARY} $<TARGET_FILE:png_probe>)
+set_tests_properties("client: the main menu reaches the modes and saves settings" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 # Under ASan the window test runs without the leak check: Mesa's software GL under Xvfb keeps
 # LLVM allocations until exit, in a module unloaded before LeakSanitizer can name it (so no
 # suppression matches). Memory errors are still caught; the client's unit tests keep it.
 if(KUMITE_SANITIZE)
   set_property(TEST "client: window, screenshots and scripted input" APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  set_property(TEST "client: settings saved and read, F11, F12 to the pictures folder, key bindings, fonts"
+               APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  set_property(TEST "client: the main menu reaches the modes and saves settings" APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()

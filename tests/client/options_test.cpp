@@ -2,11 +2,11 @@
 
 #include <catch2/catch.hpp>
 
-#include "app/cli.h"
+#include "kumite/command_line.h"
 #include "client/client_options.h"
 
 using namespace kumite::client;
-using kumite::app::UsageError;
+using kumite::UsageError;
 
 namespace {
 

@@ -14,20 +14,11 @@ trap '[[ -n $xvfb_pid ]] && kill "$xvfb_pid" 2>/dev/null; rm -rf "$scratch"' EXI
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
-if ! command -v Xvfb >/dev/null; then
-  echo "SKIP: Xvfb is not installed (Debian: xvfb)"
-  exit 77
-fi
-# One server for the whole test; it picks a free display number and writes it to fd 3 once
-# it accepts clients (xvfb-run per run was slower and its cleanup sometimes failed).
-Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp 3>"$scratch/display" 2>"$scratch/xvfb.err" &
-xvfb_pid=$!
-for _ in $(seq 100); do
-  [[ -s $scratch/display ]] && break
-  sleep 0.1
-done
-[[ -s $scratch/display ]] || { echo "FAIL: Xvfb did not start: $(cat "$scratch/xvfb.err")"; exit 1; }
-export DISPLAY=":$(head -1 "$scratch/display")"
+# shellcheck source=xvfb.sh
+source "$(dirname "$0")/xvfb.sh"
+start_xvfb "$scratch" || exit $?
+# The player's settings file must not change what the tests see (nor the tests write it).
+export XDG_CONFIG_HOME="$scratch/config"
 
 # The window is 960x540 (s = 0.75 of the 720-line layout). Regions are x0 y0 x1 y1.
 size=960x540

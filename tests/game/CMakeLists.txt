@@ -9,11 +9,11 @@ add_executable(game_tests
   match_record_test.cpp
   peer_link_test.cpp
   peer_session_test.cpp)
-target_link_libraries(game_tests PRIVATE kumite_test_support kumite_peer)
+target_link_libraries(game_tests PRIVATE kumite_test_support kumite_peer kumite_internal)
 catch_discover_tests(game_tests TEST_PREFIX "game: " PROPERTIES TIMEOUT 120)
 
 add_executable(kumite-test-intruder net_intruder.cpp)
-target_link_libraries(kumite-test-intruder PRIVATE kumite_net)
+target_link_libraries(kumite-test-intruder PRIVATE kumite_net kumite_internal)
 
 foreach(case play600 perturb netcond mismatch intruders kill)
   add_test(NAME "peer: ${case}"

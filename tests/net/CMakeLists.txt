@@ -5,5 +5,5 @@ add_executable(net_tests
   wire_test.cpp
   transport_test.cpp
   netcond_test.cpp)
-target_link_libraries(net_tests PRIVATE kumite_test_support kumite_net kumite_netcond Threads::Threads)
+target_link_libraries(net_tests PRIVATE kumite_test_support kumite_net kumite_netcond kumite_internal Threads::Threads)
 catch_discover_tests(net_tests TEST_PREFIX "net: ")

@@ -12,6 +12,7 @@
 #include "bench_control.h"
 #include "bench_physics.h"
 #include "kumite/sim/errors.h"
+#include "kumite/version.h"
 
 namespace {
 
@@ -37,13 +38,21 @@ void usage() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (kumite::wantsVersion(std::vector<std::string>(argv + 1, argv + argc))) {
+    std::cout << kumite::versionLine("kumite-bench") << "\n";
+    return 0;
+  }
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
     usage();
     return argc < 2 ? 2 : 0;
   }
   const auto it = benches().find(argv[1]);
   if (it == benches().end()) {
-    std::fprintf(stderr, "kumite-bench: unknown subcommand '%s'\n", argv[1]);
+    std::vector<std::string> names;
+    for (const auto& entry : benches()) names.push_back(entry.first);
+    const std::string near = kumite::app::nearestWord(argv[1], names);
+    std::fprintf(stderr, "kumite-bench: unknown subcommand '%s'%s\n", argv[1],
+                 near.empty() ? "" : ("; did you mean 'kumite-bench " + near + "'?").c_str());
     usage();
     return 2;
   }

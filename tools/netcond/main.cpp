@@ -16,6 +16,7 @@
 
 #include "../../src/app/cli.h"
 #include "conditioner.h"
+#include "kumite/version.h"
 #include "net/endpoint.h"
 
 namespace po = boost::program_options;
@@ -163,7 +164,12 @@ int run(const std::vector<std::string>& args) {
 
 int main(int argc, char** argv) {
   try {
-    return run(std::vector<std::string>(argv + 1, argv + argc));
+    const std::vector<std::string> args(argv + 1, argv + argc);
+    if (kumite::wantsVersion(args)) {
+      std::cout << kumite::versionLine("kumite-netcond") << "\n";
+      return 0;
+    }
+    return run(args);
   } catch (const UsageError& e) {
     std::fprintf(stderr, "kumite-netcond: %s\nTry 'kumite-netcond --help'.\n", e.what());
     return 2;

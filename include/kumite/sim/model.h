@@ -164,7 +164,7 @@ struct Model {
   std::uint64_t simulationHash() const;
 };
 
-/// The data folder compiled in (the source tree's data/).
+/// The data folder without --data: PREFIX/share/kumite/data installed, else the checkout's data/.
 std::filesystem::path defaultDataDir();
 
 /// Loads and validates `dir`/character.kv and `dir`/params.kv. Throws DataError naming the

@@ -1,0 +1,134 @@
+// The main menu's logic: every mode is reached with keys and with clicks, and what it
+// chooses is the command line of that mode.
+
+#include <catch2/catch.hpp>
+
+#include "client/menu.h"
+
+using namespace kumite::client;
+using Key = sf::Keyboard;
+using Args = std::vector<std::string>;
+
+namespace {
+
+int indexOf(const Menu& m, const std::string& label) {
+  const auto e = m.entries();
+  for (std::size_t i = 0; i < e.size(); ++i)
+    if (e[i].label == label) return static_cast<int>(i);
+  return -1;
+}
+
+}  // namespace
+
+TEST_CASE("the menu plays against the AI at the level set with Left and Right", "[menu]") {
+  ClientOptions o;
+  Menu m(o);
+  CHECK(m.title() == "KUMITE");
+  CHECK(m.entries().front().value == "level 2");
+  m.key(Key::Right);
+  m.key(Key::Right);  // clamped at 3
+  CHECK(m.entries().front().value == "level 3");
+  m.key(Key::Enter);
+  REQUIRE(m.done());
+  CHECK(m.choice() == Args{"--ai", "3"});
+}
+
+TEST_CASE("the menu hosts on the port typed, and refuses an empty port", "[menu]") {
+  Menu m{ClientOptions{}};
+  m.key(Key::Down);
+  CHECK(m.entries()[1].value == "port 7777");
+  for (int i = 0; i < 4; ++i) m.key(Key::Backspace);
+  m.key(Key::Enter);
+  CHECK_FALSE(m.done());
+  m.type("9100");
+  m.key(Key::Left);
+  m.key(Key::Enter);
+  REQUIRE(m.done());
+  CHECK(m.choice() == Args{"host", "--port", "9099"});
+}
+
+TEST_CASE("the menu joins a typed address or a recent one, and remembers it first", "[menu]") {
+  ClientOptions o;
+  o.recent_hosts = {"alpha:7000", "beta"};
+  Menu m(o);
+  m.activate(indexOf(m, "Join a match"));
+  REQUIRE(m.page() == Menu::Page::Join);
+  CHECK(m.entries()[1].label == "alpha:7000");
+  m.type("gamma.example:8000 !");  // a space and '!' are no part of an address
+  CHECK(m.address() == "gamma.example:8000");
+  m.key(Key::Enter);
+  REQUIRE(m.done());
+  CHECK(m.choice() == Args{"join", "gamma.example:8000"});
+  CHECK(m.recentHosts() == Args{"gamma.example:8000", "alpha:7000", "beta"});
+
+  Menu r(o);
+  r.activate(indexOf(r, "Join a match"));
+  r.key(Key::Down);
+  r.key(Key::Down);
+  r.key(Key::Enter);
+  CHECK(r.choice() == Args{"join", "beta"});
+  CHECK(r.recentHosts() == Args{"beta", "alpha:7000"});
+  bool saved = false;
+  for (const auto& [name, value] : r.settingChanges()) saved |= name == "recent-hosts" && value == "beta alpha:7000";
+  CHECK(saved);
+
+  Menu back(o);
+  back.activate(indexOf(back, "Join a match"));
+  back.activate(static_cast<int>(back.entries().size()) - 1);  // Back
+  CHECK(back.page() == Menu::Page::Main);
+  back.key(Key::Escape);
+  CHECK(back.done());
+  CHECK_FALSE(back.choice());  // Esc on the main page quits
+}
+
+TEST_CASE("the settings page changes every setting and reports only the changes", "[menu]") {
+  ClientOptions o;
+  Menu m(o);
+  m.activate(indexOf(m, "Settings"));
+  REQUIRE(m.page() == Menu::Page::Settings);
+  CHECK(m.settingChanges().empty());
+  m.key(Key::Right);  // speed 0.2 -> 0.35
+  m.key(Key::Down);
+  m.key(Key::Left);  // AI 2 -> 1
+  m.key(Key::Down);
+  m.key(Key::Enter);  // palette
+  m.key(Key::Down);
+  m.key(Key::Right);  // swap
+  m.key(Key::Down);
+  m.key(Key::Left);  // volume 90
+  m.key(Key::Down);
+  m.key(Key::Right);  // fullscreen
+  m.key(Key::Down);
+  m.key(Key::Enter);  // Back
+  CHECK(m.page() == Menu::Page::Main);
+  CHECK(m.entries()[static_cast<std::size_t>(m.selected())].label == "Settings");
+  const std::vector<std::pair<std::string, std::string>> want = {{"speed", "0.35"},        {"ai", "1"},      {"palette", "colorblind"},
+                                                                 {"swap-buttons", "true"}, {"volume", "90"}, {"fullscreen", "true"}};
+  CHECK(m.settingChanges() == want);
+  CHECK(m.entries().front().value == "level 1");  // the new AI level is the one played
+}
+
+TEST_CASE("modes other parts add are listed and chosen; Quit quits", "[menu]") {
+  Menu m(ClientOptions{}, {{"Watch a match", {"spectate", "host:1"}}});
+  const int watch = indexOf(m, "Watch a match");
+  CHECK(watch == indexOf(m, "Join a match") + 1);
+  m.activate(watch);
+  CHECK(m.choice() == Args{"spectate", "host:1"});
+  Menu q{ClientOptions{}};
+  q.key(Key::Up);  // wraps to the last entry
+  CHECK(q.entries()[static_cast<std::size_t>(q.selected())].label == "Quit");
+  q.key(Key::Enter);
+  CHECK(q.done());
+  CHECK_FALSE(q.choice());
+  q.select(99);  // out of range: nothing
+  CHECK(q.selected() == static_cast<int>(q.entries().size()) - 1);
+}
+
+TEST_CASE("kumite opens the menu only when no mode is named", "[menu]") {
+  CHECK(menuFirst({}));
+  CHECK(menuFirst({"--size", "800x600", "--mute", "--script", "x.txt"}));
+  CHECK_FALSE(menuFirst({"--ai", "2"}));
+  CHECK_FALSE(menuFirst({"--frames=3"}));
+  CHECK_FALSE(menuFirst({"--headless"}));
+  CHECK_FALSE(menuFirst({"--speed", "1"}));
+}
