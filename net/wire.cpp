@@ -5,6 +5,7 @@
 
 #include "net/wire.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <stdexcept>
@@ -77,36 +78,6 @@ std::string actionRule(const Action& a, const std::string& where) {
     if (a.target[i] < -kMaxTarget) return where + ".target[" + num(i) + "]: -32768 is outside ±32767";
   if (a.rail < -Action::kRailScale || a.rail > Action::kRailScale)
     return where + ".rail: " + std::to_string(a.rail) + " is outside ±" + std::to_string(Action::kRailScale);
-  return {};
-}
-
-void writeTask(ByteWriter& w, const HudTask& t) {
-  w.u8(static_cast<std::uint8_t>(t.kind));
-  w.u8(static_cast<std::uint8_t>(t.target));
-  for (float p : t.position) writeF32(w, p);
-  w.u32(t.start_frame);
-}
-
-HudTask readTask(ByteReader& r) {
-  HudTask t;
-  const std::uint8_t kind = r.u8();
-  if (kind > static_cast<std::uint8_t>(TaskKind::Punch)) r.fail("task kind " + num(kind) + " is not Null, Move or Punch");
-  t.kind = static_cast<TaskKind>(kind);
-  const std::uint8_t target = r.u8();
-  if (target > static_cast<std::uint8_t>(HitTarget::Chest)) r.fail("task target " + num(target) + " is not None, Head or Chest");
-  t.target = static_cast<HitTarget>(target);
-  for (auto& p : t.position) p = readF32(r, "task position");
-  t.start_frame = r.u32();
-  return t;
-}
-
-std::string taskRule(const HudTask& t, const std::string& where) {
-  if (static_cast<std::uint8_t>(t.kind) > static_cast<std::uint8_t>(TaskKind::Punch)) return where + ".kind: out of range";
-  if (static_cast<std::uint8_t>(t.target) > static_cast<std::uint8_t>(HitTarget::Chest)) return where + ".target: out of range";
-  for (float p : t.position)
-    if (!std::isfinite(p)) return where + ".position: not a finite number";
-  if (t.kind == TaskKind::Punch && t.target == HitTarget::None) return where + ": a Punch needs a target (Head or Chest)";
-  if (t.kind != TaskKind::Punch && t.target != HitTarget::None) return where + ": only a Punch has a target";
   return {};
 }
 
@@ -184,7 +155,7 @@ void write(ByteWriter& w, const Actions& m) {
     writeAction(w, f.action);
     w.u8(static_cast<std::uint8_t>(f.predicted.size()));
     for (const Action& a : f.predicted) writeAction(w, a);
-    for (const HudTask& t : f.tasks) writeTask(w, t);
+    w.raw(f.hud);
   }
 }
 
@@ -200,7 +171,8 @@ void read(ByteReader& r, Actions& m) {
       r.fail("frame " + num(f.frame) + ": " + num(predicted) + " predicted actions, more than " + num(kMaxPredicted));
     f.predicted.resize(predicted);
     for (Action& a : f.predicted) a = readAction(r);
-    for (HudTask& t : f.tasks) t = readTask(r);
+    const auto hud = r.raw(kHudBytes);
+    std::copy(hud.begin(), hud.end(), f.hud.begin());
   }
 }
 
@@ -218,8 +190,6 @@ std::string problem(const Actions& m) {
       return where + ": " + num(f.predicted.size()) + " predicted actions, more than " + num(kMaxPredicted);
     for (std::size_t k = 0; k < f.predicted.size(); ++k)
       if (auto p = actionRule(f.predicted[k], where + ".predicted[" + num(k) + "]"); !p.empty()) return p;
-    for (std::size_t h = 0; h < f.tasks.size(); ++h)
-      if (auto p = taskRule(f.tasks[h], where + ".tasks[" + num(h) + "]"); !p.empty()) return p;
   }
   return {};
 }
@@ -357,24 +327,6 @@ bool unprintable(long cp) {
 }
 
 }  // namespace
-
-HudTask HudTask::from(const Task& task) {
-  HudTask t;
-  t.kind = task.kind;
-  t.target = task.target;
-  for (int i = 0; i < 3; ++i) t.position[static_cast<std::size_t>(i)] = static_cast<float>(task.position[i]);
-  t.start_frame = task.start_frame;
-  return t;
-}
-
-Task HudTask::toTask() const {
-  Task t;
-  t.kind = kind;
-  t.target = target;
-  t.position = Eigen::Vector3d(position[0], position[1], position[2]);
-  t.start_frame = start_frame;
-  return t;
-}
 
 std::string textProblem(std::string_view text, std::size_t max_bytes) {
   if (text.size() > max_bytes) return num(text.size()) + " bytes, more than the limit of " + num(max_bytes);

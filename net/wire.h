@@ -24,7 +24,9 @@
 //                 FrameAction: frame u32
 //                              action: 16 x target i16, rail i16               (34 bytes)
 //                              predicted count u8 (0..kMaxPredicted), then that many actions
-//                              tasks: 2 x {kind u8, target u8, position 3 x f32, start_frame u32}
+//                              hud: kHudBytes (36) bytes, opaque here: the sender's two hand
+//                              tasks as the game layer summarizes them for the HUD
+//                              (src/game/hud_tasks.h, which validates them)
 //                              (75 + 34 x predicted bytes; a full batch is 11106 bytes)
 //   Ack        5  off 1 frame u32: every frame up to this one has arrived      (5 bytes)
 //   StateHash  6  off 1 frame u32, off 5 hash u64                              (13 bytes)
@@ -47,7 +49,6 @@
 #include <variant>
 #include <vector>
 
-#include "kumite/control/task.h"
 #include "kumite/sim/action.h"
 #include "kumite/sim/errors.h"
 #include "kumite/sim/match_state.h"
@@ -78,6 +79,8 @@ inline constexpr float kMaxGameSpeed = 1.0f;
 inline constexpr std::uint8_t kMaxInputDelay = 30;
 /// Largest start distance, m (0 means "the model's default").
 inline constexpr double kMaxStartDistance = 10.0;
+/// Bytes of FrameAction::hud.
+inline constexpr std::size_t kHudBytes = 36;
 /// Welcome::fighter of a spectator.
 inline constexpr std::uint8_t kSpectatorSeat = 0xff;
 
@@ -142,27 +145,12 @@ struct Refuse {
   friend bool operator==(const Refuse&, const Refuse&) = default;
 };
 
-/// A hand's task as the opponent's HUD shows it (position in float: display only).
-struct HudTask {
-  TaskKind kind = TaskKind::Null;
-  HitTarget target = HitTarget::None;  ///< Head or Chest for a Punch, None otherwise
-  std::array<float, 3> position{};     ///< Move: world position, m; finite
-  std::uint32_t start_frame = 0;
-
-  /// The wire form of `task`.
-  static HudTask from(const Task& task);
-  /// Back to a Task (position widened to double).
-  Task toTask() const;
-
-  friend bool operator==(const HudTask&, const HudTask&) = default;
-};
-
 /// One frame's action of the sender, with what the opponent needs alongside it.
 struct FrameAction {
   std::uint32_t frame = 0;
   Action action;                  ///< rail within ±Action::kRailScale, targets within ±32767
   std::vector<Action> predicted;  ///< actions planned for frame+1, frame+2, ...; at most kMaxPredicted
-  std::array<HudTask, 2> tasks;   ///< [0] left hand, [1] right hand
+  std::array<std::uint8_t, kHudBytes> hud{};  ///< the sender's tasks for the HUD, opaque to the wire
 
   friend bool operator==(const FrameAction&, const FrameAction&) = default;
 };

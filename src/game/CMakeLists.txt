@@ -6,9 +6,10 @@ target_link_libraries(kumite_game PUBLIC kumite_control)
 # transport) on top of the game layer.
 add_library(kumite_peer STATIC
   hash_checks.cpp
-  lockstep.cpp
+  hud_tasks.cpp
   match_record.cpp
   peer_link.cpp
+  peer_match.cpp
   peer_planner.cpp
   peer_session.cpp
   peer_sync.cpp)

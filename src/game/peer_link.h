@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "game/lockstep.h"
+#include "net/lockstep.h"
 #include "net/transport.h"
 #include "net/wire.h"
 

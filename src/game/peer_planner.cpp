@@ -5,6 +5,8 @@
 #include <cmath>
 #include <utility>
 
+#include "game/hud_tasks.h"
+
 namespace kumite::net {
 namespace {
 
@@ -111,7 +113,7 @@ PlannedFrame PeerPlanner::planOne(const PlanInputs& in) {
   }
   r.frame.frame = frame;
   r.frame.predicted = planner_.prediction(std::min<int>(planner_.opponentFrames(), static_cast<int>(kMaxPredicted)), rail);
-  for (std::size_t h = 0; h < 2; ++h) r.frame.tasks[h] = HudTask::from(tasks[h]);
+  r.frame.hud = encodeHudTasks(tasks);
   r.tasks = tasks;
   own_.push_back(r.frame.action);
   r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -14,7 +14,7 @@
 #include <thread>
 #include <vector>
 
-#include "game/lockstep.h"
+#include "net/lockstep.h"
 #include "kumite/control/ai.h"
 #include "kumite/control/planner.h"
 

@@ -5,7 +5,7 @@
 # got, so parallel runs never collide; every process runs under `timeout`.
 add_executable(game_tests
   hash_checks_test.cpp
-  lockstep_test.cpp
+  hud_tasks_test.cpp
   match_record_test.cpp
   peer_link_test.cpp
   peer_session_test.cpp)

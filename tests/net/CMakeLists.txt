@@ -2,6 +2,8 @@
 # parallel) and stops by itself within a few seconds. For tests/CMakeLists.txt (after
 # include(Catch) and kumite_test_support):  add_subdirectory(net)
 add_executable(net_tests
+  channel_test.cpp
+  lockstep_test.cpp
   wire_test.cpp
   transport_test.cpp
   netcond_test.cpp)

@@ -2,6 +2,8 @@
 // packet (truncated, corrupted, oversize, out of range) with a readable reason.
 
 #include <catch2/catch.hpp>
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -30,8 +32,16 @@ FrameAction sampleFrame(std::uint32_t frame, std::size_t predicted) {
   f.frame = frame;
   f.action = sampleAction(frame);
   for (std::size_t k = 0; k < predicted; ++k) f.predicted.push_back(sampleAction(frame + static_cast<std::uint32_t>(k) + 1));
-  f.tasks[0] = HudTask::from(Task::move(Eigen::Vector3d(0.25, -0.5, 1.375), frame - 3));
-  f.tasks[1] = HudTask::from(Task::punch(HitTarget::Head, frame - 1));
+  // The HUD bytes are opaque to the wire; these are the game layer's summary of a Move of the
+  // left hand and a head Punch of the right one (src/game/hud_tasks.h).
+  ByteWriter hud;
+  hud.u8(1), hud.u8(0);
+  for (float p : {0.25f, -0.5f, 1.375f}) hud.u32(std::bit_cast<std::uint32_t>(p));
+  hud.u32(frame - 3);
+  hud.u8(2), hud.u8(1);
+  for (int i = 0; i < 3; ++i) hud.u32(0);
+  hud.u32(frame - 1);
+  std::copy(hud.bytes().begin(), hud.bytes().end(), f.hud.begin());
   return f;
 }
 
@@ -116,7 +126,7 @@ struct FrameOffsets {
   std::size_t target(std::size_t i) const { return base + 4 + 2 * i; }
   std::size_t rail() const { return base + 36; }
   std::size_t predictedCount() const { return base + 38; }
-  std::size_t task(std::size_t hand) const { return base + 39 + 34 * k + 18 * hand; }
+  std::size_t hud(std::size_t hand) const { return base + 39 + 34 * k + 18 * hand; }
 };
 
 }  // namespace
@@ -161,10 +171,8 @@ TEST_CASE("the byte layout is the documented one", "[wire]") {
   CHECK(b[5] == 1);
   CHECK(static_cast<std::int16_t>(b[at.rail()] | b[at.rail() + 1] << 8) == a.frames[0].action.rail);
   CHECK(b[at.predictedCount()] == 1);
-  CHECK(b[at.task(0)] == static_cast<std::uint8_t>(TaskKind::Move));
-  CHECK(b[at.task(1)] == static_cast<std::uint8_t>(TaskKind::Punch));
-  CHECK(b[at.task(1) + 1] == static_cast<std::uint8_t>(HitTarget::Head));
-  CHECK(b.size() == at.task(2));
+  CHECK(std::equal(a.frames[0].hud.begin(), a.frames[0].hud.end(), b.begin() + static_cast<std::ptrdiff_t>(at.hud(0))));
+  CHECK(b.size() == at.hud(2));
 }
 
 TEST_CASE("every truncation of every message type is refused", "[wire]") {
@@ -310,7 +318,7 @@ TEST_CASE("bad Actions fields are refused with the reason", "[wire]") {
   a.frames = {sampleFrame(10, 2), sampleFrame(11, 0)};
   const auto b = encode(a);
   const FrameOffsets f0{2, 2};
-  const FrameOffsets f1{f0.task(2), 0};
+  const FrameOffsets f1{f0.hud(2), 0};
   REQUIRE(decode(b) == Message(a));
 
   CHECK_THAT(refusal(patched(b, 1, 0)), Catch::Contains("0 frames in a batch"));
@@ -322,12 +330,8 @@ TEST_CASE("bad Actions fields are refused with the reason", "[wire]") {
   CHECK_THAT(refusal(patchedLe<std::int16_t>(b, f0.base + 39 + 34 + 32, 2000)), Catch::Contains("predicted[1].rail"));
   CHECK_THAT(refusal(patchedLe<std::uint32_t>(b, f1.base, 13)), Catch::Contains("frames must be consecutive"));
   CHECK_THAT(refusal(patchedLe<std::uint32_t>(b, f1.base, 10)), Catch::Contains("consecutive"));
-  CHECK_THAT(refusal(patched(b, f0.task(0), 3)), Catch::Contains("task kind 3"));
-  CHECK_THAT(refusal(patched(b, f0.task(1) + 1, 3)), Catch::Contains("task target 3"));
-  CHECK_THAT(refusal(patched(b, f0.task(1) + 1, 0)), Catch::Contains("a Punch needs a target"));
-  CHECK_THAT(refusal(patched(b, f0.task(0) + 1, 1)), Catch::Contains("only a Punch has a target"));
-  CHECK_THAT(refusal(patchedF32(b, f1.task(0) + 6, std::numeric_limits<float>::infinity())),
-             Catch::Contains("task position: not a finite"));
+  // The HUD bytes are the game layer's to judge (hud_tasks_test.cpp): any value passes here.
+  CHECK(decode(patched(b, f0.hud(0), 0xff)).index() == Message(a).index());
 
   Actions wrap;
   wrap.frames = {sampleFrame(0xffffffffu, 0), sampleFrame(0, 0)};
@@ -372,22 +376,11 @@ TEST_CASE("encode refuses what decode would refuse", "[wire]") {
   Actions many_predicted;
   many_predicted.frames = {sampleFrame(5, 9)};
   CHECK_THROWS_WITH(encode(many_predicted), Catch::Contains("9 predicted actions"));
-  Actions nan_task;
-  nan_task.frames = {sampleFrame(5, 0)};
-  nan_task.frames[0].tasks[0].position[1] = std::numeric_limits<float>::quiet_NaN();
-  CHECK_THROWS_WITH(encode(nan_task), Catch::Contains("tasks[0].position: not a finite number"));
   CHECK_THROWS_AS(encode(Control{0, 0.0f, false}), std::invalid_argument);
   CHECK_THROWS_AS(encode(Snapshot{0, {}}), std::invalid_argument);
   Welcome w;
   w.fighter = 3;
   CHECK_THROWS_AS(encode(w), std::invalid_argument);
-}
-
-TEST_CASE("HUD tasks convert to and from Task", "[wire]") {
-  const Task move = Task::move(Eigen::Vector3d(0.5, -0.25, 1.0), 77);
-  CHECK(HudTask::from(move).toTask() == move);
-  const Task punch = Task::punch(HitTarget::Chest, 9);
-  CHECK(HudTask::from(punch).toTask() == punch);
 }
 
 TEST_CASE("the committed fuzz corpus is the current encoding of the samples", "[wire]") {

@@ -1,16 +1,17 @@
-#include "game/lockstep.h"
+#include "net/lockstep.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace kumite::net {
 
-ActionStream::ActionStream(const Prefill& prefill) : actions_(prefill.frames, prefill.action) {}
+ActionStream::ActionStream(const Prefill& prefill) : actions_(prefill.frames, prefill.action), huds_(prefill.frames) {}
 
 ActionStream::Added ActionStream::add(const FrameAction& frame) {
   if (frame.frame < next()) return actions_[frame.frame] == frame.action ? Added::Duplicate : Added::Conflict;
   if (frame.frame > next()) return Added::Gap;
   actions_.push_back(frame.action);
+  huds_.push_back(frame.hud);
   newest_ = frame;
   return Added::New;
 }

@@ -4,6 +4,7 @@
 // round-trip estimate, the input delay that follows it, and the host's game-speed schedule.
 // Nothing here touches the network, a clock or a thread, so every rule is unit-tested.
 
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <optional>
@@ -44,6 +45,8 @@ class ActionStream {
   bool has(std::uint32_t frame) const { return frame < next(); }
   /// The action of a known frame.
   const Action& at(std::uint32_t frame) const { return actions_.at(frame); }
+  /// The HUD bytes sent with a known frame (all zero for the prefill).
+  const std::array<std::uint8_t, kHudBytes>& hudAt(std::uint32_t frame) const { return huds_.at(frame); }
   /// Every known action, frame 0 first.
   const std::vector<Action>& all() const { return actions_; }
   /// The newest sent FrameAction (its predictions and tasks), if any frame was added.
@@ -54,6 +57,7 @@ class ActionStream {
 
  private:
   std::vector<Action> actions_;
+  std::vector<std::array<std::uint8_t, kHudBytes>> huds_;
   std::optional<FrameAction> newest_;
 };
 

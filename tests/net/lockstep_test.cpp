@@ -3,7 +3,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "game/lockstep.h"
+#include "net/lockstep.h"
 
 using namespace kumite;
 using namespace kumite::net;

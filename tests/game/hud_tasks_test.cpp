@@ -1,0 +1,55 @@
+// The HUD's task summary that travels beside each action: round trips and the refusal of
+// every bad field with the hand and the reason (the wire passes these bytes through unread).
+
+#include <catch2/catch.hpp>
+#include <bit>
+#include <limits>
+
+#include "game/hud_tasks.h"
+#include "kumite/sim/errors.h"
+
+using namespace kumite;
+
+namespace {
+
+HudBytes sample() {
+  return encodeHudTasks({Task::move(Eigen::Vector3d(0.5, -0.25, 1.0), 77), Task::punch(HitTarget::Chest, 9)});
+}
+
+std::string refusal(HudBytes b) {
+  try {
+    decodeHudTasks(b);
+  } catch (const DecodeError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+}  // namespace
+
+TEST_CASE("HUD tasks convert to and from Task", "[hud]") {
+  const FighterTasks t{Task::move(Eigen::Vector3d(0.5, -0.25, 1.0), 77), Task::punch(HitTarget::Chest, 9)};
+  CHECK(decodeHudTasks(encodeHudTasks(t)) == t);
+  CHECK(decodeHudTasks(encodeHudTasks(FighterTasks{})) == FighterTasks{});
+  const Task odd = Task::move(Eigen::Vector3d(0.1, 0.2, 0.3), 5);  // float precision: display only
+  CHECK(decodeHudTasks(encodeHudTasks({odd, Task{}}))[0].position.isApprox(odd.position, 1e-6));
+}
+
+TEST_CASE("bad HUD task fields are refused with the hand and the reason", "[hud]") {
+  HudBytes b = sample();
+  b[0] = 3;
+  CHECK_THAT(refusal(b), Catch::Contains("left hand: task kind 3"));
+  b = sample();
+  b[19] = 3;
+  CHECK_THAT(refusal(b), Catch::Contains("right hand: task target 3"));
+  b = sample();
+  b[19] = 0;
+  CHECK_THAT(refusal(b), Catch::Contains("a Punch needs a target"));
+  b = sample();
+  b[1] = 1;
+  CHECK_THAT(refusal(b), Catch::Contains("only a Punch has a target"));
+  b = sample();
+  const auto inf = std::bit_cast<std::uint32_t>(std::numeric_limits<float>::infinity());
+  for (int i = 0; i < 4; ++i) b[static_cast<std::size_t>(6 + i)] = static_cast<std::uint8_t>(inf >> (8 * i));
+  CHECK_THAT(refusal(b), Catch::Contains("task position is not a finite number"));
+}
