@@ -30,6 +30,7 @@ add_test(NAME "app: kumite command line" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR
 
 add_subdirectory(net)
 add_subdirectory(game)
+add_subdirectory(stream)
 add_test(NAME "netcond: command line" COMMAND bash ${PROJECT_SOURCE_DIR}/tools/netcond/cli_test.sh $<TARGET_FILE:kumite-netcond>)
 add_test(NAME "bench: kumite-bench command line" COMMAND bash ${PROJECT_SOURCE_DIR}/tools/bench/cli_test.sh $<TARGET_FILE:kumite-bench>)
 # The wire decoder's libFuzzer target needs clang: the script builds it in its own folder
@@ -37,6 +38,9 @@ add_test(NAME "bench: kumite-bench command line" COMMAND bash ${PROJECT_SOURCE_D
 add_test(NAME "fuzz: wire decoder, 20000 inputs"
          COMMAND bash ${PROJECT_SOURCE_DIR}/tools/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/fuzz-build 20000)
 set_tests_properties("fuzz: wire decoder, 20000 inputs" PROPERTIES TIMEOUT 600)
+add_test(NAME "fuzz: match stream decoder, 20000 inputs"
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tools/fuzz/run_stream_fuzz.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/fuzz-build-stream 20000)
+set_tests_properties("fuzz: match stream decoder, 20000 inputs" PROPERTIES TIMEOUT 600)
 if(KUMITE_BUILD_CLIENT)
   add_subdirectory(client)
 endif()

@@ -14,3 +14,14 @@ add_library(kumite_peer STATIC
   peer_sync.cpp)
 target_include_directories(kumite_peer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(kumite_peer PUBLIC kumite_game kumite_net)
+
+# The match stream (spectators, Redis fan-out, match records, replays): its codec, the
+# follower that turns entries back into states, and the builder that cuts a match into
+# entries. textProblem (printable UTF-8) comes from the wire format.
+add_library(kumite_stream STATIC
+  match_stream.cpp
+  stream_builder.cpp
+  stream_follower.cpp)
+target_include_directories(kumite_stream PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(kumite_stream PUBLIC kumite_game kumite_net)
+
