@@ -194,8 +194,8 @@ intruders)
     "$intruder" spectator "127.0.0.1:$host_port" >"$scratch/e-spectator.out" 2>&1
     spectator_rc=$?
   }
-  start_host e-host --frames 300 --json "$scratch/e-host.json"
-  timeout 150 "$kumite" join "127.0.0.1:$host_port" "${bots[@]}" --name J --data "$data" --frames 300 \
+  start_host e-host --frames 600 --json "$scratch/e-host.json"
+  timeout 150 "$kumite" join "127.0.0.1:$host_port" "${bots[@]}" --name J --data "$data" --frames 600 \
     --json "$scratch/e-join.json" >"$scratch/e-join.out" 2>"$scratch/e-join.err" &
   join_pid=$!
   pids+=("$join_pid")
