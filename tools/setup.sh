@@ -9,6 +9,7 @@ packages=(
   libbullet-dev libeigen3-dev libenet-dev libsfml-dev libboost-program-options-dev catch2
   xvfb xauth libx11-dev libgl1-mesa-dri fonts-dejavu-core
   clang-14 libclang-rt-14-dev
+  redis-server libhiredis-dev
 )
 missing=()
 for p in "${packages[@]}"; do

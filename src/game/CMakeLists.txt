@@ -25,3 +25,12 @@ add_library(kumite_stream STATIC
 target_include_directories(kumite_stream PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(kumite_stream PUBLIC kumite_game kumite_net)
 
+# The Redis fan-out of the match stream (issue 10 part 4): redis:// addresses, a publisher
+# and a reader, each on its own thread, over Debian's hiredis.
+pkg_check_modules(HIREDIS REQUIRED IMPORTED_TARGET hiredis)
+add_library(kumite_redis STATIC
+  redis_connection.cpp
+  redis_publisher.cpp
+  redis_reader.cpp
+  redis_url.cpp)
+target_link_libraries(kumite_redis PUBLIC kumite_stream PkgConfig::HIREDIS Threads::Threads)

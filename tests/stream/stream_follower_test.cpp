@@ -110,27 +110,28 @@ TEST_CASE("following a recorded match from a mid-match snapshot reaches the same
 }
 
 TEST_CASE("following a recorded AI match from its start and from a mid-match snapshot reaches its final hash", "[follower]") {
-  // A real local match: both fighters planned by CMA-ES, commanded by the AI (150 frames).
-  const auto& m = test::recordedMatch(test::MatchSource::Ai, 150, 11, {15, 60});
-  REQUIRE(m.final_state.frame == 150);
+  // A real local match: both fighters planned by CMA-ES, commanded by the AI (90 frames: the
+  // planner costs about 0.1 s of CPU per frame).
+  const auto& m = test::recordedMatch(test::MatchSource::Ai, 90, 11, {15, 45});
+  REQUIRE(m.final_state.frame == 90);
   SECTION("from the start") {
     StreamFollower f(test::builtinModel(), FollowFrom::Start);
     pushAll(f, m.entries);
-    CHECK(f.stepAvailable() == 150);
+    CHECK(f.stepAvailable() == 90);
     CHECK(f.finished());
     CHECK(f.current() == m.final_state);
-    CHECK(f.hashesChecked() == 5);
+    CHECK(f.hashesChecked() == 3);
     CHECK(f.desyncs() == 0);
   }
-  SECTION("from the snapshot at frame 60") {
+  SECTION("from the snapshot at frame 45") {
     StreamFollower f(test::builtinModel(), FollowFrom::Snapshot);
     f.push(m.entries.front());
     bool started = false;
     for (const auto& e : m.entries) {
-      if (const auto* s = std::get_if<StreamSnapshot>(&e); s && s->frame == 60) started = true;
+      if (const auto* s = std::get_if<StreamSnapshot>(&e); s && s->frame == 45) started = true;
       if (started) f.push(e);
     }
-    CHECK(f.stepAvailable() == 90);
+    CHECK(f.stepAvailable() == 45);
     CHECK(f.finished());
     CHECK(f.current().hash(test::builtinModel()) == m.final_hash);
     CHECK(f.desyncs() == 0);

@@ -1,0 +1,12 @@
+# Tests of the Redis fan-out against real redis-server processes on free 127.0.0.1 ports
+# (redis_fixture.h starts and always stops them). kumite_redis_fixture is there for other
+# tests to reuse; tests/redis_fixture.sh does the same for bash tests.
+add_library(kumite_redis_fixture STATIC redis_fixture.cpp)
+target_include_directories(kumite_redis_fixture PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(kumite_redis_fixture PUBLIC kumite_options)
+
+add_executable(redis_tests
+  redis_stream_test.cpp
+  redis_url_test.cpp)
+target_link_libraries(redis_tests PRIVATE kumite_test_support kumite_redis kumite_redis_fixture kumite_recorded_match)
+catch_discover_tests(redis_tests TEST_PREFIX "redis: " PROPERTIES TIMEOUT 120)
