@@ -6,6 +6,7 @@
 
 #include "cli.h"
 #include "kumite/game/local_session.h"
+#include "publish_option.h"
 #include "kumite/sim/hash.h"
 #include "kumite/sim/scenario.h"
 #include "kumite/sim/world.h"
@@ -25,7 +26,9 @@ int runHeadless(const std::vector<std::string>& args) {
       "progress", "show progress on stderr even when it is not a terminal")("quiet", "no progress output")(
       "ai", po::value<int>()->value_name("LEVEL"), "AI against AI: both fighters commanded by the AI at LEVEL (1-3), moved by the planner")(
       "ai2", po::value<int>()->value_name("LEVEL"), "with --ai: the second fighter's level (default: the same)")(
-      "threads", po::value<int>()->default_value(0)->value_name("N"), "planner threads (0: all cores); results do not depend on it");
+      "threads", po::value<int>()->default_value(0)->value_name("N"), "planner threads (0: all cores); results do not depend on it")(
+      "publish", po::value<std::string>()->value_name("redis://HOST[:PORT]/MATCH"),
+      "also append the match stream to Redis (kumite spectate redis://... watches it); Redis failing never stops the match");
   addDataOption(opts);
   const auto vm = parseArgs(args, opts);
   if (vm.count("help")) {
@@ -47,6 +50,18 @@ int runHeadless(const std::vector<std::string>& args) {
   Progress progress("frames", static_cast<std::uint64_t>(frames), !vm.count("quiet") && (vm.count("progress") || stderrIsTerminal()));
   std::vector<Hit> hits;
   MatchState end;
+  std::unique_ptr<MatchPublisher> publisher;
+  const auto publishFrom = [&](const MatchState& start, const char* second) {
+    if (!vm.count("publish")) return;
+    StreamHeader h;
+    h.program_version = "kumite --headless";
+    h.model_hash = model.hash();
+    h.seed = seed;
+    h.start_distance = distance;
+    h.names = {"first", second};
+    h.game_speed = 1.0f;
+    publisher = std::make_unique<MatchPublisher>(vm["publish"].as<std::string>(), model, h, start, vm.count("quiet") > 0);
+  };
   if (vm.count("ai")) {
     const int level = vm["ai"].as<int>();
     const int level2 = vm.count("ai2") ? vm["ai2"].as<int>() : level;
@@ -62,8 +77,12 @@ int runHeadless(const std::vector<std::string>& args) {
     cfg.threads = threads;
     cfg.wall_clock_cap = false;  // budgets in generations: the same line on every run
     LocalSession session(model, cfg);
+    publishFrom(session.current(), "second");
     for (long long i = 0; i < frames && session.current().result == MatchResult::Running; ++i) {
+      const std::array<FighterTasks, 2> tasks = session.tasks();
       session.stepBlocking();
+      const MatchState& s = session.current();
+      if (publisher) publisher->frame({s.fighters[0].action, s.fighters[1].action}, tasks, s);
       for (const auto& e : session.pollEvents())
         if (e.kind == SessionEvent::Kind::Hit) hits.push_back(e.hit);
       progress.update(static_cast<std::uint64_t>(i + 1));
@@ -72,15 +91,21 @@ int runHeadless(const std::vector<std::string>& args) {
   } else {
     World world(model);
     world.load(initialState(model, distance));
+    publishFrom(world.save(), "second");
     for (long long i = 0; i < frames && world.result() == MatchResult::Running; ++i) {
       const std::uint32_t f = world.frame();
-      const FrameEvents ev = world.step(scenarioAction(model, *scenario, seed, 0, f), scenarioAction(model, *scenario, seed, 1, f));
+      const std::array<Action, 2> a{scenarioAction(model, *scenario, seed, 0, f), scenarioAction(model, *scenario, seed, 1, f)};
+      const FrameEvents ev = world.step(a[0], a[1]);
+      if (publisher) publisher->frame(a, {}, world.save());
       hits.insert(hits.end(), ev.hits.begin(), ev.hits.end());
       progress.update(static_cast<std::uint64_t>(i + 1));
     }
     end = world.save();
   }
   progress.finish();
+  if (publisher)
+    publisher->finish(endOf(end, model, end.result == MatchResult::Running ? RecordEnd::FrameLimit : RecordEnd::MatchOver, true,
+                            end.result == MatchResult::Running ? "stopped after frame " + std::to_string(end.frame) : "match over"));
   const std::string hash = hashHex(end.hash(model));
   if (vm.count("json")) {
     std::ostringstream j;

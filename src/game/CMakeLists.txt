@@ -33,5 +33,6 @@ add_library(kumite_redis STATIC
   redis_connection.cpp
   redis_publisher.cpp
   redis_reader.cpp
+  redis_spectator_session.cpp
   redis_url.cpp)
-target_link_libraries(kumite_redis PUBLIC kumite_stream PkgConfig::HIREDIS Threads::Threads)
+target_link_libraries(kumite_redis PUBLIC kumite_stream kumite_peer PkgConfig::HIREDIS Threads::Threads)  # kumite_peer: recordEndName

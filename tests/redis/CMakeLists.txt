@@ -10,3 +10,10 @@ add_executable(redis_tests
   redis_url_test.cpp)
 target_link_libraries(redis_tests PRIVATE kumite_test_support kumite_redis kumite_redis_fixture kumite_recorded_match)
 catch_discover_tests(redis_tests TEST_PREFIX "redis: " PROPERTIES TIMEOUT 120)
+
+# `kumite --headless --publish` and `kumite spectate redis://` as real processes.
+foreach(case replica kill usage)
+  add_test(NAME "redis: spectate ${case}"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/spectate_test.sh ${case} $<TARGET_FILE:kumite> ${PROJECT_SOURCE_DIR}/data)
+  set_tests_properties("redis: spectate ${case}" PROPERTIES TIMEOUT 300)
+endforeach()

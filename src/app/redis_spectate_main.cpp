@@ -1,0 +1,165 @@
+#include "redis_spectate_main.h"
+
+#include <signal.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "cli.h"
+#include "game/redis_url.h"
+#include "kumite/game/redis_spectator_session.h"
+#include "kumite/sim/hash.h"
+
+namespace po = boost::program_options;
+
+namespace kumite::app {
+namespace {
+
+struct RedisSpectateOptions {
+  RedisSpectatorConfig config;
+  bool quiet = false;
+  std::uint32_t stop_frame = 0;  // leave after this frame (0: at the end of the match)
+  std::string json;
+};
+
+po::options_description redisSpectateOptions() {
+  po::options_description o("kumite spectate redis://HOST[:PORT]/MATCH: watch a match published to Redis");
+  o.add_options()("help,h", "show this help")("headless", "no window: follow the match and print its final line (required)")(
+      "from-start", "watch from frame 0 instead of the stream's latest snapshot")(
+      "stall-ms", po::value<int>()->default_value(3000)->value_name("MS"), "say the stream stalled after MS ms with nothing new")(
+      "timeout-ms", po::value<int>()->default_value(30000)->value_name("MS"),
+      "give up after MS ms without anything new (0: never)")(
+      "frames", po::value<long long>()->value_name("N"), "leave after frame N (default: at the end of the match)")(
+      "json", po::value<std::string>()->value_name("FILE"), "also write the end-of-run numbers as JSON to FILE")(
+      "quiet", "no log lines on stderr");
+  addDataOption(o);
+  return o;
+}
+
+std::string summaryText(const RedisSpectatorSummary& s, const std::string& url) {
+  std::ostringstream o;
+  o << "end: " << s.end << (s.complete ? " (watched to the end" : " (not watched to the end")
+    << (s.agreed ? ", the players agreed on the final state)" : ")") << ": " << s.reason << "\n";
+  o << "watched: " << s.names[0] << " (host) against " << s.names[1] << " on " << url << " from frame " << s.first_frame
+    << " for " << s.seconds << " s\n";
+  o << "stream: " << s.entries << " entries read, " << s.refused << " refused; stalled " << s.stalls << " times, Redis lost "
+    << s.outages << " times\n";
+  o << "hash checks: " << s.hashes_checked << " against the players', " << s.desyncs << " differed\n";
+  return o.str();
+}
+
+std::string summaryJson(const RedisSpectatorSummary& s, const MatchState& end, const Model& model, const std::string& url) {
+  std::ostringstream j;
+  j << "{\n  \"role\": \"spectate\",\n  \"source\": " << jsonString(url) << ",\n  \"frame\": " << end.frame << ",\n  \"hash\": \""
+    << hashHex(end.hash(model)) << "\",\n  \"score\": [" << end.fighters[0].score << ", " << end.fighters[1].score
+    << "],\n  \"end\": " << jsonString(s.end) << ",\n  \"complete\": " << (s.complete ? "true" : "false")
+    << ",\n  \"agreed\": " << (s.agreed ? "true" : "false") << ",\n  \"reason\": " << jsonString(s.reason)
+    << ",\n  \"names\": [" << jsonString(s.names[0]) << ", " << jsonString(s.names[1]) << "],\n  \"first_frame\": " << s.first_frame
+    << ",\n  \"seconds\": " << s.seconds << ",\n  \"entries\": " << s.entries << ",\n  \"refused\": " << s.refused
+    << ",\n  \"stalls\": " << s.stalls << ",\n  \"outages\": " << s.outages << ",\n  \"hashes_checked\": " << s.hashes_checked
+    << ",\n  \"desyncs\": " << s.desyncs << "\n}\n";
+  return j.str();
+}
+
+}  // namespace
+
+bool isRedisSpectate(const std::vector<std::string>& args) {
+  if (args.empty() || args.front() != "spectate") return false;
+  for (std::size_t i = 1; i < args.size(); ++i)
+    if (isRedisUrl(args[i])) return true;
+  return false;
+}
+
+int runRedisSpectate(const std::vector<std::string>& args) {
+  po::options_description opts = redisSpectateOptions();
+  po::options_description all = opts;
+  all.add_options()("address", po::value<std::string>(), "redis://HOST[:PORT]/MATCH");
+  po::positional_options_description pos;
+  pos.add("address", 1);
+  const auto vm = parseArgs(std::vector<std::string>(args.begin() + 1, args.end()), all, &pos);
+  if (vm.count("help")) {
+    std::cout << "usage: kumite spectate redis://HOST[:PORT]/MATCH --headless [options]\n\n"
+              << opts
+              << "\nReads the stream kumite:MATCH (a primary or any replica) from its latest snapshot, or from\n"
+                 "frame 0 with --from-start, and ends with the players' line: frame=<N> hash=<16 hex digits> score=<a>:<b>\n"
+                 "exit codes: 0 watched to the end (or to --frames), 2 bad command line, 3 bad data,\n"
+                 "            5 not a match stream or nothing came, 6 the stream was lost before the end, 130 interrupted\n";
+    return 0;
+  }
+  RedisSpectateOptions p;
+  p.config.url = vm["address"].as<std::string>();
+  try {
+    parseRedisUrl(p.config.url);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  if (!vm.count("headless"))
+    throw UsageError("watching a Redis stream runs headless in this build: add --headless (the window spectates a host: HOST[:PORT])");
+  p.config.from_start = vm.count("from-start") > 0;
+  p.config.stall_ms = vm["stall-ms"].as<int>();
+  if (p.config.stall_ms < 100 || p.config.stall_ms > 600000) throw UsageError("--stall-ms must be 100 to 600000");
+  p.config.timeout_ms = vm["timeout-ms"].as<int>();
+  if (p.config.timeout_ms != 0 && (p.config.timeout_ms < 200 || p.config.timeout_ms > 86'400'000))
+    throw UsageError("--timeout-ms must be 0 or 200 to 86400000");
+  if (vm.count("frames")) {
+    const long long n = vm["frames"].as<long long>();
+    if (n < 1 || n > 100'000'000) throw UsageError("--frames must be between 1 and 100000000");
+    p.stop_frame = static_cast<std::uint32_t>(n);
+  }
+  if (vm.count("json")) p.json = vm["json"].as<std::string>();
+  p.quiet = vm.count("quiet") > 0;
+  const Model model = loadModelFrom(vm);
+
+  // SIGINT/SIGTERM end the run cleanly (summary and final line), never mid-write.
+  sigset_t stop;
+  sigemptyset(&stop);
+  sigaddset(&stop, SIGINT);
+  sigaddset(&stop, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop, nullptr);
+  RedisSpectatorSession session(model, p.config);
+  const auto print = [&] {
+    for (const SessionEvent& e : session.pollEvents())
+      if (!p.quiet && e.kind != SessionEvent::Kind::Hit) std::fprintf(stderr, "kumite spectate: %s\n", e.text.c_str());
+  };
+  bool stopped = false, interrupted = false;
+  auto last = std::chrono::steady_clock::now();
+  while (!session.finished()) {
+    sigset_t pending;
+    sigpending(&pending);
+    if (sigismember(&pending, SIGINT) || sigismember(&pending, SIGTERM)) {
+      int sig = 0;
+      sigwait(&stop, &sig);
+      interrupted = true;
+      session.quit("interrupted");
+      break;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    session.update(std::chrono::duration<double>(now - last).count());
+    last = now;
+    print();
+    if (p.stop_frame > 0 && session.current().frame >= p.stop_frame && !session.finished()) {
+      stopped = true;
+      session.quit("left after frame " + std::to_string(session.current().frame));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  print();
+  const RedisSpectatorSummary s = session.summary();
+  const MatchState& end = session.current();
+  if (!s.started) {
+    std::fprintf(stderr, "kumite spectate: %s\n", s.reason.c_str());
+    return interrupted ? 130 : 5;
+  }
+  std::cout << summaryText(s, p.config.url);
+  if (!p.json.empty()) writeFile(p.json, summaryJson(s, end, model, p.config.url));
+  std::printf("frame=%u hash=%s score=%d:%d\n", end.frame, hashHex(end.hash(model)).c_str(), end.fighters[0].score,
+              end.fighters[1].score);
+  std::fflush(stdout);
+  if (interrupted) return 130;
+  return s.complete || stopped ? 0 : 6;
+}
+
+}  // namespace kumite::app
