@@ -10,6 +10,7 @@
 #include "kumite/sim/errors.h"
 #include "kumite/version.h"
 #include "peer_main.h"
+#include "redis_spectate_main.h"
 #if KUMITE_HAS_CLIENT
 #include "client/client_main.h"
 #endif
@@ -24,10 +25,20 @@ struct Command {
   int (*run)(const std::vector<std::string>&);
 };
 
+// Watching a Redis stream is the spectator mode this build has; anything else is refused
+// with the form it takes.
+int runSpectate(const std::vector<std::string>& args) {
+  bool help = false;
+  for (const auto& a : args) help |= a == "--help" || a == "-h";
+  if (help || kumite::app::isRedisSpectate(args)) return kumite::app::runRedisSpectate(args);
+  throw kumite::app::UsageError("kumite spectate needs a stream address: kumite spectate redis://HOST[:PORT]/MATCH --headless");
+}
+
 const std::vector<Command>& commands() {
   static const std::vector<Command> kCommands = {
       {"host", "host [--port P] [--headless --ai LEVEL]", "internet play: wait for a joiner", kumite::app::runPeer},
       {"join", "join HOST[:PORT] [--headless --ai LEVEL]", "internet play: join a host", kumite::app::runPeer},
+      {"spectate", "spectate redis://HOST[:PORT]/MATCH --headless", "watch a match published to Redis", runSpectate},
   };
   return kCommands;
 }

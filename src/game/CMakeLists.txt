@@ -31,5 +31,7 @@ add_library(kumite_redis STATIC
   redis_connection.cpp
   redis_publisher.cpp
   redis_reader.cpp
+  redis_spectator_session.cpp
   redis_url.cpp)
-target_link_libraries(kumite_redis PUBLIC kumite_stream PkgConfig::HIREDIS Threads::Threads PRIVATE kumite_internal)
+target_link_libraries(kumite_redis PUBLIC kumite_stream kumite_peer PkgConfig::HIREDIS Threads::Threads  # kumite_peer: recordEndName
+                      PRIVATE kumite_internal)
