@@ -31,6 +31,7 @@ add_test(NAME "app: kumite command line" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR
 add_subdirectory(net)
 add_subdirectory(game)
 add_subdirectory(stream)
+add_subdirectory(replay)
 add_test(NAME "netcond: command line" COMMAND bash ${PROJECT_SOURCE_DIR}/tools/netcond/cli_test.sh $<TARGET_FILE:kumite-netcond>)
 add_test(NAME "bench: kumite-bench command line" COMMAND bash ${PROJECT_SOURCE_DIR}/tools/bench/cli_test.sh $<TARGET_FILE:kumite-bench>)
 # The wire decoder's libFuzzer target needs clang: the script builds it in its own folder

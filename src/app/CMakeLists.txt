@@ -1,8 +1,8 @@
 add_library(kumite_cli STATIC cli.cpp)
 target_link_libraries(kumite_cli PUBLIC kumite_sim Boost::program_options)
 
-add_executable(kumite main.cpp headless.cpp peer_main.cpp)
-target_link_libraries(kumite PRIVATE kumite_cli kumite_game kumite_peer)
+add_executable(kumite main.cpp headless.cpp peer_main.cpp replay_main.cpp)
+target_link_libraries(kumite PRIVATE kumite_cli kumite_game kumite_peer kumite_replay)
 if(KUMITE_BUILD_CLIENT)
   target_link_libraries(kumite PRIVATE kumite_client)
   target_compile_definitions(kumite PRIVATE KUMITE_HAS_CLIENT=1)

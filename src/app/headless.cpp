@@ -2,9 +2,11 @@
 
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "cli.h"
+#include "game/record_keeper.h"
 #include "kumite/game/local_session.h"
 #include "kumite/sim/hash.h"
 #include "kumite/sim/scenario.h"
@@ -25,7 +27,8 @@ int runHeadless(const std::vector<std::string>& args) {
       "progress", "show progress on stderr even when it is not a terminal")("quiet", "no progress output")(
       "ai", po::value<int>()->value_name("LEVEL"), "AI against AI: both fighters commanded by the AI at LEVEL (1-3), moved by the planner")(
       "ai2", po::value<int>()->value_name("LEVEL"), "with --ai: the second fighter's level (default: the same)")(
-      "threads", po::value<int>()->default_value(0)->value_name("N"), "planner threads (0: all cores); results do not depend on it");
+      "threads", po::value<int>()->default_value(0)->value_name("N"), "planner threads (0: all cores); results do not depend on it")(
+      "record", po::value<std::string>()->value_name("FILE"), "save the match record to FILE (play it with 'kumite replay FILE')");
   addDataOption(opts);
   const auto vm = parseArgs(args, opts);
   if (vm.count("help")) {
@@ -45,6 +48,17 @@ int runHeadless(const std::vector<std::string>& args) {
   }
 
   Progress progress("frames", static_cast<std::uint64_t>(frames), !vm.count("quiet") && (vm.count("progress") || stderrIsTerminal()));
+  // --record: the same record a window keeps, saved when the run ends however it ends.
+  std::unique_ptr<RecordKeeper> keeper;
+  const auto makeKeeper = [&](std::array<std::string, 2> names) {
+    if (!vm.count("record")) return;
+    RecorderSetup rs;
+    rs.names = std::move(names);
+    rs.seed = seed;
+    rs.start_distance = distance;
+    keeper = std::make_unique<RecordKeeper>(model, rs, RecordDestinations{vm["record"].as<std::string>(), std::nullopt},
+                                            [](const std::string& m) { std::fprintf(stderr, "kumite: %s\n", m.c_str()); });
+  };
   std::vector<Hit> hits;
   MatchState end;
   if (vm.count("ai")) {
@@ -61,7 +75,9 @@ int runHeadless(const std::vector<std::string>& args) {
     cfg.start_distance = distance;
     cfg.threads = threads;
     cfg.wall_clock_cap = false;  // budgets in generations: the same line on every run
+    makeKeeper({"AI level " + std::to_string(level), "AI level " + std::to_string(level2)});
     LocalSession session(model, cfg);
+    if (keeper) session.setObserver(keeper.get());
     for (long long i = 0; i < frames && session.current().result == MatchResult::Running; ++i) {
       session.stepBlocking();
       for (const auto& e : session.pollEvents())
@@ -69,16 +85,23 @@ int runHeadless(const std::vector<std::string>& args) {
       progress.update(static_cast<std::uint64_t>(i + 1));
     }
     end = session.current();
+    if (keeper) keeper->keep(RecordEnd::FrameLimit, "stopped after frame " + std::to_string(end.frame));
+    session.setObserver(nullptr);
   } else {
     World world(model);
     world.load(initialState(model, distance));
+    makeKeeper({std::string(scenarioName(*scenario)) + " 1", std::string(scenarioName(*scenario)) + " 2"});
+    if (keeper) keeper->started(world.save(), 1.0, false);
     for (long long i = 0; i < frames && world.result() == MatchResult::Running; ++i) {
       const std::uint32_t f = world.frame();
-      const FrameEvents ev = world.step(scenarioAction(model, *scenario, seed, 0, f), scenarioAction(model, *scenario, seed, 1, f));
+      const std::array<Action, 2> a{scenarioAction(model, *scenario, seed, 0, f), scenarioAction(model, *scenario, seed, 1, f)};
+      const FrameEvents ev = world.step(a[0], a[1]);
+      if (keeper) keeper->stepped(a, {}, world.save());
       hits.insert(hits.end(), ev.hits.begin(), ev.hits.end());
       progress.update(static_cast<std::uint64_t>(i + 1));
     }
     end = world.save();
+    if (keeper) keeper->keep(RecordEnd::FrameLimit, "stopped after frame " + std::to_string(end.frame));
   }
   progress.finish();
   const std::string hash = hashHex(end.hash(model));

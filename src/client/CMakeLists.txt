@@ -21,9 +21,12 @@ add_library(kumite_client STATIC
   hit_sound.cpp
   hud.cpp
   input_event.cpp
+  instant_replay_mode.cpp
   interpolate.cpp
   palette.cpp
   picking.cpp
+  replay_mode.cpp
+  replay_window.cpp
   scene_renderer.cpp
   screenshot.cpp
   script.cpp
@@ -31,5 +34,5 @@ add_library(kumite_client STATIC
 # Headers are included as "client/...", "app/cli.h": the src/ folder is the include root.
 target_include_directories(kumite_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(kumite_client
-  PUBLIC kumite_sim kumite_game kumite_cli sfml-graphics sfml-window sfml-system sfml-audio
+  PUBLIC kumite_sim kumite_game kumite_replay kumite_cli sfml-graphics sfml-window sfml-system sfml-audio
   PRIVATE OpenGL::GL X11::X11)

@@ -90,6 +90,7 @@ ClientApp::~ClientApp() = default;
 void ClientApp::input(const InputEvent& e) {
   if (e.kind == InputKind::MouseMove || e.kind == InputKind::MouseDown || e.kind == InputKind::MouseUp) mouse_ = {e.x, e.y};
   if (e.kind == InputKind::Resized) window_.setView(sf::View(sf::FloatRect(0, 0, float(e.x), float(e.y))));
+  if (mode_ && e.kind != InputKind::Resized && e.kind != InputKind::Closed && mode_->handle(e, controls_.viewport())) return;
   controls_.handle(e);
 }
 
@@ -102,7 +103,9 @@ void ClientApp::refreshView(double blend) {
   // chest height, so both stay in view as the camera turns.
   Eigen::Vector3d pivot = mine + 0.35 * (theirs - mine);
   pivot.z() = 1.2;
-  camera_.follow(pivot, view_.fighterFrame(me).linear().col(0));
+  Eigen::Vector3d forward = view_.fighterFrame(me).linear().col(0);
+  if (mode_) mode_->placeCamera(pivot, forward);
+  camera_.follow(pivot, forward);
 }
 
 void ClientApp::drainSessionEvents(double wall_now) {
@@ -144,11 +147,12 @@ void ClientApp::report() const {
   const int me = session_.localFighter();
   std::printf(
       "script frame=%u left=%s right=%s rail=%g yaw=%.1f pitch=%.1f distance=%.2f view=%s speed=%.2f paused=%d help=%d "
-      "overlay=%d muted=%d score=%d:%d result=%s\n",
+      "overlay=%d muted=%d score=%d:%d result=%s%s\n",
       s.frame, taskWord(tasks[0]).c_str(), taskWord(tasks[1]).c_str(), controls_.rail(), a.yaw * 180 / std::numbers::pi,
       a.pitch * 180 / std::numbers::pi, a.distance, viewName(camera_.view()), session_.gameSpeed(), session_.paused() ? 1 : 0,
       controls_.ui().help ? 1 : 0, controls_.ui().overlay ? 1 : 0, controls_.ui().muted ? 1 : 0,
-      s.fighters[static_cast<std::size_t>(me)].score, s.fighters[static_cast<std::size_t>(1 - me)].score, resultName(s.result));
+      s.fighters[static_cast<std::size_t>(me)].score, s.fighters[static_cast<std::size_t>(1 - me)].score, resultName(s.result),
+      mode_ ? mode_->reportFields().c_str() : "");
   std::fflush(stdout);
 }
 
@@ -173,7 +177,7 @@ void ClientApp::runCommand(const ScriptCommand& c) {
 void ClientApp::advanceScriptClock(double idle_frames) {
   idle_frames_ += idle_frames;
   const auto clock = static_cast<std::uint32_t>(session_.current().frame + static_cast<std::uint32_t>(idle_frames_));
-  script_clock_ = std::max(script_clock_, clock);
+  script_clock_ = std::max(script_clock_, mode_ ? mode_->scriptClock(clock) : clock);
 }
 
 void ClientApp::runScript() {
@@ -233,6 +237,7 @@ void ClientApp::render() {
   window_.pushGLStates();
   window_.setView(sf::View(sf::FloatRect(0, 0, float(vp.width), float(vp.height))));
   hud_.draw(window_, hud);
+  if (mode_) mode_->draw(window_, vp);
   window_.popGLStates();
 }
 
@@ -256,6 +261,7 @@ int ClientApp::play() {
     pollWindow(true);
     runScript();
     controls_.update(dt);
+    if (mode_) mode_->tick(dt);
     const bool still = session_.paused() || session_.current().result != MatchResult::Running;
     session_.update(dt);
     advanceScriptClock(still ? dt * session_.gameSpeed() / model_.paper.dt : 0);
@@ -278,7 +284,7 @@ int ClientApp::play() {
 }
 
 int ClientApp::runFrames(long long frames) {
-  if (!stepper_) throw std::logic_error("runFrames needs a LocalSession");
+  if (!stepper_ && !mode_) throw std::logic_error("runFrames needs a LocalSession or a mode that drives the match");
   advanceScriptClock(0);
   for (long long i = 0;; ++i) {
     pollWindow(false);
@@ -290,10 +296,13 @@ int ClientApp::runFrames(long long frames) {
     const double dt = model_.paper.dt / std::max(0.01, session_.gameSpeed());
     wall_ += dt;
     controls_.update(dt);
-    if (!session_.paused() && session_.current().result == MatchResult::Running)
+    if (mode_ && mode_->drive(dt)) {
+      // the mode moved the match (a replay)
+    } else if (stepper_ && !session_.paused() && session_.current().result == MatchResult::Running) {
       stepper_->stepBlocking();
-    else
+    } else {
       idle_frames_ += 1;
+    }
     advanceScriptClock(0);
     drainSessionEvents(wall_);
     effects_.update(dt);

@@ -22,6 +22,7 @@
 #include "client/picking.h"
 #include "client/scene_renderer.h"
 #include "client/script.h"
+#include "client/window_mode.h"
 #include "kumite/game/local_session.h"
 
 namespace kumite::client {
@@ -44,6 +45,8 @@ class ClientApp {
   /// Steps `frames` frames deterministically (paused or finished frames count without
   /// stepping), runs the script, writes the --screenshot; returns the exit code.
   int runFrames(long long frames);
+  /// Adds a mode (replay timeline, instant replay; it outlives the window), or none.
+  void setMode(WindowMode* mode) { mode_ = mode; }
 
  private:
   void input(const InputEvent& e);
@@ -59,6 +62,7 @@ class ClientApp {
 
   Session& session_;
   LocalSession* stepper_;
+  WindowMode* mode_ = nullptr;
   const Model& model_;
   ClientOptions options_;
   Palette palette_;

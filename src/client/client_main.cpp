@@ -1,6 +1,7 @@
 #include "client/client_main.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include "app/cli.h"
@@ -9,7 +10,11 @@
 #include "client/display_check.h"
 #include "client/help_text.h"
 #include "client/hit_sound.h"
+#include "client/instant_replay_mode.h"
 #include "client/script.h"
+#include "game/instant_replay.h"
+#include "game/record_keeper.h"
+#include "game/replay_folder.h"
 #include "kumite/game/local_session.h"
 
 namespace kumite::client {
@@ -21,7 +26,9 @@ void printHelp(const ClientOptions& o) {
                "       kumite --headless --help  a match without a window\n\n"
             << o.help_text << "\ncontrols (also on the Esc screen):\n";
   for (const auto& [input, action] : controlsHelp(o.swap_buttons)) std::cout << "  " << input << ": " << action << "\n";
-  std::cout << "\nexit codes: 0 done, 1 error, 2 bad command line or script, 3 bad data, 4 no display\n";
+  std::cout << "\nEvery match is kept in " << (replayFolder() ? replayFolder()->string() : std::string("$XDG_DATA_HOME/kumite/replays"))
+            << " (the last " << kKeptReplays << "); play one with 'kumite replay FILE'.\n"
+            << "\nexit codes: 0 done, 1 error, 2 bad command line or script, 3 bad data, 4 no display\n";
 }
 
 std::vector<ScriptCommand> scriptOf(const ClientOptions& o) {
@@ -79,9 +86,27 @@ int runClient(const std::vector<std::string>& args) {
   // Stepped runs (--frames, screenshots, tests) plan by generations only, so every run of the
   // same command shows the same frames; live play caps planning by wall time instead.
   config.wall_clock_cap = !o.frames.has_value();
+  // Every match is recorded: kept in the replays folder (and --record FILE), and read back
+  // by the instant replay.
+  const std::string opponent = "AI level " + std::to_string(o.ai_level);
+  RecorderSetup rs;
+  const char* user = std::getenv("USER");
+  rs.names = {user && *user ? user : "player", opponent};
+  rs.seed = o.seed;
+  rs.start_distance = o.distance;
+  rs.recorder = 0;
+  RecordKeeper keeper(model, rs, {o.record, replayFolder()}, [](const std::string& m) { std::fprintf(stderr, "kumite: %s\n", m.c_str()); });
   LocalSession session(model, config);
-  ClientApp app(session, &session, sounds, o, std::move(script), "AI level " + std::to_string(o.ai_level));
-  return o.frames ? app.runFrames(*o.frames) : app.play();
+  session.setObserver(&keeper);
+  InstantReplaySession shown(session, keeper.recorder());
+  shown.setAutoReplay(o.replay_hits);
+  InstantReplayMode mode(shown, palette(o.palette));
+  ClientApp app(shown, &session, sounds, o, std::move(script), opponent);
+  app.setMode(&mode);
+  const int code = o.frames ? app.runFrames(*o.frames) : app.play();
+  keeper.keep(RecordEnd::Quit, "the player closed the window");
+  session.setObserver(nullptr);
+  return code;
 }
 
 }  // namespace kumite::client

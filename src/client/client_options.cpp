@@ -40,7 +40,10 @@ ClientOptions parseClientOptions(const std::vector<std::string>& args) {
       "after --frames frames, write the window to PATH (PNG) and exit")(
       "frames", po::value<long long>()->value_name("N"),
       "step N frames as fast as the planners allow (deterministic) and exit; --screenshot is written at the end (default 0)")(
-      "script", po::value<std::string>()->value_name("FILE"), "replay synthetic input from FILE (see src/client/script.h)");
+      "script", po::value<std::string>()->value_name("FILE"), "replay synthetic input from FILE (see src/client/script.h)")(
+      "record", po::value<std::string>()->value_name("FILE"),
+      "also save the match record to FILE (every match is kept in the replays folder anyway)")(
+      "replay-hits", "after each of your scoring hits, replay the last 3 s at normal speed (key I does it on demand)");
   app::addDataOption(opts);
   const auto vm = app::parseArgs(args, opts);
 
@@ -80,6 +83,11 @@ ClientOptions parseClientOptions(const std::vector<std::string>& args) {
     o.frames = 0;
   }
   if (vm.count("script")) o.script = vm["script"].as<std::string>();
+  if (vm.count("record")) {
+    o.record = vm["record"].as<std::string>();
+    if (o.record.empty()) throw app::UsageError("--record needs a file name");
+  }
+  o.replay_hits = vm.count("replay-hits") > 0;
   if (vm.count("data")) o.data = vm["data"].as<std::string>();
   return o;
 }

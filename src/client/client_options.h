@@ -32,6 +32,8 @@ struct ClientOptions {
   std::string screenshot;           ///< write a PNG here after the frames (empty: none)
   std::optional<long long> frames;  ///< step this many frames deterministically, then exit
   std::string script;               ///< synthetic input events (empty: none)
+  std::string record;               ///< also save the match record here (empty: only the replays folder)
+  bool replay_hits = false;         ///< an instant replay after each of the player's scoring hits
   std::optional<std::string> data;  ///< --data DIR
   std::string help_text;            ///< the option list, for --help
 };

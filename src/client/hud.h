@@ -65,6 +65,11 @@ class Hud {
   bool hasFont() const { return has_font_; }
   /// Draws `in` with SFML onto `target` (its view must map pixels 1:1).
   void draw(sf::RenderTarget& target, const HudInput& in) const;
+  /// Draws one line of text in the HUD's font (`align` 0 left, 0.5 centred, 1 right).
+  void label(sf::RenderTarget& target, const std::string& s, float x, float y, unsigned size, const Rgb& c, bool bold = false,
+             float align = 0) const {
+    text(target, s, x, y, size, c, bold, align);
+  }
 
  private:
   void text(sf::RenderTarget& t, const std::string& s, float x, float y, unsigned size, const Rgb& c, bool bold = false,

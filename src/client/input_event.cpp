@@ -80,7 +80,7 @@ std::optional<sf::Keyboard::Key> keyFromName(const std::string& name) {
     const int k = std::stoi(n.substr(1));
     if (k >= 1 && k <= 15) return static_cast<sf::Keyboard::Key>(sf::Keyboard::F1 + (k - 1));
   }
-  static const std::array<std::pair<const char*, sf::Keyboard::Key>, 14> named{{
+  static const std::array<std::pair<const char*, sf::Keyboard::Key>, 18> named{{
       {"ESC", sf::Keyboard::Escape},
       {"ESCAPE", sf::Keyboard::Escape},
       {"SPACE", sf::Keyboard::Space},
@@ -95,6 +95,10 @@ std::optional<sf::Keyboard::Key> keyFromName(const std::string& name) {
       {"MINUS", sf::Keyboard::Subtract},
       {"SHIFT", sf::Keyboard::LShift},
       {"TAB", sf::Keyboard::Tab},
+      {"HOME", sf::Keyboard::Home},
+      {"END", sf::Keyboard::End},
+      {",", sf::Keyboard::Comma},
+      {".", sf::Keyboard::Period},
   }};
   for (const auto& [k, v] : named)
     if (n == k) return v;

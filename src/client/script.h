@@ -26,7 +26,7 @@
 //   frame N quit                                   end the run
 //
 // Blank lines and '#' comments are ignored. Key names: A-Z, 0-9, F1-F15, Esc, Space, Enter,
-// Up, Down, Left, Right, Tab, Shift, + (or Plus), - (or Minus).
+// Up, Down, Left, Right, Tab, Shift, Home, End, ',', '.', + (or Plus), - (or Minus).
 
 #include <SFML/Window/Keyboard.hpp>
 #include <SFML/Window/Mouse.hpp>

@@ -3,17 +3,16 @@ target_link_libraries(kumite_game PUBLIC kumite_control)
 
 # The peer backend (issue 5): lockstep over ENet. Its internal headers are included as
 # "game/...", so the src/ folder is an include root; it needs the net library (wire format,
-# transport) on top of the game layer.
+# transport) on top of the game layer, and the replay library to save its match record.
 add_library(kumite_peer STATIC
   hash_checks.cpp
   lockstep.cpp
-  match_record.cpp
   peer_link.cpp
   peer_planner.cpp
   peer_session.cpp
   peer_sync.cpp)
 target_include_directories(kumite_peer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(kumite_peer PUBLIC kumite_game kumite_net)
+target_link_libraries(kumite_peer PUBLIC kumite_game kumite_net kumite_replay)
 
 # The match stream (spectators, Redis fan-out, match records, replays): its codec, the
 # follower that turns entries back into states, and the builder that cuts a match into
@@ -25,3 +24,21 @@ add_library(kumite_stream STATIC
 target_include_directories(kumite_stream PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(kumite_stream PUBLIC kumite_game kumite_net)
 
+# Match records and replays (issue 11): the record file (version 2 is the match stream in a
+# file; version 1 is still read), the recorder and keeper every mode saves through, the
+# replay backend with its seeking, the re-simulation that checks a record, and the instant
+# replay.
+add_library(kumite_replay STATIC
+  instant_replay.cpp
+  match_record.cpp
+  match_recorder.cpp
+  record_file.cpp
+  record_keeper.cpp
+  replay_folder.cpp
+  replay_player.cpp
+  replay_session.cpp
+  replay_timeline.cpp
+  replay_verify.cpp)
+target_include_directories(kumite_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(kumite_replay PUBLIC kumite_stream)
+target_compile_definitions(kumite_replay PRIVATE KUMITE_PROGRAM_VERSION="kumite ${PROJECT_VERSION}")

@@ -47,6 +47,7 @@ struct LocalSession::Impl {
   std::array<std::vector<Action>, 2> shared;  // each fighter's last shared prediction
   std::vector<SessionEvent> events;
   SessionStatus status;
+  FrameObserver* observer = nullptr;
   double accum = 0, speed;
   bool is_paused = false, waiting_counted = false;
   int task_frames;
@@ -91,6 +92,7 @@ struct LocalSession::Impl {
     rail = {};
     shared = {};
     accum = 0;
+    if (observer) observer->started(cur, speed, is_paused);
     launch();
   }
 
@@ -169,6 +171,7 @@ struct LocalSession::Impl {
     prev = cur;
     cur = world.save();
     shared = r.prediction;
+    if (observer) observer->stepped(r.action, tasks, cur);
     status.planner.last_ms = r.stats[static_cast<std::size_t>(config.local_fighter)].ms;
     status.planner.generations = r.stats[static_cast<std::size_t>(config.local_fighter)].generations;
     status.planner.generations_budget = budgetFor(config.local_fighter).generations;
@@ -250,10 +253,21 @@ void LocalSession::setRail(double fraction) {
   impl_->rail[static_cast<std::size_t>(impl_->config.local_fighter)] = std::clamp(fraction, -1.0, 1.0);
 }
 
-void LocalSession::setPaused(bool p) { impl_->is_paused = p; }
+void LocalSession::setPaused(bool p) {
+  if (p != impl_->is_paused && impl_->observer) impl_->observer->control(impl_->cur.frame, impl_->speed, p);
+  impl_->is_paused = p;
+}
 bool LocalSession::paused() const { return impl_->is_paused; }
 void LocalSession::setGameSpeed(double speed) {
-  if (!std::isnan(speed)) impl_->speed = std::clamp(speed, 0.12, 1.0);
+  if (std::isnan(speed)) return;
+  speed = std::clamp(speed, 0.12, 1.0);
+  if (speed != impl_->speed && impl_->observer) impl_->observer->control(impl_->cur.frame, speed, impl_->is_paused);
+  impl_->speed = speed;
+}
+
+void LocalSession::setObserver(FrameObserver* observer) {
+  impl_->observer = observer;
+  if (observer) observer->started(impl_->cur, impl_->speed, impl_->is_paused);
 }
 double LocalSession::gameSpeed() const { return impl_->speed; }
 

@@ -94,6 +94,7 @@ void PeerSession::Impl::remember(const MatchState& s) {
   while (!recent.empty() && recent.back().frame >= s.frame) recent.pop_back();  // a replay rewrites history
   recent.push_back(s);
   while (recent.size() > kRecentStates) recent.pop_front();
+  if (!config.record_path.empty() && s.frame % kRecordKeyframeInterval == 0) keyframes[s.frame] = s;
 }
 
 void PeerSession::Impl::start(const net::LinkEvent& e) {

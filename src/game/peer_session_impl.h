@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <deque>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -14,6 +15,7 @@
 
 #include "game/hash_checks.h"
 #include "game/match_record.h"
+#include "game/record_file.h"
 #include "game/peer_link.h"
 #include "game/peer_planner.h"
 #include "kumite/game/peer_session.h"
@@ -63,6 +65,7 @@ struct PeerSession::Impl {
   double plan_ms = 0, plan_dev_ms = 0;  // smoothed planning time and its mean deviation
   std::set<std::uint32_t> hash_requests, sent_hashes;
   std::vector<MatchRecord::Desync> desyncs;
+  std::map<std::uint32_t, MatchState> keyframes;  // with --record: the states the record's keyframes hold
   std::optional<std::uint32_t> open_frame;
   PeerClock::time_point open_since;
   double correction_ms_sum = 0, correction_frames_sum = 0;

@@ -294,7 +294,7 @@ void PeerSession::Impl::saveRecord() {
   r.agreed = sum.agreed;
   r.reason = sum.reason;
   try {
-    r.save(config.record_path);
+    kumite::saveRecord(config.record_path, recordOfNetworkMatch(model, r, keyframes));  // the version-2 file, written atomically
     message("match record saved to " + config.record_path);
   } catch (const std::exception& e) {
     message(std::string("could not save the match record: ") + e.what());

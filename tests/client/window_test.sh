@@ -28,6 +28,7 @@ for _ in $(seq 100); do
 done
 [[ -s $scratch/display ]] || { echo "FAIL: Xvfb did not start: $(cat "$scratch/xvfb.err")"; exit 1; }
 export DISPLAY=":$(head -1 "$scratch/display")"
+export XDG_DATA_HOME="$scratch/xdg"  # the window keeps its matches there, not in the real home
 
 # The window is 960x540 (s = 0.75 of the 720-line layout). Regions are x0 y0 x1 y1.
 size=960x540

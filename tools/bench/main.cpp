@@ -11,6 +11,7 @@
 #include "bench_cmaes.h"
 #include "bench_control.h"
 #include "bench_physics.h"
+#include "bench_replay.h"
 #include "kumite/sim/errors.h"
 
 namespace {
@@ -25,6 +26,7 @@ const std::map<std::string, std::pair<Bench, const char*>>& benches() {
       {"planner", {kumite::bench::runPlannerBench, "planning ms per frame at the paper's budget, 1 and 2 threads"}},
       {"quality", {kumite::bench::runQualityBench, "Move and Punch quality over seeded trials"}},
       {"ai", {kumite::bench::runAiBench, "round robin of the AI levels"}},
+      {"seek", {kumite::bench::runSeekBench, "replay seek ms anywhere in a 100-point match, with and without keyframes"}},
   };
   return kBenches;
 }

@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 
+#include "kumite/game/frame_observer.h"
 #include "kumite/game/session.h"
 
 namespace kumite {
@@ -50,6 +51,10 @@ class LocalSession final : public Session {
   /// Blocks until the planners have finished the frame under way and steps it, ignoring the
   /// clock (tests and screenshots: deterministic progress). Returns false once the match is over.
   bool stepBlocking();
+  /// Tells `observer` (null: nobody) about every start, stepped frame and speed or pause
+  /// change from now on, starting with started() for the current state. It must outlive
+  /// the session or be replaced first.
+  void setObserver(FrameObserver* observer);
 
  private:
   struct Impl;
