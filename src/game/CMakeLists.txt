@@ -6,8 +6,9 @@ target_link_libraries(kumite_game PUBLIC kumite_control)
 # transport) on top of the game layer, and the replay library to save its match record.
 add_library(kumite_peer STATIC
   hash_checks.cpp
-  lockstep.cpp
+  hud_tasks.cpp
   peer_link.cpp
+  peer_match.cpp
   peer_planner.cpp
   peer_session.cpp
   peer_sync.cpp)

@@ -169,7 +169,16 @@ namespace {
 
 // The stream of a version-1 record; with `model`, snapshots of the start and of `keyframes`
 // (batches are cut at them).
-Record convertV1(const MatchRecord& v1, const Model* model, const std::map<std::uint32_t, MatchState>& keyframes) {
+// A task the stream can carry (a Move target further than the codec allows is shown as guard).
+Task streamable(const Task& t) {
+  if (t.kind == TaskKind::Move && t.position.cwiseAbs().maxCoeff() > kMaxStreamTaskPosition) return Task{};
+  if (t.kind == TaskKind::Punch && t.target != HitTarget::Head && t.target != HitTarget::Chest) return Task{};
+  if (t.kind != TaskKind::Punch && t.target != HitTarget::None) return Task{};
+  return t;
+}
+
+Record convertV1(const MatchRecord& v1, const Model* model, const std::map<std::uint32_t, MatchState>& keyframes,
+                 std::span<const std::array<FighterTasks, 2>> tasks) {
   Record rec;
   rec.version = 1;
   rec.model_hash = v1.model_hash;
@@ -209,7 +218,13 @@ Record convertV1(const MatchRecord& v1, const Model* model, const std::map<std::
     if (model && next_key != keyframes.end() && next_key->first > first) end = std::min<std::size_t>(end, next_key->first);
     StreamFrames batch;
     batch.first_frame = static_cast<std::uint32_t>(first);
-    for (std::size_t f = first; f < end; ++f) batch.frames.push_back({v1.actions[f], {}});
+    for (std::size_t f = first; f < end; ++f) {
+      StreamFrame frame{v1.actions[f], {}};
+      if (f < tasks.size())
+        for (std::size_t i = 0; i < 2; ++i)
+          for (std::size_t hand = 0; hand < 2; ++hand) frame.tasks[i][hand] = streamable(tasks[f][i][hand]);
+      batch.frames.push_back(frame);
+    }
     rec.entries.emplace_back(std::move(batch));
     first = end;
   }
@@ -228,10 +243,11 @@ Record convertV1(const MatchRecord& v1, const Model* model, const std::map<std::
 
 }  // namespace
 
-Record recordFromV1(const MatchRecord& v1) { return convertV1(v1, nullptr, {}); }
+Record recordFromV1(const MatchRecord& v1) { return convertV1(v1, nullptr, {}, {}); }
 
-Record recordOfNetworkMatch(const Model& model, const MatchRecord& match, const std::map<std::uint32_t, MatchState>& keyframes) {
-  Record r = convertV1(match, &model, keyframes);
+Record recordOfNetworkMatch(const Model& model, const MatchRecord& match, const std::map<std::uint32_t, MatchState>& keyframes,
+                            std::span<const std::array<FighterTasks, 2>> tasks) {
+  Record r = convertV1(match, &model, keyframes, tasks);
   r.version = kRecordVersion;
   r.program_version = programVersion();
   return r;

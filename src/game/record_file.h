@@ -84,7 +84,9 @@ Record recordFromV1(const MatchRecord& v1);
 /// seeks fast. The Hash entries are the host's hashes as the players exchanged them and the
 /// End the peer's own, so a re-simulation checks against the match itself. Costs no
 /// simulation (a peer saves it at the end of a match of any length).
-Record recordOfNetworkMatch(const Model& model, const MatchRecord& match, const std::map<std::uint32_t, MatchState>& keyframes);
+/// `tasks` (optional, one per action) are both players' HUD tasks of each frame.
+Record recordOfNetworkMatch(const Model& model, const MatchRecord& match, const std::map<std::uint32_t, MatchState>& keyframes,
+                            std::span<const std::array<FighterTasks, 2>> tasks = {});
 
 /// Writes `bytes` to `path` through a temporary file and a rename (the one rule for every
 /// file a match leaves). Throws std::runtime_error naming the path.
