@@ -2,6 +2,7 @@
 
 #include <SFML/Graphics/RectangleShape.hpp>
 #include <algorithm>
+#include <cstdio>
 
 namespace kumite::client {
 
@@ -17,6 +18,11 @@ bool InstantReplayMode::handle(const InputEvent& e, const Viewport&) {
       session_.stopReplay();
     else if (session_.startReplay())
       ++replays_;
+    return true;
+  }
+  if (e.key >= sf::Keyboard::F5 && e.key <= sf::Keyboard::F7 && !session_.replaying()) {
+    // The match summary's offer: its hardest hits again at normal speed.
+    if (session_.replayHit(static_cast<std::size_t>(e.key - sf::Keyboard::F5))) ++replays_;
     return true;
   }
   if (e.key == sf::Keyboard::Escape && session_.replaying()) {
@@ -44,9 +50,25 @@ std::uint32_t InstantReplayMode::scriptClock(std::uint32_t window_clock) const {
 }
 
 void InstantReplayMode::draw(sf::RenderTarget& t, const Viewport& v) {
-  if (!session_.replaying()) return;
   const float s = std::max(0.6f, float(v.height) / 720.f);
   const float W = float(v.width);
+  const auto& hits = session_.hardestHits();
+  if (!session_.replaying() && session_.live().current().result != MatchResult::Running && !hits.empty()) {
+    // Below the match-over panel: the hardest hits, to watch again at normal speed.
+    const float y = float(v.height) / 2 + 126 * s;
+    sf::RectangleShape panel({560 * s, (34 + 22 * float(hits.size())) * s});
+    panel.setPosition(W / 2 - 280 * s, y);
+    panel.setFillColor(sf::Color(12, 14, 24, 225));
+    t.draw(panel);
+    hud_.label(t, "watch again at normal speed:", W / 2, y + 6 * s, unsigned(15 * s), palette_.text, true, 0.5f);
+    for (std::size_t i = 0; i < hits.size(); ++i) {
+      char line[128];
+      std::snprintf(line, sizeof line, "F%zu: %s, %d points at %.1f m/s (%.1f s)", 5 + i, hits[i].fighter == session_.localFighter() ? "your hit" : "their hit",
+                    hits[i].points, hits[i].speed, hits[i].frame * session_.model().paper.dt);
+      hud_.label(t, line, W / 2, y + (28 + 22 * float(i)) * s, unsigned(15 * s), palette_.move, false, 0.5f);
+    }
+  }
+  if (!session_.replaying()) return;
   sf::RectangleShape panel({420 * s, 34 * s});
   panel.setPosition(W / 2 - 210 * s, 150 * s);  // below the HUD's notices
   panel.setFillColor(sf::Color(10, 12, 20, 190));

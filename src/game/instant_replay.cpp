@@ -1,5 +1,6 @@
 #include "game/instant_replay.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -11,6 +12,12 @@ InstantReplaySession::InstantReplaySession(Session& live, const MatchRecorder& r
 InstantReplaySession::~InstantReplaySession() = default;
 
 bool InstantReplaySession::startReplay() {
+  const auto span = static_cast<std::uint32_t>(std::lround(kSeconds / live_.model().paper.dt));
+  const std::uint32_t now = live_.current().frame;
+  return startReplay(now > span ? now - span : 0, now);
+}
+
+bool InstantReplaySession::startReplay(std::uint32_t from, std::uint32_t to) {
   const MatchState& now = live_.current();
   if (!recorder_.hasMatch() || recorder_.framesStepped() == 0) {
     events_.push_back({SessionEvent::Kind::Message, {}, now.frame, "nothing to replay yet"});
@@ -18,17 +25,24 @@ bool InstantReplaySession::startReplay() {
   }
   auto record = std::make_shared<const Record>(recorder_.record());
   timeline_ = std::make_shared<const ReplayTimeline>(live_.model(), record);
-  const auto span = static_cast<std::uint32_t>(std::lround(kSeconds / live_.model().paper.dt));
-  const std::uint32_t last = timeline_->lastFrame();
-  const std::uint32_t from = last > timeline_->firstFrame() + span ? last - span : timeline_->firstFrame();
+  to = std::clamp(to, timeline_->firstFrame(), timeline_->lastFrame());
+  from = std::clamp(from, timeline_->firstFrame(), to);
   ReplaySessionConfig c;
   c.speed = 1.0;
   c.viewpoint = live_.localFighter();
   c.start_frame = from;
   replay_ = std::make_unique<ReplaySession>(live_.model(), timeline_, c);
+  stop_at_ = to;
   events_.push_back({SessionEvent::Kind::Message, {}, now.frame,
-                     "instant replay: frames " + std::to_string(from) + " to " + std::to_string(last) + " at 1.0x"});
+                     "instant replay: frames " + std::to_string(from) + " to " + std::to_string(to) + " at 1.0x"});
   return true;
+}
+
+bool InstantReplaySession::replayHit(std::size_t i) {
+  if (i >= hardest_.size()) return false;
+  const auto before = static_cast<std::uint32_t>(std::lround(2.0 / live_.model().paper.dt));
+  const std::uint32_t f = hardest_[i].frame;
+  return startReplay(f > before ? f - before : 0, f + before / 2);
 }
 
 void InstantReplaySession::stopReplay() {
@@ -43,7 +57,7 @@ void InstantReplaySession::update(double wall_seconds) {
     replay_->update(wall_seconds);
     for (SessionEvent& e : replay_->pollEvents())
       if (e.kind == SessionEvent::Kind::Hit) events_.push_back(std::move(e));  // the popups and sounds again
-    if (replay_->current().frame >= replay_->lastFrame()) stopReplay();
+    if (replay_->current().frame >= std::min<std::int64_t>(stop_at_, replay_->lastFrame())) stopReplay();
     return;
   }
   live_.update(wall_seconds);
@@ -57,6 +71,11 @@ std::vector<SessionEvent> InstantReplaySession::pollEvents() {
   if (!replay_) {
     for (SessionEvent& e : live_.pollEvents()) {
       if (auto_ && e.kind == SessionEvent::Kind::Hit && e.hit.fighter == live_.localFighter()) auto_at_ = e.frame + kAfterHitFrames;
+      if (e.kind == SessionEvent::Kind::Hit) {
+        hardest_.push_back(e.hit);
+        std::stable_sort(hardest_.begin(), hardest_.end(), [](const Hit& a, const Hit& b) { return a.speed > b.speed; });
+        if (hardest_.size() > 3) hardest_.pop_back();
+      }
       if (e.kind == SessionEvent::Kind::MatchOver && auto_at_ >= 0) auto_at_ = live_.current().frame;  // the final hit too
       events_.push_back(std::move(e));
     }
@@ -90,6 +109,7 @@ void InstantReplaySession::restart() {
   replay_.reset();
   timeline_.reset();
   auto_at_ = -1;
+  hardest_.clear();
   live_.restart();
 }
 

@@ -32,6 +32,14 @@ class InstantReplaySession final : public Session {
   /// Starts an instant replay of the last kSeconds (fewer at the start of a match); false,
   /// with a message event, when nothing is recorded yet.
   bool startReplay();
+  /// The same for frames `from` to `to` of the match so far (clamped to what is recorded).
+  bool startReplay(std::uint32_t from, std::uint32_t to);
+  /// Replays the hit `hardestHits()[i]` (2 s before it to 1 s after) at 1.0x; false if
+  /// there is no such hit.
+  bool replayHit(std::size_t i);
+  /// The match's hardest scoring hits so far (fastest closing speed first, at most 3): what
+  /// the match summary offers to watch again.
+  const std::vector<Hit>& hardestHits() const { return hardest_; }
   /// Ends the instant replay now (back to the live match).
   void stopReplay();
   /// True while an instant replay runs.
@@ -69,6 +77,8 @@ class InstantReplaySession final : public Session {
   std::shared_ptr<const ReplayTimeline> timeline_;
   std::unique_ptr<ReplaySession> replay_;
   std::vector<SessionEvent> events_;
+  std::vector<Hit> hardest_;
+  std::int64_t stop_at_ = -1;  // the frame the instant replay ends at (-1: the newest)
   bool auto_ = false;
   std::int64_t auto_at_ = -1;  // live frame at which the automatic replay starts
 };
