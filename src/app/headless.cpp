@@ -8,6 +8,7 @@
 #include "cli.h"
 #include "game/record_keeper.h"
 #include "kumite/game/local_session.h"
+#include "publish_option.h"
 #include "kumite/sim/hash.h"
 #include "kumite/sim/scenario.h"
 #include "kumite/sim/world.h"
@@ -28,7 +29,9 @@ int runHeadless(const std::vector<std::string>& args) {
       "ai", po::value<int>()->value_name("LEVEL"), "AI against AI: both fighters commanded by the AI at LEVEL (1-3), moved by the planner")(
       "ai2", po::value<int>()->value_name("LEVEL"), "with --ai: the second fighter's level (default: the same)")(
       "threads", po::value<int>()->default_value(0)->value_name("N"), "planner threads (0: all cores); results do not depend on it")(
-      "record", po::value<std::string>()->value_name("FILE"), "save the match record to FILE (play it with 'kumite replay FILE')");
+      "record", po::value<std::string>()->value_name("FILE"), "save the match record to FILE (play it with 'kumite replay FILE')")(
+      "publish", po::value<std::string>()->value_name("redis://HOST[:PORT]/MATCH"),
+      "also append the match stream to Redis (kumite spectate redis://... watches it); Redis failing never stops the match");
   addDataOption(opts);
   const auto vm = parseArgs(args, opts);
   if (vm.count("help")) {
@@ -61,6 +64,18 @@ int runHeadless(const std::vector<std::string>& args) {
   };
   std::vector<Hit> hits;
   MatchState end;
+  std::unique_ptr<MatchPublisher> publisher;
+  const auto publishFrom = [&](const MatchState& start, const char* second) {
+    if (!vm.count("publish")) return;
+    StreamHeader h;
+    h.program_version = "kumite --headless";
+    h.model_hash = model.hash();
+    h.seed = seed;
+    h.start_distance = distance;
+    h.names = {"first", second};
+    h.game_speed = 1.0f;
+    publisher = std::make_unique<MatchPublisher>(vm["publish"].as<std::string>(), model, h, start, vm.count("quiet") > 0);
+  };
   if (vm.count("ai")) {
     const int level = vm["ai"].as<int>();
     const int level2 = vm.count("ai2") ? vm["ai2"].as<int>() : level;
@@ -78,8 +93,12 @@ int runHeadless(const std::vector<std::string>& args) {
     makeKeeper({"AI level " + std::to_string(level), "AI level " + std::to_string(level2)});
     LocalSession session(model, cfg);
     if (keeper) session.setObserver(keeper.get());
+    publishFrom(session.current(), "second");
     for (long long i = 0; i < frames && session.current().result == MatchResult::Running; ++i) {
+      const std::array<FighterTasks, 2> tasks = session.tasks();
       session.stepBlocking();
+      const MatchState& s = session.current();
+      if (publisher) publisher->frame({s.fighters[0].action, s.fighters[1].action}, tasks, s);
       for (const auto& e : session.pollEvents())
         if (e.kind == SessionEvent::Kind::Hit) hits.push_back(e.hit);
       progress.update(static_cast<std::uint64_t>(i + 1));
@@ -92,11 +111,13 @@ int runHeadless(const std::vector<std::string>& args) {
     world.load(initialState(model, distance));
     makeKeeper({std::string(scenarioName(*scenario)) + " 1", std::string(scenarioName(*scenario)) + " 2"});
     if (keeper) keeper->started(world.save(), 1.0, false);
+    publishFrom(world.save(), "second");
     for (long long i = 0; i < frames && world.result() == MatchResult::Running; ++i) {
       const std::uint32_t f = world.frame();
       const std::array<Action, 2> a{scenarioAction(model, *scenario, seed, 0, f), scenarioAction(model, *scenario, seed, 1, f)};
       const FrameEvents ev = world.step(a[0], a[1]);
       if (keeper) keeper->stepped(a, {}, world.save());
+      if (publisher) publisher->frame(a, {}, world.save());
       hits.insert(hits.end(), ev.hits.begin(), ev.hits.end());
       progress.update(static_cast<std::uint64_t>(i + 1));
     }
@@ -104,6 +125,9 @@ int runHeadless(const std::vector<std::string>& args) {
     if (keeper) keeper->keep(RecordEnd::FrameLimit, "stopped after frame " + std::to_string(end.frame));
   }
   progress.finish();
+  if (publisher)
+    publisher->finish(endOf(end, model, end.result == MatchResult::Running ? RecordEnd::FrameLimit : RecordEnd::MatchOver, true,
+                            end.result == MatchResult::Running ? "stopped after frame " + std::to_string(end.frame) : "match over"));
   const std::string hash = hashHex(end.hash(model));
   if (vm.count("json")) {
     std::ostringstream j;
