@@ -36,6 +36,7 @@ set_tests_properties("app: the .deb package" PROPERTIES SKIP_RETURN_CODE 77 TIME
 add_subdirectory(net)
 add_subdirectory(game)
 add_subdirectory(stream)
+add_subdirectory(replay)
 add_subdirectory(redis)
 add_test(NAME "netcond: command line" COMMAND bash ${PROJECT_SOURCE_DIR}/tools/netcond/cli_test.sh $<TARGET_FILE:kumite-netcond>)
 add_test(NAME "bench: kumite-bench command line" COMMAND bash ${PROJECT_SOURCE_DIR}/tools/bench/cli_test.sh $<TARGET_FILE:kumite-bench>)

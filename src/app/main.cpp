@@ -10,6 +10,7 @@
 #include "kumite/sim/errors.h"
 #include "kumite/version.h"
 #include "peer_main.h"
+#include "replay_main.h"
 #include "redis_spectate_main.h"
 #if KUMITE_HAS_CLIENT
 #include "client/client_main.h"
@@ -39,6 +40,7 @@ const std::vector<Command>& commands() {
       {"host", "host [--port P] [--headless --ai LEVEL]", "internet play: wait for a joiner", kumite::app::runPeer},
       {"join", "join HOST[:PORT] [--headless --ai LEVEL]", "internet play: join a host", kumite::app::runPeer},
       {"spectate", "spectate redis://HOST[:PORT]/MATCH --headless", "watch a match published to Redis", runSpectate},
+      {"replay", "replay FILE [--headless]", "play back (or re-simulate) a match record", kumite::app::runReplay},
   };
   return kCommands;
 }

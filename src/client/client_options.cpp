@@ -68,7 +68,10 @@ ClientOptions parseClientOptions(const std::vector<std::string>& args, const std
       "step N frames as fast as the planners allow (deterministic) and exit; --screenshot is written at the end (default 0)")(
       "script", po::value<std::string>()->value_name("FILE"), "replay synthetic input from FILE (see src/client/script.h)")(
       "script-start", po::value<std::uint32_t>()->value_name("F"),
-      "with --script: the script's frame F is this run's first (the menu hands its script on this way)");
+      "with --script: the script's frame F is this run's first (the menu hands its script on this way)")(
+      "record", po::value<std::string>()->value_name("FILE"),
+      "also save the match record to FILE (every match is kept in the replays folder anyway)")(
+      "replay-hits", "after each of your scoring hits, replay the last 3 s at normal speed (key I does it on demand)");
   addDataOption(opts);
   // The caption names the file generically: help2man turns this text into the man page.
   po::options_description saved(
@@ -159,6 +162,11 @@ ClientOptions parseClientOptions(const std::vector<std::string>& args, const std
   }
   if (vm.count("script")) o.script = vm["script"].as<std::string>();
   if (vm.count("script-start")) o.script_start = vm["script-start"].as<std::uint32_t>();
+  if (vm.count("record")) {
+    o.record = vm["record"].as<std::string>();
+    if (o.record.empty()) throw UsageError("--record needs a file name");
+  }
+  o.replay_hits = vm.count("replay-hits") > 0;
   if (vm.count("data")) o.data = vm["data"].as<std::string>();
   return o;
 }

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <deque>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -23,6 +24,7 @@
 
 #include "game/hash_checks.h"
 #include "game/match_record.h"
+#include "game/record_file.h"
 #include "game/peer_link.h"
 #include "game/peer_planner.h"
 #include "kumite/game/peer_session.h"
@@ -175,6 +177,7 @@ class PeerMatch {
   double plan_dev_ms_ = 0;  // mean deviation of the smoothed planning time (ctx.plan_ms)
   std::set<std::uint32_t> hash_requests_, sent_hashes_;
   std::vector<MatchRecord::Desync> desyncs_;
+  std::map<std::uint32_t, MatchState> keyframes_;  // with --record: the states the record's keyframes hold
   std::optional<std::uint32_t> open_frame_;
   PeerClock::time_point open_since_;
   double correction_ms_sum_ = 0, correction_frames_sum_ = 0;

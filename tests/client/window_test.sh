@@ -19,6 +19,7 @@ source "$(dirname "$0")/xvfb.sh"
 start_xvfb "$scratch" || exit $?
 # The player's settings file must not change what the tests see (nor the tests write it).
 export XDG_CONFIG_HOME="$scratch/config"
+export XDG_DATA_HOME="$scratch/xdg"  # the window keeps its matches there, not in the real home
 
 # The window is 960x540 (s = 0.75 of the 720-line layout). Regions are x0 y0 x1 y1.
 size=960x540
