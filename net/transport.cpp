@@ -6,7 +6,11 @@
 
 #include <enet/enet.h>
 
+#include <arpa/inet.h>
+
 #include <algorithm>
+#include <type_traits>
+#include <utility>
 #include <map>
 #include <mutex>
 #include <unordered_map>
@@ -21,6 +25,9 @@ constexpr enet_uint32 kCloseData = 0x4b4d;  // "KM"
 // Events taken from ENet per service() call: a flood of packets cannot keep the caller in
 // service() forever; what is left waits for the next call.
 constexpr std::size_t kMaxEventsPerService = 4096;
+
+// Claimed datagrams kept between takeDatagrams() calls; a flood beyond it is dropped.
+constexpr std::size_t kMaxClaimedDatagrams = 256;
 
 // How many EnetLibrary guards are alive. ENet's own global state needs initializing once;
 // this count is the one piece of shared state it takes to do that safely.
@@ -87,6 +94,8 @@ struct Transport::Impl {
   std::map<PeerId, Record> records;
   std::unordered_map<const ENetPeer*, PeerId> ids;
   TransportTotals totals;  // counted up to the last harvest()
+  std::function<bool(std::span<const std::uint8_t>)> is_ours;  // claimDatagrams()
+  std::vector<Datagram> claimed;
 
   Impl(const TransportConfig& c, const ENetAddress* bind) : config(c) {
     checkConfig(c);
@@ -99,6 +108,7 @@ struct Transport::Impl {
       throw NetError("cannot create an ENet host");
     }
     host->maximumPacketSize = c.max_packet_bytes;
+    host->intercept = &Impl::intercept;
     host->maximumWaitingData = std::max<std::size_t>(16 * c.max_packet_bytes, 1 << 20);
   }
 
@@ -106,6 +116,15 @@ struct Transport::Impl {
     for (auto& [id, r] : records) enet_peer_disconnect_now(r.peer, kCloseData);
     enet_host_destroy(host);
   }
+
+  // ENet calls its intercept hook with the ENetEvent given to enet_host_service, and has no
+  // user pointer of its own; service() passes an event inside a ServiceCall, whose first
+  // member it is, to find its way back here.
+  static int ENET_CALLBACK intercept(ENetHost* host, ENetEvent* event);
+  struct ServiceCall {
+    ENetEvent event{};
+    Impl* impl = nullptr;
+  };
 
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
@@ -179,6 +198,18 @@ struct Transport::Impl {
   }
 };
 
+int ENET_CALLBACK Transport::Impl::intercept(ENetHost* host, ENetEvent* event) {
+  if (!event) return 0;
+  static_assert(std::is_standard_layout_v<ServiceCall>);
+  Impl* self = reinterpret_cast<ServiceCall*>(event)->impl;
+  if (!self || self->host != host || !self->is_ours) return 0;
+  const std::span<const std::uint8_t> bytes(host->receivedData, host->receivedDataLength);
+  if (!self->is_ours(bytes)) return 0;
+  if (self->claimed.size() < kMaxClaimedDatagrams)
+    self->claimed.push_back({{ntohl(host->receivedAddress.host), host->receivedAddress.port}, {bytes.begin(), bytes.end()}});
+  return 1;
+}
+
 Transport::Transport(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Transport::Transport(Transport&&) noexcept = default;
 Transport& Transport::operator=(Transport&&) noexcept = default;
@@ -207,7 +238,9 @@ PeerId Transport::connect(const Endpoint& to) {
 
 std::vector<TransportEvent> Transport::service(int timeout_ms) {
   std::vector<TransportEvent> out;
-  ENetEvent ev;
+  Impl::ServiceCall call;
+  call.impl = impl_.get();
+  ENetEvent& ev = call.event;
   int r = enet_host_service(impl_->host, &ev, static_cast<enet_uint32>(std::max(timeout_ms, 0)));
   while (r > 0) {
     impl_->handle(ev, out);
@@ -270,6 +303,20 @@ std::vector<PeerId> Transport::peers() const {
   for (const auto& [id, r] : impl_->records) out.push_back(id);
   return out;
 }
+
+bool Transport::sendDatagram(const Datagram& d) {
+  ENetAddress to{};
+  to.host = htonl(d.peer.ipv4);
+  to.port = d.peer.port;
+  ENetBuffer buffer{};
+  buffer.data = const_cast<std::uint8_t*>(d.bytes.data());  // ENet's buffer type is not const; it only reads
+  buffer.dataLength = d.bytes.size();
+  return enet_socket_send(impl_->host->socket, &to, &buffer, 1) == static_cast<int>(d.bytes.size());
+}
+
+void Transport::claimDatagrams(std::function<bool(std::span<const std::uint8_t>)> is_ours) { impl_->is_ours = std::move(is_ours); }
+
+std::vector<Datagram> Transport::takeDatagrams() { return std::exchange(impl_->claimed, {}); }
 
 TransportTotals Transport::totals() const {
   TransportTotals t = impl_->totals;

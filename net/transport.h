@@ -10,6 +10,7 @@
 // A Transport is used from one thread.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -17,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "net/datagram.h"
 #include "net/endpoint.h"
 
 namespace kumite::net {
@@ -130,6 +132,16 @@ class Transport {
   std::vector<PeerId> peers() const;
   /// Socket totals since creation.
   TransportTotals totals() const;
+
+  /// Sends one datagram from this transport's own socket, beside ENet's traffic (STUN
+  /// queries, hole-punching probes: their answers must describe and reach this socket).
+  /// False if the socket refused it.
+  bool sendDatagram(const Datagram& d);
+  /// Names the received datagrams that are not ENet's: service() keeps those for
+  /// takeDatagrams() instead of handing them to ENet (which would drop them as garbage).
+  void claimDatagrams(std::function<bool(std::span<const std::uint8_t>)> is_ours);
+  /// The claimed datagrams received since the last call (at most a few hundred are kept).
+  std::vector<Datagram> takeDatagrams();
 
  private:
   struct Impl;

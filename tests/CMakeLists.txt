@@ -29,6 +29,7 @@ catch_discover_tests(control_tests TEST_PREFIX "control: " PROPERTIES TIMEOUT 90
 add_test(NAME "app: kumite command line" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_test.sh $<TARGET_FILE:kumite> ${PROJECT_SOURCE_DIR}/data)
 
 add_subdirectory(net)
+add_subdirectory(nat)
 add_subdirectory(game)
 add_test(NAME "netcond: command line" COMMAND bash ${PROJECT_SOURCE_DIR}/tools/netcond/cli_test.sh $<TARGET_FILE:kumite-netcond>)
 add_test(NAME "bench: kumite-bench command line" COMMAND bash ${PROJECT_SOURCE_DIR}/tools/bench/cli_test.sh $<TARGET_FILE:kumite-bench>)

@@ -9,6 +9,9 @@ packages=(
   libbullet-dev libeigen3-dev libenet-dev libsfml-dev libboost-program-options-dev catch2
   xvfb xauth libx11-dev libgl1-mesa-dri fonts-dejavu-core
   clang-14 libclang-rt-14-dev
+  libminiupnpc-dev libnatpmp-dev
+  # the NAT tests (tests/nat): namespaces, routers that masquerade, a UPnP router, a STUN server
+  iproute2 nftables miniupnpd-nftables miniupnpc coturn
 )
 missing=()
 for p in "${packages[@]}"; do
