@@ -18,6 +18,7 @@ add_library(kumite_net STATIC
   hole_punch.cpp
   match_code.cpp
   port_mapping.cpp
+  rendezvous.cpp
   stun.cpp
   transport.cpp
   wire.cpp)

@@ -5,6 +5,7 @@
 add_executable(nat_tests
   match_code_test.cpp
   port_mapping_test.cpp
+  rendezvous_test.cpp
   stun_test.cpp
   transport_datagram_test.cpp)
 target_link_libraries(nat_tests PRIVATE kumite_test_support kumite_net Threads::Threads)
