@@ -87,7 +87,12 @@ Rendezvous::Rendezvous(const RendezvousConfig& config, Transport& transport)
   }
 }
 
-Rendezvous::~Rendezvous() = default;
+Rendezvous::~Rendezvous() {
+  if (!mapper_) return;
+  mapper_->remove();
+  for (const std::string& line : mapper_->takeLines())
+    if (config_.late_log) config_.late_log(line);
+}
 
 void Rendezvous::log(std::vector<RendezvousEvent>& out, std::string text) {
   RendezvousEvent e;

@@ -12,6 +12,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -37,6 +38,9 @@ struct RendezvousConfig {
   std::chrono::milliseconds punch_timeout{120000};
   std::chrono::milliseconds stun_timeout{3000};
   std::uint64_t seed = 0;                ///< transaction ids and probe nonces
+  /// Where the lines go that come after the last service() (the mapping's removal, from the
+  /// destructor); empty: dropped.
+  std::function<void(const std::string&)> late_log;
 };
 
 /// What service() reports.

@@ -1,6 +1,11 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
+# No router discovery and no STUN in any test (see no_discovery.cmake): set once, for every
+# test ctest runs from the top build folder or from tests/.
+set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/no_discovery.cmake)
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/no_discovery.cmake)
+
 add_library(kumite_test_support STATIC test_main.cpp support.cpp)
 target_link_libraries(kumite_test_support PUBLIC Catch2::Catch2 kumite_sim)
 

@@ -19,6 +19,8 @@
 #include "kumite/game/peer_session.h"
 #include "kumite/sim/hash.h"
 #include "net/endpoint.h"
+#include "net/match_code.h"
+#include "net/stun.h"
 #include "net/transport.h"
 #include "net/wire.h"
 #if KUMITE_HAS_CLIENT
@@ -32,6 +34,7 @@ namespace {
 
 struct PeerOptions {
   PeerSessionConfig config;
+  std::string join_code;  // joiner: the host's match code when joined by one
   bool headless = false;
   bool quiet = false;
   std::string json;
@@ -52,6 +55,12 @@ po::options_description commonOptions(bool host) {
       "record", po::value<std::string>()->value_name("FILE"), "save the match record to FILE when the match ends, however it ends")(
       "json", po::value<std::string>()->value_name("FILE"), "also write the end-of-run numbers as JSON to FILE")(
       "quiet", "headless: no log lines on stderr")(
+      "stun", po::value<std::string>()->value_name("HOST[:PORT]"),
+      (std::string(host ? "STUN server that tells this host its public address (default: "
+                        : "with --code-out: STUN server that tells this side its public address (default: ") +
+       net::kDefaultStunServer + "; none: skip)")
+          .c_str())(
+      "punch-timeout", po::value<int>()->default_value(120)->value_name("S"), "hole punching gives up after S seconds")(
       "debug-perturb", po::value<long long>()->value_name("F"),
       "debug: add 1e-6 rad/s to one joint velocity on this peer right after frame F (forces one desync)");
   if (host)
@@ -60,7 +69,12 @@ po::options_description commonOptions(bool host) {
         "seed", po::value<unsigned long long>()->default_value(1)->value_name("S"), "seed of the match (planners and AIs)")(
         "distance", po::value<double>()->value_name("M"), "start distance between the fighters in metres (default: params.kv)")(
         "speed", po::value<double>()->value_name("X"), "game speed, 0.12 to 1.0 of real time (default: 0.2 in a window, 1.0 headless)")(
-        "hash-interval", po::value<int>()->default_value(30)->value_name("H"), "frames between hash checks (30 = 1 s of game time)");
+        "hash-interval", po::value<int>()->default_value(30)->value_name("H"), "frames between hash checks (30 = 1 s of game time)")(
+        "no-port-mapping", "do not ask the router to forward the port (UPnP IGD, NAT-PMP)")(
+        "peer", po::value<std::string>()->value_name("CODE"),
+        "the joiner's match code (from kumite join HOSTCODE --code-out): punch a hole to it through both routers");
+  else
+    o.add_options()("code-out", "joining by the host's match code: print this side's code for the host and punch a hole to it");
   addDataOption(o);
   return o;
 }
@@ -95,7 +109,7 @@ PeerOptions parsePeer(const std::vector<std::string>& args, const po::options_de
   po::options_description all = opts;
   if (!host) {
     pos.add("address", 1);
-    all.add_options()("address", po::value<std::string>(), "HOST[:PORT]");
+    all.add_options()("address", po::value<std::string>(), "HOST[:PORT] or CODE");
   }
   try {
     po::store(po::command_line_parser(own).options(all).positional(pos).run(), vm);
@@ -112,16 +126,59 @@ PeerOptions parsePeer(const std::vector<std::string>& args, const po::options_de
   if (p.headless && !window.empty()) throw UsageError(window.front() + " is a window option; --headless has no window");
   if (vm.count("help")) return p;
 
-  if (!host) {
-    if (!vm.count("address")) throw UsageError("kumite join needs the host's address: kumite join HOST[:PORT]");
+  // The suite's tests set KUMITE_NO_DISCOVERY=1: no router or STUN traffic unless asked for.
+  const char* no_discovery = std::getenv("KUMITE_NO_DISCOVERY");
+  const bool discovery = !(no_discovery && std::string(no_discovery) == "1");
+  const bool code_out = !host && vm.count("code-out");
+  std::string stun = discovery && (host || code_out) ? net::kDefaultStunServer : "";
+  if (vm.count("stun")) stun = vm["stun"].as<std::string>() == "none" ? "" : vm["stun"].as<std::string>();
+  if (!stun.empty()) {
     try {
-      const net::Endpoint e = net::parseEndpoint(vm["address"].as<std::string>());
-      c.join_address = e.host;
-      c.join_port = e.port;
+      net::parseEndpoint(stun, net::kStunPort);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--stun: ") + e.what());
+    }
+  }
+  c.stun_server = stun;
+  const int punch = vm["punch-timeout"].as<int>();
+  if (punch < 1 || punch > 3600) throw UsageError("--punch-timeout must be 1 to 3600 seconds");
+  c.punch_timeout_ms = punch * 1000;
+  if (!host) {
+    if (!vm.count("address")) throw UsageError("kumite join needs the host's address or match code: kumite join HOST[:PORT] | CODE");
+    const std::string address = vm["address"].as<std::string>();
+    try {
+      if (net::looksLikeMatchCode(address)) {
+        const net::MatchCode code = net::parseMatchCode(address);
+        if (code.side != net::CodeSide::Host)
+          throw UsageError("'" + address + "' is a joiner's code: the host uses it, with kumite host --peer " + address);
+        c.join_address = net::ipv4Text(code.ipv4);
+        c.join_port = code.port;
+        p.join_code = net::formatMatchCode(code);
+        if (code_out) c.peer_code = p.join_code;
+      } else {
+        const net::Endpoint e = net::parseEndpoint(address);
+        c.join_address = e.host;
+        c.join_port = e.port;
+      }
     } catch (const std::invalid_argument& e) {
       throw UsageError(e.what());
     }
+    if (code_out && p.join_code.empty()) throw UsageError("--code-out goes with the host's match code: kumite join CODE --code-out");
+    if (code_out && stun.empty())
+      throw UsageError("--code-out needs a STUN server to learn this side's public address (--stun HOST[:PORT], not none)");
   } else {
+    c.port_mapping = discovery && !vm.count("no-port-mapping");
+    if (vm.count("peer")) {
+      try {
+        const net::MatchCode code = net::parseMatchCode(vm["peer"].as<std::string>());
+        if (code.side != net::CodeSide::Joiner)
+          throw UsageError("--peer " + vm["peer"].as<std::string>() +
+                           " is a host's code: the joiner uses it, with kumite join CODE --code-out");
+        c.peer_code = net::formatMatchCode(code);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--peer: ") + e.what());
+      }
+    }
     const int port = vm["port"].as<int>();
     if (port < 0 || port > 65535) throw UsageError("--port must be 0 to 65535");
     c.port = static_cast<std::uint16_t>(port);
@@ -165,6 +222,7 @@ PeerOptions parsePeer(const std::vector<std::string>& args, const po::options_de
     if (c.perturb_frame < 1 || c.perturb_frame > 100'000'000) throw UsageError("--debug-perturb must be a frame from 1 on");
   }
   if (vm.count("record")) c.record_path = vm["record"].as<std::string>();
+  if (!p.quiet) c.late_log = [host](const std::string& line) { std::fprintf(stderr, "kumite %s: %s\n", host ? "host" : "join", line.c_str()); };
   if (vm.count("json")) p.json = vm["json"].as<std::string>();
   return p;
 }
@@ -231,13 +289,53 @@ void printEvents(PeerSession& session, const char* who, bool quiet) {
   }
 }
 
+// SIGINT, SIGTERM and SIGHUP are taken by polling, not by a handler: a Ctrl-C (or a closed
+// terminal) still says goodbye, saves the record and removes the router's port mapping.
+// Blocked before any thread starts, so every thread inherits the mask.
+sigset_t blockStopSignals() {
+  sigset_t stop;
+  sigemptyset(&stop);
+  sigaddset(&stop, SIGINT);
+  sigaddset(&stop, SIGTERM);
+  sigaddset(&stop, SIGHUP);
+  pthread_sigmask(SIG_BLOCK, &stop, nullptr);
+  return stop;
+}
+
+// True (and the signal consumed) when one of `stop` is pending.
+bool takeStopSignal(const sigset_t& stop) {
+  sigset_t pending;
+  sigpending(&pending);
+  if (!sigismember(&pending, SIGINT) && !sigismember(&pending, SIGTERM) && !sigismember(&pending, SIGHUP)) return false;
+  int sig = 0;
+  sigwait(&stop, &sig);
+  return true;
+}
+
+// A join by match code that got no answer: the host's router may forward nothing, and then
+// only the code exchange gets through.
+void codeHint(const PeerOptions& p, const PeerSummary& s) {
+  if (p.config.host || p.join_code.empty() || !p.config.peer_code.empty() || s.end == "refused" || s.end == "quit") return;
+  std::fprintf(stderr,
+               "kumite join: if the host's router forwards nothing, run  kumite join %s --code-out  and send the host the code it "
+               "prints (README, \"Playing over the internet\")\n",
+               p.join_code.c_str());
+}
+
 #if KUMITE_HAS_CLIENT
 // The window drains the session's events for its notices; this passes them on and copies
 // each line to stderr too, so the terminal keeps the log (the port, refusals, desyncs).
 class LoggedSession final : public Session {
  public:
-  LoggedSession(PeerSession& s, const char* who) : s_(s), who_(who) {}
-  void update(double wall_seconds) override { s_.update(wall_seconds); }
+  /// Thrown out of the window's loop by a stop signal, so the window closes and the session
+  /// ends (goodbye, record, port mapping removed) on the way out.
+  struct Interrupted {};
+
+  LoggedSession(PeerSession& s, const char* who, const sigset_t& stop) : s_(s), who_(who), stop_(stop) {}
+  void update(double wall_seconds) override {
+    if (takeStopSignal(stop_)) throw Interrupted{};
+    s_.update(wall_seconds);
+  }
   std::vector<SessionEvent> pollEvents() override {
     auto events = s_.pollEvents();
     for (const SessionEvent& e : events)
@@ -262,6 +360,7 @@ class LoggedSession final : public Session {
  private:
   PeerSession& s_;
   const char* who_;
+  sigset_t stop_;
 };
 #endif
 
@@ -269,22 +368,12 @@ class LoggedSession final : public Session {
 int runHeadlessPeer(const Model& model, const PeerOptions& p) {
   // SIGINT and SIGTERM are taken by polling, not by a handler: a Ctrl-C still says goodbye and
   // saves the record. Blocked before any thread starts, so every thread inherits the mask.
-  sigset_t stop;
-  sigemptyset(&stop);
-  sigaddset(&stop, SIGINT);
-  sigaddset(&stop, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &stop, nullptr);
+  const sigset_t stop = blockStopSignals();
   const char* who = p.config.host ? "host" : "join";
   PeerSession session(model, p.config);
   auto last = std::chrono::steady_clock::now();
   while (!session.finished()) {
-    sigset_t pending;
-    sigpending(&pending);
-    if (sigismember(&pending, SIGINT) || sigismember(&pending, SIGTERM)) {
-      int sig = 0;
-      sigwait(&stop, &sig);
-      session.quit("interrupted");
-    }
+    if (takeStopSignal(stop)) session.quit("interrupted");
     const auto now = std::chrono::steady_clock::now();
     session.update(std::chrono::duration<double>(now - last).count());
     last = now;
@@ -296,6 +385,7 @@ int runHeadlessPeer(const Model& model, const PeerOptions& p) {
   const MatchState& end = session.current();
   if (!s.started) {
     if (p.quiet) std::fprintf(stderr, "kumite %s: %s\n", who, s.reason.c_str());  // else it was logged already
+    codeHint(p, s);
     return exitCode(s);
   }
   std::cout << summaryText(s);
@@ -314,9 +404,16 @@ int runPeer(const std::vector<std::string>& args) {
   po::variables_map vm;
   const PeerOptions p = parsePeer(args, opts, host, vm);
   if (vm.count("help")) {
-    std::cout << (host ? "usage: kumite host [--port P] [options]\n" : "usage: kumite join HOST[:PORT] [options]\n") << "\n"
+    std::cout << (host ? "usage: kumite host [--port P] [--peer CODE] [options]\n"
+                       : "usage: kumite join HOST[:PORT] [options]\n       kumite join CODE [--code-out] [options]\n")
+              << "\n"
               << opts
               << "\nIn a window the window's own options also apply (--size, --palette, --swap-buttons, --mute, --no-hud).\n"
+                 "Behind a home router: the host asks the router to forward its port and prints what to tell the\n"
+                 "friend (an address and a match code); where nothing can be forwarded, the joiner runs\n"
+                 "'kumite join CODE --code-out' and the host 'kumite host --peer THEIR-CODE' (README, \"Playing over\n"
+                 "the internet\"). KUMITE_NO_DISCOVERY=1 in the environment: no port mapping and no STUN unless\n"
+                 "--stun is given (the test suite sets it: both send packets beyond this machine).\n"
                  "Headless peers end with the line: frame=<N> hash=<16 hex digits> score=<a>:<b>\n"
                  "exit codes: 0 match ended in agreement, 2 bad command line, 3 bad data, 4 no display,\n"
                  "            5 handshake failed (refused or unreachable), 6 ended by a fault, 130 interrupted\n";
@@ -326,18 +423,26 @@ int runPeer(const std::vector<std::string>& args) {
   if (p.headless) return runHeadlessPeer(model, p);
 #if KUMITE_HAS_CLIENT
   const char* who = host ? "host" : "join";
+  const sigset_t stop = blockStopSignals();
   std::unique_ptr<PeerSession> session;
   std::unique_ptr<LoggedSession> logged;
-  const int code = client::runSessionWindow(
-      p.window_args,
-      [&]() -> Session& {
-        session = std::make_unique<PeerSession>(model, p.config);
-        logged = std::make_unique<LoggedSession>(*session, who);
-        return *logged;
-      },
-      host ? "the joiner" : "the host");
+  int code = 0;
+  bool interrupted = false;
+  try {
+    code = client::runSessionWindow(
+        p.window_args,
+        [&]() -> Session& {
+          session = std::make_unique<PeerSession>(model, p.config);
+          logged = std::make_unique<LoggedSession>(*session, who, stop);
+          return *logged;
+        },
+        host ? "the joiner" : "the host");
+  } catch (const LoggedSession::Interrupted&) {
+    interrupted = true;
+    code = 130;
+  }
   if (!session) return code;
-  session->quit("the player closed the window");
+  session->quit(interrupted ? "interrupted" : "the player closed the window");
   while (!session->finished()) {
     session->update(0);
     logged->pollEvents();
@@ -345,6 +450,7 @@ int runPeer(const std::vector<std::string>& args) {
   }
   logged->pollEvents();
   const PeerSummary s = session->summary();
+  if (!s.started) codeHint(p, s);
   if (s.started) std::cout << summaryText(s);
   if (!p.json.empty() && s.started) writeFile(p.json, summaryJson(s, p, session->current(), model));
   return code != 0 || s.started ? code : exitCode(s);

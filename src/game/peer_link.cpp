@@ -46,9 +46,30 @@ PeerLink::PeerLink(const LinkConfig& config)
     : config_(config),
       transport_(config.host ? Transport::listen(config.port, transportConfig(config)) : Transport::client(transportConfig(config))),
       start_(Clock::now()) {
-  if (!config_.host) {
+  if (config_.host || config_.rendezvous.peer) rendezvous_ = std::make_unique<Rendezvous>(config_.rendezvous, transport_);
+  if (!config_.host && !config_.rendezvous.peer) {
     opponent_ = transport_.connect(config_.join);
     opponent_address_ = config_.join.text();
+  }
+}
+
+void PeerLink::serviceRendezvous(std::vector<LinkEvent>& out) {
+  if (started_) rendezvous_->connected();  // probing stops; the mapping stays and is renewed
+  for (RendezvousEvent& r : rendezvous_->service(transport_)) {
+    if (r.kind == RendezvousEvent::Kind::Code) continue;  // also in a Log line
+    if (r.kind == RendezvousEvent::Kind::Connect && opponent_ == 0 && !closed_) {
+      config_.join = r.to;
+      opponent_ = transport_.connect(r.to);
+      opponent_address_ = r.to.text();
+      continue;
+    }
+    LinkEvent ev;
+    ev.text = std::move(r.text);
+    if (r.kind == RendezvousEvent::Kind::Failed && !started_) {
+      ev.kind = LinkEvent::Kind::Failed;
+      closed_ = true;
+    }
+    out.push_back(std::move(ev));
   }
 }
 
@@ -141,6 +162,7 @@ std::vector<LinkEvent> PeerLink::service(int timeout_ms) {
       case TransportEvent::Kind::Disconnected: onDisconnected(e, out); break;
     }
   }
+  if (rendezvous_ && !closed_) serviceRendezvous(out);
   if (!closed_ && (started_ || candidate_since_ || !config_.host)) probe();
   if (config_.host && !started_ && candidate_since_ && !closed_) finishHostHandshake(out);
   if (config_.host) dropSilent(out);

@@ -12,11 +12,13 @@
 #include <chrono>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "game/lockstep.h"
+#include "net/rendezvous.h"
 #include "net/transport.h"
 #include "net/wire.h"
 
@@ -41,6 +43,9 @@ struct LinkConfig {
   double frame_ms = 33.3;             ///< host: wall time of a frame at the start speed, for the first delay
   double plan_ms = 0;                 ///< host: expected planning time of a frame, for the first delay
   int timeout_ms = 5000;
+  /// Port mapping, STUN, hole punching. A joiner with `rendezvous.peer` set connects only once
+  /// a punched path to the host is open; a host always answers probes.
+  RendezvousConfig rendezvous;
 };
 
 /// What service() reports.
@@ -108,6 +113,8 @@ class PeerLink {
   void refuse(PeerId id, const std::string& reason, std::vector<LinkEvent>& out);
   void drop(PeerId id, const std::string& reason, std::vector<LinkEvent>& out);
   void probe();
+  // Pumps port mapping, STUN and hole punching; a joiner connects when its punched path opens.
+  void serviceRendezvous(std::vector<LinkEvent>& out);
   // Host: drops connections that said no Hello within the timeout (a stranger holding a slot).
   void dropSilent(std::vector<LinkEvent>& out);
   void finishHostHandshake(std::vector<LinkEvent>& out);
@@ -124,6 +131,7 @@ class PeerLink {
   Hello opponent_hello_;
   bool started_ = false, closed_ = false, leaving_ = false;
   std::optional<std::chrono::steady_clock::time_point> candidate_since_;
+  std::unique_ptr<Rendezvous> rendezvous_;  // after transport_: it is given the transport's socket
   RttEstimator rtt_;
   std::uint32_t ping_sequence_ = 0;
   std::chrono::steady_clock::time_point last_ping_{};

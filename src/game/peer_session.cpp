@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <random>
 #include <utility>
 
 #include "game/peer_session_impl.h"
@@ -69,10 +70,18 @@ PeerSession::Impl::Impl(const Model& m, const PeerSessionConfig& c)
   plan_ms = warmUpPlanMs(m, c, me, 0.7 * lc.frame_ms);
   lc.plan_ms = plan_ms;
   lc.timeout_ms = c.timeout_ms;
+  lc.rendezvous.host = c.host;
+  lc.rendezvous.port_mapping = c.port_mapping;
+  lc.rendezvous.stun_server = c.stun_server;
+  if (!c.peer_code.empty()) lc.rendezvous.peer = net::parseMatchCode(c.peer_code);
+  lc.rendezvous.punch_timeout = std::chrono::milliseconds(c.punch_timeout_ms);
+  lc.rendezvous.late_log = c.late_log;
+  lc.rendezvous.seed = std::random_device{}() ^ (std::uint64_t{std::random_device{}()} << 32);  // ids strangers cannot guess
   link = std::make_unique<net::PeerLink>(lc);
   names[static_cast<std::size_t>(me)] = c.name;
   status.waiting = true;
   if (c.host) message("waiting for a joiner on UDP port " + std::to_string(link->port()));
+  else if (lc.rendezvous.peer) message("probing the host at " + lc.join.text() + " to open a path through the routers");
   else message("connecting to " + lc.join.text());
 }
 

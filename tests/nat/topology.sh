@@ -141,7 +141,9 @@ topo_up() {
 topo_spawn() {
   local ns=$1 log=$2
   shift 2
-  in_ns "$ns" "$@" >"$log" 2>&1 &
+  # ip itself, not the in_ns function: $! is then the command's own pid (ip execs it), so a
+  # signal sent to it reaches the program, not a subshell.
+  ip netns exec "$(topo_ns "$ns")" "$@" >"$log" 2>&1 &
   topo_spawned=$!
   topo_pids+=("$topo_spawned")
 }

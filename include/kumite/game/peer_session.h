@@ -10,6 +10,7 @@
 // own thread.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -38,6 +39,15 @@ struct PeerSessionConfig {
   std::uint32_t stop_frame = 0;        ///< end the match after this frame (0: play until it is over)
   std::int64_t perturb_frame = -1;     ///< debug: add ε to one joint velocity right after this frame
   std::string record_path;             ///< where the match record is saved at the end (empty: nowhere)
+  // Reaching a peer behind a home router (net/rendezvous.h); all off unless asked for, as
+  // everything here sends packets beyond this machine. `kumite host` turns the first two on.
+  bool port_mapping = false;           ///< host: ask the router to forward `port` (UPnP IGD, then NAT-PMP)
+  std::string stun_server;             ///< "HOST[:PORT]" asked for the public address (empty: none)
+  std::string peer_code;               ///< host: a joiner's match code to punch a hole to; joiner: the host's, punched before connecting
+  int punch_timeout_ms = 120000;       ///< hole punching gives up after this long, with a message
+  /// Lines that come after the session's last event: the router mapping's removal when the
+  /// session is destroyed. Empty: dropped.
+  std::function<void(const std::string&)> late_log;
 };
 
 /// Figures of a networked run, for the summary line and --json.
