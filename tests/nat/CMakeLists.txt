@@ -13,7 +13,7 @@ catch_discover_tests(nat_tests TEST_PREFIX "nat: " PROPERTIES TIMEOUT 60)
 
 # One ctest test per case, so they run in parallel; each builds namespaces named after its
 # own process id. Exit 77: namespaces cannot be built here (skipped, never passed).
-foreach(case offline upnp natpmp punch-restricted punch-full punch-netem symmetric lan)
+foreach(case offline upnp natpmp punch-restricted punch-full punch-netem punch-loss symmetric lan)
   add_test(NAME "nat: ${case} (network namespaces)"
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/nat_test.sh ${case} $<TARGET_FILE:kumite> ${PROJECT_SOURCE_DIR}/data)
   set_tests_properties("nat: ${case} (network namespaces)" PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77)

@@ -4,7 +4,7 @@
 # Nothing leaves the machine: every address used exists only inside these namespaces.
 # Where namespaces cannot be built the case says why and exits 77 (CTest: skipped).
 # Usage: nat_test.sh CASE KUMITE DATA_DIR
-#   CASE: offline upnp natpmp punch-restricted punch-full punch-netem symmetric lan
+#   CASE: offline upnp natpmp punch-restricted punch-full punch-netem punch-loss symmetric lan
 set -u
 case_name=$1 kumite=$2 data=$3
 here=$(cd "$(dirname "$0")" && pwd)
@@ -74,6 +74,7 @@ case_offline() {
   topo_prefix=$prefix
   topo_add_ns w
   topo_add_ns s
+  topo_no_ipv6 w s
   topo_link w eth0 s eth0
   in_ns w ip addr add 10.99.0.2/24 dev eth0
   in_ns w ip route add default via 10.99.0.1
@@ -99,7 +100,7 @@ case_offline() {
   done
   local sent
   sent=$(count)
-  [[ $sent == 0 ]] || fail "hosts started as the suite starts them sent $sent packets off loopback"
+  [[ $sent == 0 ]] || { fail "hosts started as the suite starts them sent $sent packets off loopback"; in_ns w nft list ruleset; }
   # The control: the same host without the suite's setting does try the router and STUN, and
   # the counter sees it (so a zero above means something).
   run w control 30 "${discover[@]}" "$kumite" host "${bots[@]}" --port 0 --frames 30
@@ -155,12 +156,16 @@ case_natpmp() {
   echo "natpmp: joined by the mapped address $address; mapping removed"
 }
 
-# punch KIND_A KIND_B [NETEM_DELAY NETEM_LOSS]: the match-code exchange of the README: the
-# host prints its code, the joiner runs `join CODE --code-out` and sends its own code back,
-# the host restarts with --peer; both punch and play.
+# punch KIND_A KIND_B [netem DELAY LOSS | loss PERCENT]: the match-code exchange of the
+# README: the host prints its code, the joiner runs `join CODE --code-out` and sends its own
+# code back, the host restarts with --peer; both punch and play.
 punch() {
   topo_up "$prefix" "$1" "$2"
-  [[ -n ${3:-} ]] && topo_netem "$3" "$4"
+  if [[ ${3:-} == netem ]] && ! why=$(topo_netem "$4" "$5"); then
+    echo "SKIP: this kernel has no netem ($why); the punch-loss case covers loss with nftables"
+    exit 77
+  fi
+  [[ ${3:-} == loss ]] && topo_loss "$4"
   topo_stun "$scratch" || { fail "no STUN server"; return; }
   run ha host1 40 "${discover[@]}" "$kumite" host "${bots[@]}" "${stun[@]}"
   local hcode
@@ -179,7 +184,7 @@ punch() {
   grep -Eq 'hole punching: path open from local UDP port [0-9]+ to the host at 11.77.1.2:7777, round trip [0-9.]+ ms' \
     "$scratch/join.err" || { fail "the joiner did not show the path and round trip"; show join; }
   grep -q 'hole punching: path open' "$scratch/host.err" || { fail "the host did not show the path"; show host; }
-  echo "punch $1/$2${3:+ netem $3 $4}: codes $hcode / $jcode; $(grep -Eo 'path open.*' "$scratch/join.err" | head -n1)"
+  echo "punch $1/$2${3:+ $3 ${*:4}}: codes $hcode / $jcode; $(grep -Eo 'path open.*' "$scratch/join.err" | head -n1)"
 }
 
 case_symmetric() {
@@ -204,24 +209,25 @@ case_symmetric() {
 }
 
 case_lan() {
-  # Discovery finds nothing here (no UPnP router, STUN on a silent address), which costs its
-  # full timeouts; a joiner on the same network must not wait for any of it.
+  # Discovery finds nothing here and takes its full timeouts (no UPnP router, STUN at a silent
+  # address). A joiner on the same network must not wait for any of it: it knocks before the
+  # host starts, and the host's log must show the match started before even UPnP discovery
+  # (the first step, 2 s) gave up: an order, which a loaded machine cannot fake or break.
   topo_up "$prefix" restricted restricted
-  run ha host 60 "${discover[@]}" "$kumite" host "${bots[@]}" --stun 11.77.9.9 --frames 30
-  local hp=$pid
-  wait_for "$scratch/host.err" 'UDP port [0-9]+' 10 >/dev/null || { fail "host did not listen"; return; }
-  local t0 t1
-  t0=$(date +%s%N)
   run ra join 60 "$kumite" join 10.1.0.2:7777 "${bots[@]}" --frames 30
   local jp=$pid
-  wait_for "$scratch/join.err" 'match started' 10 >/dev/null || fail "the LAN match did not start"
-  t1=$(date +%s%N)
-  local ms=$(((t1 - t0) / 1000000))
+  sleep 1
+  run ha host 60 "${discover[@]}" "$kumite" host "${bots[@]}" --stun 11.77.9.9 --frames 30
+  local hp=$pid
+  wait_for "$scratch/join.err" 'match started' 30 >/dev/null || fail "the LAN match did not start"
   finish "$jp" join
   finish "$hp" host
-  [[ $ms -lt 2500 ]] || fail "the LAN match took $ms ms to start"
-  grep -q 'port mapping: UPnP: no router answered' "$scratch/host.err" || fail "the host did not try port mapping meanwhile"
-  echo "lan: match started $ms ms after the joiner was launched, beside discovery that finds nothing"
+  local started gave_up
+  started=$(grep -n 'match started' "$scratch/host.err" | head -n1 | cut -d: -f1)
+  gave_up=$(grep -n 'port mapping: UPnP: no router answered' "$scratch/host.err" | head -n1 | cut -d: -f1)
+  [[ -n $gave_up ]] || fail "the host did not try UPnP"
+  [[ -n $started && -n $gave_up && $started -lt $gave_up ]] || { fail "the match did not start before discovery gave up"; show host; }
+  echo "lan: the match started (host log line $started) before UPnP discovery gave up (line $gave_up)"
 }
 
 case "$case_name" in
@@ -230,7 +236,8 @@ case "$case_name" in
   natpmp) case_natpmp ;;
   punch-restricted) punch restricted restricted ;;
   punch-full) punch full restricted ;;
-  punch-netem) punch restricted restricted 30ms 3% ;;
+  punch-netem) punch restricted restricted netem 30ms 3% ;;
+  punch-loss) punch restricted restricted loss 5 ;;
   symmetric) case_symmetric ;;
   lan) case_lan ;;
   *) echo "unknown case $case_name"; exit 2 ;;

@@ -152,7 +152,8 @@ topo_spawn() {
 # addresses: it then names the second in its answers, RFC 5780, and kumite tests the NAT).
 topo_stun() {
   local dir=$1
-  topo_spawn inet "$dir/turnserver.log" turnserver --stun-only --no-cli --no-tls --no-dtls --no-auth \
+  # -c /dev/null: not the package's /etc/turnserver.conf, which turns RFC 5780 off.
+  topo_spawn inet "$dir/turnserver.log" turnserver -c /dev/null --stun-only --no-cli --no-tls --no-dtls --no-auth \
     --listening-ip 11.77.9.1 --listening-ip 11.77.9.2 --listening-port 3478 --log-file stdout --simple-log \
     --pidfile "$dir/turnserver.pid" --userdb "$dir/turndb" --no-stdout-log
   local i
@@ -193,12 +194,30 @@ CONF
   return 1
 }
 
-# topo_netem DELAY LOSS: delay and loss on both internet links (both directions).
+# topo_netem DELAY LOSS: netem delay and loss on both internet links, both directions; false
+# (with the reason) when the kernel has no netem.
 topo_netem() {
   local dev
-  for dev in ra rb; do in_ns inet tc qdisc add dev "$dev" root netem delay "$1" loss "$2"; done
-  in_ns ra tc qdisc add dev wan root netem delay "$1" loss "$2"
-  in_ns rb tc qdisc add dev wan root netem delay "$1" loss "$2"
+  for dev in ra rb; do in_ns inet tc qdisc add dev "$dev" root netem delay "$1" loss "$2" 2>&1 || return 1; done
+  in_ns ra tc qdisc add dev wan root netem delay "$1" loss "$2" && in_ns rb tc qdisc add dev wan root netem delay "$1" loss "$2"
+}
+
+# topo_loss PERCENT: the internet namespace drops PERCENT % of what it forwards, at random
+# (nftables; for kernels without netem).
+topo_loss() {
+  in_ns inet nft add table inet loss
+  in_ns inet nft add chain inet loss forward '{ type filter hook forward priority 0; }'
+  in_ns inet nft add rule inet loss forward numgen random mod 100 lt "$1" counter drop
+}
+
+# topo_no_ipv6 NS...: no IPv6 in these namespaces (its router solicitations would be traffic
+# of the kernel's own beside the programs under test).
+topo_no_ipv6() {
+  local n
+  for n in "$@"; do
+    in_ns "$n" sysctl -qw net.ipv6.conf.all.disable_ipv6=1
+    in_ns "$n" sysctl -qw net.ipv6.conf.default.disable_ipv6=1
+  done
 }
 
 topo_down() {
