@@ -6,6 +6,7 @@
 
 #include <cstring>
 #include <mutex>
+#include <utility>
 #include <thread>
 
 #include "net/hole_punch.h"
@@ -109,8 +110,12 @@ void Rendezvous::fail(std::string text, std::vector<RendezvousEvent>& out) {
   out.push_back(std::move(e));
 }
 
-void Rendezvous::connected() {
+void Rendezvous::connected(const std::string& opponent) {
+  if (connected_) return;
   connected_ = true;
+  if (punch_ && config_.host && !opened_)
+    late_arrival_ = "hole punching: the joiner got through from " + opponent + " after " + std::to_string(punch_->probesSent()) +
+                    " probes (its answers to them were lost on the way)";
   punch_.reset();
 }
 
@@ -125,6 +130,7 @@ std::vector<RendezvousEvent> Rendezvous::service(Transport& t) {
     if (const auto answer = answerProbe(d)) replies.push_back(*answer);
   }
   for (const Datagram& d : replies) t.sendDatagram(d);
+  if (!late_arrival_.empty()) log(out, std::exchange(late_arrival_, {}));
   if (failed_) return out;
   serviceMapper(out);
   serviceStun(t, out);

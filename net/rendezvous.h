@@ -70,8 +70,9 @@ class Rendezvous {
 
   /// Call after every transport.service(): handles the claimed datagrams, sends what is due.
   std::vector<RendezvousEvent> service(Transport& transport);
-  /// The host's opponent connected (or the joiner's link started): probing stops.
-  void connected();
+  /// The match's connection is up (`opponent`: its "ip:port"): probing stops; a host whose
+  /// punch saw no answer yet says the joiner got through anyway.
+  void connected(const std::string& opponent);
   /// This side's match code, once known (empty before).
   const std::string& code() const { return code_; }
 
@@ -95,6 +96,7 @@ class Rendezvous {
   std::optional<std::uint32_t> stun_ip_;
   std::uint16_t stun_port_ = 0;
   std::string code_;
+  std::string late_arrival_;  // host: the joiner got through before any answer to a probe
   std::chrono::steady_clock::time_point next_wait_line_;
 };
 

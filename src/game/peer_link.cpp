@@ -54,7 +54,7 @@ PeerLink::PeerLink(const LinkConfig& config)
 }
 
 void PeerLink::serviceRendezvous(std::vector<LinkEvent>& out) {
-  if (started_) rendezvous_->connected();  // probing stops; the mapping stays and is renewed
+  if (started_) rendezvous_->connected(opponent_address_);  // probing stops; the mapping stays and is renewed
   for (RendezvousEvent& r : rendezvous_->service(transport_)) {
     if (r.kind == RendezvousEvent::Kind::Code) continue;  // also in a Log line
     if (r.kind == RendezvousEvent::Kind::Connect && opponent_ == 0 && !closed_) {

@@ -183,7 +183,8 @@ punch() {
   finish "$hp" host
   grep -Eq 'hole punching: path open from local UDP port [0-9]+ to the host at 11.77.1.2:7777, round trip [0-9.]+ ms' \
     "$scratch/join.err" || { fail "the joiner did not show the path and round trip"; show join; }
-  grep -q 'hole punching: path open' "$scratch/host.err" || { fail "the host did not show the path"; show host; }
+  grep -Eq 'hole punching: (path open|the joiner got through from 11.77.2.2)' "$scratch/host.err" ||
+    { fail "the host did not show the path"; show host; }
   echo "punch $1/$2${3:+ $3 ${*:4}}: codes $hcode / $jcode; $(grep -Eo 'path open.*' "$scratch/join.err" | head -n1)"
 }
 
