@@ -1,8 +1,9 @@
 # kumite_net: the wire format (wire.h), HOST[:PORT] parsing (endpoint.h), the ENet
-# transport (transport.h) and the ways a peer behind a home router becomes reachable: port
-# mapping (port_mapping.h), STUN (stun.h), match codes (match_code.h) and hole punching
-# (hole_punch.h). Its headers are included as "net/wire.h", hence the include directory one
-# level up.
+# transport (transport.h), the lockstep bookkeeping (lockstep.h), the per-connection
+# channels over them (channel.h) and the ways a peer behind a home router becomes
+# reachable: port mapping (port_mapping.h), STUN (stun.h), match codes (match_code.h) and
+# hole punching (hole_punch.h), pumped together by rendezvous.h. It depends on the sim layer
+# only. Its headers are included as "net/wire.h", hence the include directory one level up.
 if(NOT TARGET PkgConfig::ENET)
   pkg_check_modules(ENET REQUIRED IMPORTED_TARGET GLOBAL libenet)
 endif()
@@ -13,9 +14,11 @@ find_path(NATPMP_INCLUDE_DIR natpmp.h REQUIRED)
 find_library(NATPMP_LIBRARY natpmp REQUIRED)
 
 add_library(kumite_net STATIC
+  channel.cpp
   datagram.cpp
   endpoint.cpp
   hole_punch.cpp
+  lockstep.cpp
   match_code.cpp
   port_mapping.cpp
   rendezvous.cpp

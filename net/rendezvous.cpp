@@ -131,6 +131,12 @@ std::vector<RendezvousEvent> Rendezvous::service(Transport& t) {
   }
   for (const Datagram& d : replies) t.sendDatagram(d);
   if (!late_arrival_.empty()) log(out, std::exchange(late_arrival_, {}));
+  if (config_.host && !greeted_ && (mapper_ || lookup_)) {
+    greeted_ = true;
+    std::string lan;
+    for (const std::string& a : localAddresses()) lan += (lan.empty() ? "kumite join " : "  or  kumite join ") + a + ":" + std::to_string(port_);
+    if (!lan.empty()) log(out, "on the same network:  " + lan);
+  }
   if (failed_) return out;
   serviceMapper(out);
   serviceStun(t, out);

@@ -91,7 +91,7 @@ class Rendezvous {
   std::shared_ptr<StunLookup> lookup_;  // name resolution on a detached thread: DNS can hang for long
   std::unique_ptr<StunQuery> stun_;
   std::unique_ptr<HolePunch> punch_;
-  bool mapper_done_ = false, stun_done_ = false, told_ = false, opened_ = false, connected_ = false, failed_ = false;
+  bool greeted_ = false, mapper_done_ = false, stun_done_ = false, told_ = false, opened_ = false, connected_ = false, failed_ = false;
   std::optional<bool> symmetric_;  // this side's NAT, as STUN found it
   std::optional<std::uint32_t> stun_ip_;
   std::uint16_t stun_port_ = 0;

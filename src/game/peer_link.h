@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "game/lockstep.h"
+#include "net/lockstep.h"
 #include "net/rendezvous.h"
 #include "net/transport.h"
 #include "net/wire.h"
