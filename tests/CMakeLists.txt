@@ -1,6 +1,11 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
+# No router discovery and no STUN in any test (see no_discovery.cmake): set once, for every
+# test ctest runs from the top build folder or from tests/.
+set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/no_discovery.cmake)
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/no_discovery.cmake)
+
 add_library(kumite_test_support STATIC test_main.cpp support.cpp)
 target_link_libraries(kumite_test_support PUBLIC Catch2::Catch2 kumite_sim)
 
@@ -34,6 +39,7 @@ add_test(NAME "app: the .deb package" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/a
 set_tests_properties("app: the .deb package" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 add_subdirectory(net)
+add_subdirectory(nat)
 add_subdirectory(game)
 add_subdirectory(stream)
 add_subdirectory(replay)

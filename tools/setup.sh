@@ -12,6 +12,9 @@ packages=(
   redis-server libhiredis-dev
   libfontconfig-dev nlohmann-json3-dev xdg-user-dirs
   help2man dpkg-dev appstream
+  libminiupnpc-dev libnatpmp-dev
+  # the NAT tests (tests/nat): namespaces, routers that masquerade, a UPnP router, a STUN server
+  iproute2 nftables miniupnpd-nftables miniupnpc coturn
 )
 missing=()
 for p in "${packages[@]}"; do

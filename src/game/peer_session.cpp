@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <random>
 #include <utility>
 
 #include "game/peer_session_impl.h"
@@ -62,8 +63,17 @@ PeerSession::Impl::Impl(const Model& m, const PeerSessionConfig& c) : ctx(m, c),
   ctx.plan_ms = warmUpPlanMs(m, c, ctx.me, 0.7 * lc.frame_ms);
   lc.plan_ms = ctx.plan_ms;
   lc.timeout_ms = c.timeout_ms;
+  lc.rendezvous.host = c.host;
+  lc.rendezvous.port_mapping = c.port_mapping;
+  lc.rendezvous.stun_server = c.stun_server;
+  if (!c.peer_code.empty()) lc.rendezvous.peer = net::parseMatchCode(c.peer_code);
+  lc.rendezvous.punch_timeout = std::chrono::milliseconds(c.punch_timeout_ms);
+  lc.rendezvous.late_log = c.late_log;
+  lc.rendezvous.seed = std::random_device{}() ^ (std::uint64_t{std::random_device{}()} << 32);  // ids strangers cannot guess
   ctx.link = std::make_unique<net::PeerLink>(lc);
   if (c.host) ctx.event(SessionEvent::Kind::Message, "waiting for a joiner on UDP port " + std::to_string(ctx.link->port()));
+  else if (lc.rendezvous.peer)
+    ctx.event(SessionEvent::Kind::Message, "probing the host at " + lc.join.text() + " to open a path through the routers");
   else ctx.event(SessionEvent::Kind::Message, "connecting to " + lc.join.text());
 }
 
