@@ -10,6 +10,7 @@ add_library(kumite_net STATIC
   channel.cpp
   endpoint.cpp
   lockstep.cpp
+  spectator_channel.cpp
   transport.cpp
   wire.cpp)
 target_link_libraries(kumite_net PUBLIC kumite_sim kumite_options PkgConfig::ENET)

@@ -272,6 +272,47 @@ std::string problem(const Bye& m) {
   return textRule("reason", m.reason, kMaxReasonBytes);
 }
 
+void write(ByteWriter& w, const Stream& m) {
+  w.u8(static_cast<std::uint8_t>(m.encoding));
+  w.u32(static_cast<std::uint32_t>(m.payload.size()));
+  w.raw(m.payload);
+}
+void read(ByteReader& r, Stream& m) {
+  const std::uint8_t encoding = r.u8();
+  if (encoding > static_cast<std::uint8_t>(StreamEncoding::Deflate)) r.fail("encoding " + num(encoding) + " is neither plain (0) nor deflate (1)");
+  m.encoding = static_cast<StreamEncoding>(encoding);
+  const std::size_t n = r.u32();
+  if (n == 0 || n > kMaxStreamPayloadBytes) r.fail("payload of " + num(n) + " bytes (must be 1 to " + num(kMaxStreamPayloadBytes) + ")");
+  const auto b = r.raw(n);
+  m.payload.assign(b.begin(), b.end());
+}
+std::string problem(const Stream& m) {
+  if (static_cast<std::uint8_t>(m.encoding) > static_cast<std::uint8_t>(StreamEncoding::Deflate)) return "encoding: out of range";
+  if (m.payload.empty() || m.payload.size() > kMaxStreamPayloadBytes)
+    return "payload of " + num(m.payload.size()) + " bytes (must be 1 to " + num(kMaxStreamPayloadBytes) + ")";
+  return {};
+}
+
+void write(ByteWriter& w, const StreamAck& m) {
+  w.u32(m.frame);
+  w.u8(m.resync ? 1 : 0);
+}
+void read(ByteReader& r, StreamAck& m) {
+  m.frame = r.u32();
+  m.resync = readBool(r, "resync");
+}
+std::string problem(const StreamAck&) { return {}; }
+
+void write(ByteWriter& w, const Audience& m) {
+  w.u16(m.spectators);
+  w.u32(m.delay_ms);
+}
+void read(ByteReader& r, Audience& m) {
+  m.spectators = r.u16();
+  m.delay_ms = r.u32();
+}
+std::string problem(const Audience&) { return {}; }
+
 // Reads the body of the message type at index I of Message, or the next index.
 template <std::size_t I = 0>
 Message readBody(MessageType type, ByteReader& r) {
@@ -352,6 +393,9 @@ std::string_view messageName(MessageType type) {
     case MessageType::Pong: return "Pong";
     case MessageType::Control: return "Control";
     case MessageType::Bye: return "Bye";
+    case MessageType::Stream: return "Stream";
+    case MessageType::StreamAck: return "StreamAck";
+    case MessageType::Audience: return "Audience";
   }
   return "unknown";
 }

@@ -35,6 +35,14 @@
 //   Pong       9  off 1 sequence u32, off 5 sent_us u64 (copied from the Ping) (13 bytes)
 //   Control   10  off 1 frame u32, off 5 game_speed f32, off 9 paused u8       (10 bytes)
 //   Bye       11  off 1 code u8 (ByeCode), off 2 reason: text, at most kMaxReasonBytes
+//   Stream    12  off 1 encoding u8 (StreamEncoding), off 2 length u32 (1..kMaxStreamPayloadBytes),
+//                 off 6 payload: one match stream entry (src/game/match_stream.h), deflated
+//                 when encoding is Deflate; opaque here                       host -> spectator
+//   StreamAck 13  off 1 frame u32: the spectator holds the stream up to this frame,
+//                 off 5 resync u8: its state disagreed with a host hash; it wants a snapshot
+//                                                                  (6 bytes)  spectator -> host
+//   Audience  14  off 1 spectators u16 (how many watch), off 3 delay_ms u32 (how far behind
+//                 live the spectators' stream runs)                   (7 bytes)  host -> joiner, spectators
 //
 // A u8 that holds a bool is 0 or 1. A whole packet is at most kMaxPacketBytes and has no
 // trailing bytes. ENet fragments anything over its MTU (~1400 bytes) and sends an unreliable
@@ -58,7 +66,7 @@ namespace kumite::net {
 /// "KMTE" as a little-endian u32: the first bytes of every Hello.
 inline constexpr std::uint32_t kMagic = 0x45544d4bu;
 /// Version of this layout; bump it whenever any message changes.
-inline constexpr std::uint16_t kProtocolVersion = 1;
+inline constexpr std::uint16_t kProtocolVersion = 2;
 /// Largest packet decode() accepts, bytes.
 inline constexpr std::size_t kMaxPacketBytes = 64 * 1024;
 /// Longest player name, bytes of UTF-8.
@@ -79,6 +87,8 @@ inline constexpr float kMaxGameSpeed = 1.0f;
 inline constexpr std::uint8_t kMaxInputDelay = 30;
 /// Largest start distance, m (0 means "the model's default").
 inline constexpr double kMaxStartDistance = 10.0;
+/// Largest Stream payload.
+inline constexpr std::size_t kMaxStreamPayloadBytes = 60 * 1024;
 /// Bytes of FrameAction::hud.
 inline constexpr std::size_t kHudBytes = 36;
 /// Welcome::fighter of a spectator.
@@ -97,6 +107,9 @@ enum class MessageType : std::uint8_t {
   Pong = 9,
   Control = 10,
   Bye = 11,
+  Stream = 12,
+  StreamAck = 13,
+  Audience = 14,
 };
 
 /// What a connecting program wants to be.
@@ -228,8 +241,43 @@ struct Bye {
   friend bool operator==(const Bye&, const Bye&) = default;
 };
 
+/// How a Stream payload is packed.
+enum class StreamEncoding : std::uint8_t {
+  Plain = 0,    ///< the entry's bytes as they are
+  Deflate = 1,  ///< zlib-deflated entry bytes
+};
+
+/// Part of the delayed match stream, host to spectator.
+struct Stream {
+  static constexpr MessageType kType = MessageType::Stream;
+  StreamEncoding encoding = StreamEncoding::Plain;
+  std::vector<std::uint8_t> payload;  ///< 1..kMaxStreamPayloadBytes
+
+  friend bool operator==(const Stream&, const Stream&) = default;
+};
+
+/// A spectator's acknowledgement of the stream (its only message besides the handshake,
+/// probes and goodbye).
+struct StreamAck {
+  static constexpr MessageType kType = MessageType::StreamAck;
+  std::uint32_t frame = 0;  ///< the spectator holds the stream up to this frame
+  bool resync = false;      ///< its state drifted: it asks for a new snapshot
+
+  friend bool operator==(const StreamAck&, const StreamAck&) = default;
+};
+
+/// How many are watching, host to joiner and spectators (sent when it changes).
+struct Audience {
+  static constexpr MessageType kType = MessageType::Audience;
+  std::uint16_t spectators = 0;
+  std::uint32_t delay_ms = 0;  ///< the spectators' delay behind live
+
+  friend bool operator==(const Audience&, const Audience&) = default;
+};
+
 /// Any message.
-using Message = std::variant<Hello, Welcome, Refuse, Actions, Ack, StateHash, Snapshot, Ping, Pong, Control, Bye>;
+using Message = std::variant<Hello, Welcome, Refuse, Actions, Ack, StateHash, Snapshot, Ping, Pong, Control, Bye, Stream,
+                             StreamAck, Audience>;
 
 /// The bytes of `message`. Throws std::invalid_argument when a field breaks a rule above
 /// (decode would refuse it), so a peer never sends what the other side must reject.

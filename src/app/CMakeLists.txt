@@ -1,7 +1,7 @@
 add_library(kumite_cli STATIC cli.cpp)
 target_link_libraries(kumite_cli PUBLIC kumite_sim Boost::program_options)
 
-add_executable(kumite main.cpp headless.cpp peer_main.cpp)
+add_executable(kumite main.cpp headless.cpp peer_main.cpp session_runner.cpp spectate_main.cpp)
 target_link_libraries(kumite PRIVATE kumite_cli kumite_game kumite_peer)
 if(KUMITE_BUILD_CLIENT)
   target_link_libraries(kumite PRIVATE kumite_client)

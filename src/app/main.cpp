@@ -8,6 +8,7 @@
 #include "cli.h"
 #include "headless.h"
 #include "peer_main.h"
+#include "spectate_main.h"
 #include "kumite/sim/errors.h"
 #if KUMITE_HAS_CLIENT
 #include "client/client_main.h"
@@ -21,7 +22,8 @@ namespace {
                "  kumite --headless [--frames N] [--seed S] [--scenario NAME]   a match without a window\n"
                "  kumite --headless --help                                     every option of a headless match\n"
                "  kumite host [--port P] [--headless --ai LEVEL]               internet play: wait for a joiner\n"
-               "  kumite join HOST[:PORT] [--headless --ai LEVEL]              internet play: join a host\n\n"
+               "  kumite join HOST[:PORT] [--headless --ai LEVEL]              internet play: join a host\n"
+               "  kumite spectate HOST[:PORT] [--headless]                     watch a hosted match\n\n"
                "Every program accepts --data DIR to use another data folder.\n";
 }
 
@@ -31,6 +33,7 @@ int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
   try {
     if (!args.empty() && (args.front() == "host" || args.front() == "join")) return kumite::app::runPeer(args);
+    if (!args.empty() && args.front() == "spectate") return kumite::app::runSpectate(args);
     bool headless = false;
     for (const auto& a : args) headless |= a == "--headless";
     if (headless) return kumite::app::runHeadless(args);

@@ -6,6 +6,7 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +17,7 @@
 #include <thread>
 
 #include "cli.h"
+#include "session_runner.h"
 #include "kumite/game/peer_session.h"
 #include "kumite/sim/hash.h"
 #include "net/endpoint.h"
@@ -48,7 +50,7 @@ po::options_description commonOptions(bool host) {
       "delay", po::value<int>()->default_value(0)->value_name("D"),
       "input delay in frames, 1-30 (0: follow the round trip, the planning time and the game speed)")(
       "timeout-ms", po::value<int>()->default_value(5000)->value_name("MS"), "a silent opponent is lost after MS milliseconds")(
-      "frames", po::value<long long>()->value_name("N"), "headless: stop after frame N (both peers stop together)")(
+      "frames", po::value<long long>()->value_name("N"), "stop after frame N (both peers stop together; a window then closes)")(
       "record", po::value<std::string>()->value_name("FILE"), "save the match record to FILE when the match ends, however it ends")(
       "json", po::value<std::string>()->value_name("FILE"), "also write the end-of-run numbers as JSON to FILE")(
       "quiet", "headless: no log lines on stderr")(
@@ -60,7 +62,10 @@ po::options_description commonOptions(bool host) {
         "seed", po::value<unsigned long long>()->default_value(1)->value_name("S"), "seed of the match (planners and AIs)")(
         "distance", po::value<double>()->value_name("M"), "start distance between the fighters in metres (default: params.kv)")(
         "speed", po::value<double>()->value_name("X"), "game speed, 0.12 to 1.0 of real time (default: 0.2 in a window, 1.0 headless)")(
-        "hash-interval", po::value<int>()->default_value(30)->value_name("H"), "frames between hash checks (30 = 1 s of game time)");
+        "hash-interval", po::value<int>()->default_value(30)->value_name("H"), "frames between hash checks (30 = 1 s of game time)")(
+        "spectator-delay", po::value<double>()->default_value(2.0, "2")->value_name("S"),
+        "spectators see each frame S seconds after it was played (anti-ghosting; 0 for friends)")(
+        "max-spectators", po::value<int>()->default_value(32)->value_name("N"), "spectators served at once (0: none); more are refused");
   addDataOption(o);
   return o;
 }
@@ -72,25 +77,9 @@ std::string defaultName(bool host) {
   return net::textProblem(name, net::kMaxNameBytes).empty() ? name : (host ? "host" : "joiner");
 }
 
-// The window's own options (client_options.cpp), taken out before this command's parser
-// sees the rest; true for those that take a value.
-const std::map<std::string, bool>& windowOptions() {
-  static const std::map<std::string, bool> options = {{"--size", true},         {"--palette", true}, {"--script", true},
-                                                      {"--swap-buttons", false}, {"--mute", false},   {"--no-hud", false}};
-  return options;
-}
-
 PeerOptions parsePeer(const std::vector<std::string>& args, const po::options_description& opts, bool host, po::variables_map& vm) {
   std::vector<std::string> own, window;
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    const auto it = windowOptions().find(args[i].substr(0, args[i].find('=')));
-    if (it == windowOptions().end()) {
-      own.push_back(args[i]);
-      continue;
-    }
-    window.push_back(args[i]);
-    if (it->second && args[i].find('=') == std::string::npos && i + 1 < args.size()) window.push_back(args[++i]);
-  }
+  splitWindowArgs(std::vector<std::string>(args.begin() + 1, args.end()), own, window);
   po::positional_options_description pos;
   po::options_description all = opts;
   if (!host) {
@@ -135,6 +124,10 @@ PeerOptions parsePeer(const std::vector<std::string>& args, const po::options_de
     if (!(c.game_speed >= 0.12 - 1e-9 && c.game_speed <= 1.0 + 1e-9)) throw UsageError("--speed must be between 0.12 and 1.0");
     c.hash_interval = vm["hash-interval"].as<int>();
     if (c.hash_interval < 1 || c.hash_interval > 3000) throw UsageError("--hash-interval must be 1 to 3000 frames");
+    c.spectator_delay = vm["spectator-delay"].as<double>();
+    if (!(c.spectator_delay >= 0 && c.spectator_delay <= 600)) throw UsageError("--spectator-delay must be 0 to 600 seconds");
+    c.max_spectators = vm["max-spectators"].as<int>();
+    if (c.max_spectators < 0 || c.max_spectators > 1000) throw UsageError("--max-spectators must be 0 to 1000");
   }
   c.name = vm.count("name") ? vm["name"].as<std::string>() : defaultName(host);
   if (const std::string problem = net::textProblem(c.name, net::kMaxNameBytes); !problem.empty() || c.name.empty())
@@ -155,7 +148,6 @@ PeerOptions parsePeer(const std::vector<std::string>& args, const po::options_de
   c.timeout_ms = vm["timeout-ms"].as<int>();
   if (c.timeout_ms < 200 || c.timeout_ms > 600000) throw UsageError("--timeout-ms must be 200 to 600000");
   if (vm.count("frames")) {
-    if (!p.headless) throw UsageError("--frames is for --headless peers");
     const long long n = vm["frames"].as<long long>();
     if (n < 1 || n > 100'000'000) throw UsageError("--frames must be between 1 and 100000000");
     c.stop_frame = static_cast<std::uint32_t>(n);
@@ -190,6 +182,19 @@ std::string summaryText(const PeerSummary& s) {
       << fixed(s.correction_frames_mean, 1) << " frames";
   o << "\nplanner: " << s.plans << " frames planned (" << fixed(s.plan_ms_mean, 1) << " ms mean), " << s.skips
     << " sent as the shifted previous plan\n";
+  if (s.spectators_served > 0) {
+    double sum = 0, lo = 1e300, hi = 0;
+    for (const SpectatorServed& v : s.spectators) {
+      sum += v.upload_bytes_per_s;
+      lo = std::min(lo, v.upload_bytes_per_s);
+      hi = std::max(hi, v.upload_bytes_per_s);
+    }
+    const double n = double(std::max<std::size_t>(1, s.spectators.size()));
+    o << "spectators: " << s.spectators_served << " served (" << s.spectators_most << " at once at most), " << s.spectators_dropped
+      << " dropped for falling behind, " << s.spectator_resyncs << " re-snapshotted, " << s.spectator_ignored
+      << " messages ignored; upload per spectator " << fixed(sum / n / 1000, 2) << " kB/s mean (" << fixed(lo / 1000, 2) << " to "
+      << fixed(hi / 1000, 2) << ") of stream payload\n";
+  }
   return o.str();
 }
 
@@ -211,7 +216,16 @@ std::string summaryJson(const PeerSummary& s, const PeerOptions& p, const MatchS
     << ",\n  \"snapshots_received\": " << s.snapshots_received << ",\n  \"correction_latency_ms\": {\"mean\": " << s.correction_ms_mean
     << ", \"max\": " << s.correction_ms_max << "},\n  \"correction_latency_frames\": " << s.correction_frames_mean
     << ",\n  \"planned\": " << s.plans << ",\n  \"skipped\": " << s.skips << ",\n  \"plan_ms_mean\": " << s.plan_ms_mean
-    << ",\n  \"desync_log\": [";
+    << ",\n  \"spectators_served\": " << s.spectators_served << ",\n  \"spectators_most\": " << s.spectators_most
+    << ",\n  \"spectators_dropped\": " << s.spectators_dropped << ",\n  \"spectator_ignored\": " << s.spectator_ignored
+    << ",\n  \"spectator_resyncs\": " << s.spectator_resyncs << ",\n  \"spectators\": [";
+  for (std::size_t i = 0; i < s.spectators.size(); ++i) {
+    const SpectatorServed& v = s.spectators[i];
+    j << (i ? ", " : "") << "{\"name\": " << jsonString(v.name) << ", \"address\": " << jsonString(v.address)
+      << ", \"seconds\": " << v.seconds << ", \"upload_bytes_per_s\": " << v.upload_bytes_per_s << ", \"snapshots\": " << v.snapshots
+      << ", \"ignored\": " << v.ignored << "}";
+  }
+  j << "],\n  \"desync_log\": [";
   for (std::size_t i = 0; i < s.desync_log.size(); ++i) j << (i ? ", " : "") << jsonString(s.desync_log[i]);
   j << "]\n}\n";
   return j.str();
@@ -223,47 +237,6 @@ int exitCode(const PeerSummary& s) {
   if ((s.end == "match_over" || s.end == "frame_limit") && s.agreed) return 0;
   return 6;
 }
-
-void printEvents(PeerSession& session, const char* who, bool quiet) {
-  for (const SessionEvent& e : session.pollEvents()) {
-    if (quiet || e.kind == SessionEvent::Kind::Hit) continue;
-    std::fprintf(stderr, "kumite %s: %s\n", who, e.text.c_str());
-  }
-}
-
-#if KUMITE_HAS_CLIENT
-// The window drains the session's events for its notices; this passes them on and copies
-// each line to stderr too, so the terminal keeps the log (the port, refusals, desyncs).
-class LoggedSession final : public Session {
- public:
-  LoggedSession(PeerSession& s, const char* who) : s_(s), who_(who) {}
-  void update(double wall_seconds) override { s_.update(wall_seconds); }
-  std::vector<SessionEvent> pollEvents() override {
-    auto events = s_.pollEvents();
-    for (const SessionEvent& e : events)
-      if (e.kind != SessionEvent::Kind::Hit) std::fprintf(stderr, "kumite %s: %s\n", who_, e.text.c_str());
-    return events;
-  }
-  const Model& model() const override { return s_.model(); }
-  const MatchState& current() const override { return s_.current(); }
-  const MatchState& previous() const override { return s_.previous(); }
-  double blend() const override { return s_.blend(); }
-  int localFighter() const override { return s_.localFighter(); }
-  std::array<FighterTasks, 2> tasks() const override { return s_.tasks(); }
-  SessionStatus status() const override { return s_.status(); }
-  void setTask(int hand, const Task& task) override { s_.setTask(hand, task); }
-  void setRail(double fraction) override { s_.setRail(fraction); }
-  void setPaused(bool paused) override { s_.setPaused(paused); }
-  bool paused() const override { return s_.paused(); }
-  void setGameSpeed(double speed) override { s_.setGameSpeed(speed); }
-  double gameSpeed() const override { return s_.gameSpeed(); }
-  void restart() override { s_.restart(); }
-
- private:
-  PeerSession& s_;
-  const char* who_;
-};
-#endif
 
 // The headless pump: real time at the game speed, the network serviced every millisecond.
 int runHeadlessPeer(const Model& model, const PeerOptions& p) {
@@ -316,7 +289,8 @@ int runPeer(const std::vector<std::string>& args) {
   if (vm.count("help")) {
     std::cout << (host ? "usage: kumite host [--port P] [options]\n" : "usage: kumite join HOST[:PORT] [options]\n") << "\n"
               << opts
-              << "\nIn a window the window's own options also apply (--size, --palette, --swap-buttons, --mute, --no-hud).\n"
+              << "\nIn a window the window's own options also apply (--size, --palette, --swap-buttons, --mute, --no-hud,\n"
+                 "--script FILE, --screenshot PATH: written when the window closes after --frames).\n"
                  "Headless peers end with the line: frame=<N> hash=<16 hex digits> score=<a>:<b>\n"
                  "exit codes: 0 match ended in agreement, 2 bad command line, 3 bad data, 4 no display,\n"
                  "            5 handshake failed (refused or unreachable), 6 ended by a fault, 130 interrupted\n";
@@ -335,7 +309,10 @@ int runPeer(const std::vector<std::string>& args) {
         logged = std::make_unique<LoggedSession>(*session, who);
         return *logged;
       },
-      host ? "the joiner" : "the host");
+      host ? "the joiner" : "the host",
+      // With --frames the window closes once the match has ended (the final state agreed or
+      // given up on) and the goodbye is done, like a headless peer.
+      [&] { return p.config.stop_frame > 0 && session->finished(); });
   if (!session) return code;
   session->quit("the player closed the window");
   while (!session->finished()) {

@@ -138,17 +138,20 @@ void ClientApp::drainSessionEvents(double wall_now) {
 }
 
 void ClientApp::report() const {
-  const auto tasks = session_.tasks()[static_cast<std::size_t>(session_.localFighter())];
+  const auto all = session_.tasks();
+  const int me = session_.localFighter();
+  const auto& tasks = all[static_cast<std::size_t>(me)];
+  const auto& theirs = all[static_cast<std::size_t>(1 - me)];
   const OrbitAngles& a = camera_.angles();
   const MatchState& s = session_.current();
-  const int me = session_.localFighter();
   std::printf(
       "script frame=%u left=%s right=%s rail=%g yaw=%.1f pitch=%.1f distance=%.2f view=%s speed=%.2f paused=%d help=%d "
-      "overlay=%d muted=%d score=%d:%d result=%s\n",
+      "overlay=%d muted=%d score=%d:%d result=%s opponent_left=%s opponent_right=%s watching=%d\n",
       s.frame, taskWord(tasks[0]).c_str(), taskWord(tasks[1]).c_str(), controls_.rail(), a.yaw * 180 / std::numbers::pi,
       a.pitch * 180 / std::numbers::pi, a.distance, viewName(camera_.view()), session_.gameSpeed(), session_.paused() ? 1 : 0,
       controls_.ui().help ? 1 : 0, controls_.ui().overlay ? 1 : 0, controls_.ui().muted ? 1 : 0,
-      s.fighters[static_cast<std::size_t>(me)].score, s.fighters[static_cast<std::size_t>(1 - me)].score, resultName(s.result));
+      s.fighters[static_cast<std::size_t>(me)].score, s.fighters[static_cast<std::size_t>(1 - me)].score, resultName(s.result),
+      taskWord(theirs[0]).c_str(), taskWord(theirs[1]).c_str(), session_.status().spectators);
   std::fflush(stdout);
 }
 
@@ -193,13 +196,23 @@ void ClientApp::render() {
   const int me = session_.localFighter();
   const auto tasks = session_.tasks();
   const MatchState& cur = session_.current();
-  const BoneGlows glows =
-      boneGlows(model_, cur, tasks, me, framesForWallTime(kHitGlowSeconds, session_.gameSpeed(), model_.paper.dt));
+  const SessionStatus status = session_.status();
+  const std::uint32_t glow_frames = framesForWallTime(kHitGlowSeconds, session_.gameSpeed(), model_.paper.dt);
+  BoneGlows glows = boneGlows(model_, cur, tasks, me, glow_frames);
+  if (status.spectating) {
+    // A spectator sees both players' highlights: the other side's, merged (the stronger glow wins).
+    const BoneGlows other = boneGlows(model_, cur, tasks, 1 - me, glow_frames);
+    for (std::size_t f = 0; f < 2; ++f)
+      for (std::size_t b = 0; b < glows[f].size() && b < other[f].size(); ++b) glows[f][b] = std::max(glows[f][b], other[f][b]);
+  }
 
   SceneInput scene{view_, me, camera_, vp, palette_, glows, {}, effects_, std::nullopt};
-  for (int h = 0; h < 2; ++h) {
-    const Task& t = tasks[static_cast<std::size_t>(me)][static_cast<std::size_t>(h)];
-    if (t.kind == TaskKind::Move) scene.move_lines.push_back({view_.handPosition(me, h), t.position});
+  for (int f = 0; f < 2; ++f) {
+    if (f != me && !status.spectating) continue;  // a player sees only its own move targets
+    for (int h = 0; h < 2; ++h) {
+      const Task& t = tasks[static_cast<std::size_t>(f)][static_cast<std::size_t>(h)];
+      if (t.kind == TaskKind::Move) scene.move_lines.push_back({view_.handPosition(f, h), t.position});
+    }
   }
   if (const auto& d = controls_.drag(); d && (d->moved || !d->grabbed))
     scene.move_lines.push_back({view_.handPosition(me, d->hand), d->target});
@@ -223,7 +236,8 @@ void ClientApp::render() {
   hud.muted = controls_.ui().muted;
   hud.sound = sounds_.available();
   hud.swap_buttons = options_.swap_buttons;
-  hud.status = session_.status();
+  hud.status = status;
+  hud.tasks = tasks;
   hud.timing = timing_;
   hud.flash = effects_.flash();
   for (const Popup& p : effects_.popups())
@@ -247,10 +261,19 @@ void ClientApp::pollWindow(bool player_input) {
   }
 }
 
-int ClientApp::play() {
+int ClientApp::play(const std::function<bool()>& done) {
   advanceScriptClock(0);
   sf::Clock clock;
   while (window_.isOpen() && !controls_.ui().quit) {
+    if (done && done()) {
+      refreshView(1);
+      if (!options_.screenshot.empty()) {
+        render();
+        if (!screenshot(options_.screenshot)) failed_ = true;
+        window_.display();
+      }
+      break;
+    }
     const double dt = std::min(kMaxFrameSeconds, double(clock.restart().asSeconds()));
     wall_ += dt;
     pollWindow(true);

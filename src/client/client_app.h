@@ -8,6 +8,7 @@
 // run). A --script runs in either, its commands firing when the match reaches their frame.
 
 #include <SFML/Graphics/RenderWindow.hpp>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,8 +40,9 @@ class ClientApp {
   ClientApp(const ClientApp&) = delete;
   ClientApp& operator=(const ClientApp&) = delete;
 
-  /// Plays in real time until the window closes or the player quits; returns the exit code.
-  int play();
+  /// Plays in real time until the window closes, the player quits or `done` (if given) says
+  /// so, in which case the --screenshot is written first; returns the exit code.
+  int play(const std::function<bool()>& done = {});
   /// Steps `frames` frames deterministically (paused or finished frames count without
   /// stepping), runs the script, writes the --screenshot; returns the exit code.
   int runFrames(long long frames);

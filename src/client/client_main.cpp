@@ -36,9 +36,8 @@ std::vector<ScriptCommand> scriptOf(const ClientOptions& o) {
 }  // namespace
 
 int runSessionWindow(const std::vector<std::string>& window_args, const std::function<Session&()>& make,
-                     const std::string& opponent_name) {
+                     const std::string& opponent_name, const std::function<bool()>& done) {
   const ClientOptions o = parseClientOptions(window_args);
-  if (o.frames) throw app::UsageError("--frames and --screenshot step a local match; a network match runs in real time");
   std::vector<ScriptCommand> script = scriptOf(o);
   if (const auto problem = displayProblem()) {
     std::fprintf(stderr, "kumite: no display available (%s); try --headless --ai LEVEL\n", problem->c_str());
@@ -47,7 +46,7 @@ int runSessionWindow(const std::vector<std::string>& window_args, const std::fun
   HitSounds sounds(!o.mute);
   Session& session = make();
   ClientApp app(session, nullptr, sounds, o, std::move(script), opponent_name);
-  return app.play();
+  return app.play(done);
 }
 
 int runClient(const std::vector<std::string>& args) {

@@ -15,12 +15,14 @@ namespace kumite::client {
 /// to report as it does for every mode.
 int runClient(const std::vector<std::string>& args);
 
-/// Shows a session made elsewhere (network play) in a window until it closes. `window_args`
-/// are the window's own options (--size, --palette, --swap-buttons, --mute, --no-hud,
-/// --script); `make` is called once the display and the sounds are ready and returns the
-/// session, which the caller owns and may still use afterwards. Returns 0, or 4 without a
-/// display; throws app::UsageError for a bad option.
+/// Shows a session made elsewhere (network play, spectating) in a window until it closes.
+/// `window_args` are the window's own options (--size, --palette, --swap-buttons, --mute,
+/// --no-hud, --script, --screenshot); `make` is called once the display and the sounds are
+/// ready and returns the session, which the caller owns and may still use afterwards. When
+/// `done` says so the window closes by itself, writing the --screenshot first. Returns 0, 1
+/// when the screenshot could not be written, or 4 without a display; throws app::UsageError
+/// for a bad option.
 int runSessionWindow(const std::vector<std::string>& window_args, const std::function<Session&()>& make,
-                     const std::string& opponent_name);
+                     const std::string& opponent_name, const std::function<bool()>& done = {});
 
 }  // namespace kumite::client

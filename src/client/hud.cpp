@@ -87,7 +87,8 @@ void Hud::scorePanel(sf::RenderTarget& t, const HudInput& in, int fighter, bool 
   text(t, std::to_string(score), right ? x + w - pad : x + pad, y + 8 * s, unsigned(44 * s), in.palette.text, true,
        right ? 1.f : 0.f);
   const float lx = right ? x + pad : x + w - pad;
-  text(t, me ? "YOU" : in.opponent_name, lx, y + 12 * s, unsigned(18 * s), c, true, right ? 0.f : 1.f);
+  const std::string name = in.status.spectating ? in.status.names[static_cast<std::size_t>(fighter)] : me ? "YOU" : in.opponent_name;
+  text(t, name, lx, y + 12 * s, unsigned(18 * s), c, true, right ? 0.f : 1.f);
   // Progress towards points_to_win.
   const float bw = 150 * s, bh = 9 * s, by = y + h - 24 * s, bx = right ? x + pad : x + w - pad - bw;
   rect(t, bx, by, bw, bh, sf::Color(255, 255, 255, 40));
@@ -124,7 +125,10 @@ void Hud::matchOverScreen(sf::RenderTarget& t, const HudInput& in) const {
   centrePanel(t, in, 560 * s, 220 * s, x, y);
   const MatchResult r = in.state.result;
   const int winner = r == MatchResult::FirstWins ? 0 : r == MatchResult::SecondWins ? 1 : -1;
-  const std::string title = winner < 0 ? "DRAW" : winner == in.local ? "YOU WIN" : in.opponent_name + " WINS";
+  const std::string title = winner < 0                 ? "DRAW"
+                            : in.status.spectating     ? in.status.names[static_cast<std::size_t>(winner)] + " WINS"
+                            : winner == in.local       ? "YOU WIN"
+                                                       : in.opponent_name + " WINS";
   const Rgb c = winner < 0 ? in.palette.text : winner == in.local ? in.palette.player : in.palette.opponent;
   text(t, title, x + 280 * s, y + 24 * s, unsigned(48 * s), c, true, 0.5f);
   const auto& f = in.state.fighters;
@@ -179,14 +183,28 @@ void Hud::draw(sf::RenderTarget& t, const HudInput& in) const {
   const float by = H - 36 * s;
   rect(t, 0, by - 8 * s, W, 44 * s, sf::Color(10, 12, 20, 130));
   float x = 18 * s;
-  for (int h = 0; h < 2; ++h) {
-    const Task& task = in.local_tasks[static_cast<std::size_t>(h)];
-    const Rgb c = task.kind == TaskKind::Punch ? in.palette.punch : task.kind == TaskKind::Move ? in.palette.move : kGrey;
-    const std::string label = std::string(h == 0 ? "left hand: " : "right hand: ") + taskLabel(task);
-    text(t, label, x, by, unsigned(17 * s), c, task.kind != TaskKind::Null);
-    x += 250 * s;
+  if (in.status.spectating) {
+    // Both players' hands, each in its fighter's colour.
+    for (int f = 0; f < 2; ++f) {
+      const FighterTasks& ft = in.tasks[static_cast<std::size_t>(f)];
+      const std::string label = in.status.names[static_cast<std::size_t>(f)] + ": " + taskLabel(ft[0]) + " / " + taskLabel(ft[1]);
+      text(t, label, x, by, unsigned(17 * s), f == 0 ? in.palette.player : in.palette.opponent, true);
+      x += 300 * s;
+    }
+    text(t, "watching, " + fixed(in.status.behind_live_s, 1) + " s behind live  \xC2\xB7  " + std::to_string(in.status.spectators) +
+                " watching",
+         W / 2, 40 * s, unsigned(17 * s), in.palette.text, true, 0.5f);
+  } else {
+    for (int h = 0; h < 2; ++h) {
+      const Task& task = in.local_tasks[static_cast<std::size_t>(h)];
+      const Rgb c = task.kind == TaskKind::Punch ? in.palette.punch : task.kind == TaskKind::Move ? in.palette.move : kGrey;
+      const std::string label = std::string(h == 0 ? "left hand: " : "right hand: ") + taskLabel(task);
+      text(t, label, x, by, unsigned(17 * s), c, task.kind != TaskKind::Null);
+      x += 250 * s;
+    }
   }
   std::string right = "speed " + fixed(in.game_speed, 2) + "x";
+  if (!in.status.spectating && in.status.spectators > 0) right = std::to_string(in.status.spectators) + " watching   " + right;
   if (!in.sound)
     right += "   no sound";
   else if (in.muted)
@@ -197,7 +215,8 @@ void Hud::draw(sf::RenderTarget& t, const HudInput& in) const {
   for (std::size_t i = 0; i < in.notices.size(); ++i)
     text(t, in.notices[i], W / 2, 110 * s + 24 * s * float(i), unsigned(17 * s), in.palette.move, false, 0.5f);
   if (in.status.waiting)
-    text(t, "waiting for opponent\xE2\x80\xA6", W / 2, H * 0.3f, unsigned(26 * s), in.palette.text, true, 0.5f);
+    text(t, in.status.spectating ? "waiting for the host's stream\xE2\x80\xA6" : "waiting for opponent\xE2\x80\xA6", W / 2, H * 0.3f,
+         unsigned(26 * s), in.palette.text, true, 0.5f);
   if (in.overlay) overlay(t, in);
 
   if (in.state.result != MatchResult::Running && !in.help)

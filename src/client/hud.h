@@ -54,6 +54,7 @@ struct HudInput {
   std::vector<ScreenPopup> popups;
   double flash = 0;
   std::vector<std::string> notices;  ///< recent session messages (desync, peer lost)
+  std::array<FighterTasks, 2> tasks{};  ///< spectating: both players' tasks (status.spectating)
 };
 
 /// The HUD's fonts and drawing.

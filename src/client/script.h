@@ -20,8 +20,10 @@
 //   frame N report                                 print one line to stdout: "script frame=F left=T
 //                                                  right=T rail=R yaw=DEG pitch=DEG distance=M view=V
 //                                                  speed=X paused=0|1 help=0|1 overlay=0|1 muted=0|1
-//                                                  score=MINE:THEIRS result=R", T being guard,
-//                                                  punch:head, punch:chest or move:X,Y,Z
+//                                                  score=MINE:THEIRS result=R opponent_left=T
+//                                                  opponent_right=T watching=N", T being guard,
+//                                                  punch:head, punch:chest or move:X,Y,Z (the
+//                                                  opponent's as its HUD shows them; N spectators)
 //   frame N screenshot FILE                        write the window to FILE (PNG)
 //   frame N quit                                   end the run
 //

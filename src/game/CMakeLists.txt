@@ -35,3 +35,10 @@ add_library(kumite_redis STATIC
   redis_reader.cpp
   redis_url.cpp)
 target_link_libraries(kumite_redis PUBLIC kumite_stream PkgConfig::HIREDIS Threads::Threads)
+
+# Spectators (issue 10) are part of the peer backend: the host's hub of spectator channels
+# and the spectator's session carry the match stream, deflated with zlib (Debian's
+# zlib1g-dev) when that is smaller.
+find_package(ZLIB REQUIRED)
+target_sources(kumite_peer PRIVATE spectator_hub.cpp spectator_session.cpp stream_payload.cpp)
+target_link_libraries(kumite_peer PUBLIC kumite_stream ZLIB::ZLIB)

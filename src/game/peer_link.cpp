@@ -1,5 +1,6 @@
 #include "game/peer_link.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "kumite/sim/hash.h"
@@ -19,15 +20,17 @@ TransportConfig transportConfig(const LinkConfig& c) {
   TransportConfig t;
   t.bind_address = c.bind_address;
   t.timeout_ms = static_cast<std::uint32_t>(c.timeout_ms);
-  // Room for a few strangers at once, so a third player hears a reason instead of nothing.
-  t.max_peers = 8;
+  // Room for the spectators and a few strangers at once, so a third player or a spectator
+  // beyond the limit hears a reason instead of nothing.
+  t.max_peers = 8 + static_cast<std::size_t>(std::max(0, c.max_spectators));
   t.channels = 2;
   return t;
 }
 
 bool reliable(const Message& m) {
   const MessageType t = typeOf(m);
-  return !(t == MessageType::Actions || t == MessageType::Ack || t == MessageType::Ping || t == MessageType::Pong);
+  return !(t == MessageType::Actions || t == MessageType::Ack || t == MessageType::Ping || t == MessageType::Pong ||
+           t == MessageType::StreamAck);
 }
 
 // A Hello of another protocol version cannot be decoded, but its first 7 bytes never change:
@@ -59,7 +62,7 @@ std::uint64_t PeerLink::nowUs() const {
 Hello PeerLink::ownHello() const {
   Hello h;
   h.model_hash = config_.model_hash;
-  h.role = Role::Player;
+  h.role = config_.host ? Role::Player : config_.role;
   h.name = config_.name;
   if (config_.host) {
     h.seed = config_.seed;
@@ -76,6 +79,21 @@ bool PeerLink::sendTo(PeerId id, const Message& m) {
 bool PeerLink::send(const Message& message) {
   if (!playing() || leaving_) return false;
   return sendTo(opponent_, message);
+}
+
+bool PeerLink::sendToSpectator(PeerId peer, const Message& message) {
+  return spectators_.count(peer) > 0 && sendTo(peer, message);
+}
+
+void PeerLink::dropSpectator(PeerId peer, const std::string& reason) {
+  if (!spectators_.count(peer)) return;
+  Bye bye;
+  bye.code = ByeCode::Quit;
+  bye.reason = reason.substr(0, kMaxReasonBytes);
+  if (!textProblem(bye.reason, kMaxReasonBytes).empty()) bye.reason = "dropped";
+  sendTo(peer, bye);
+  transport_.disconnect(peer);
+  conns_[peer].leaving = true;
 }
 
 void PeerLink::leave(ByeCode code, const std::string& reason) {
@@ -121,7 +139,7 @@ void PeerLink::probe() {
 
 std::vector<LinkEvent> PeerLink::service(int timeout_ms) {
   std::vector<LinkEvent> out;
-  if (closed_) return out;
+  if (closed_ && spectators_.empty()) return out;
   std::vector<TransportEvent> events;
   try {
     events = transport_.service(timeout_ms);
@@ -134,7 +152,12 @@ std::vector<LinkEvent> PeerLink::service(int timeout_ms) {
     return out;
   }
   for (const TransportEvent& e : events) {
-    if (closed_) break;
+    if (spectators_.count(e.peer)) {  // spectators are served before, during and after the match
+      if (e.kind == TransportEvent::Kind::Received) onSpectatorReceived(e, out);
+      if (e.kind == TransportEvent::Kind::Disconnected) onDisconnected(e, out);
+      continue;
+    }
+    if (closed_) continue;
     switch (e.kind) {
       case TransportEvent::Kind::Connected: onConnected(e, out); break;
       case TransportEvent::Kind::Received: onReceived(e, out); break;
@@ -213,7 +236,7 @@ void PeerLink::onStrangerMessage(PeerId id, Conn& conn, const Message& m, std::v
     if (conn.said_hello) return drop(id, "said Hello twice", out);
     conn.said_hello = true;
     const std::string who = "'" + hello->name + "'";
-    if (hello->role == Role::Spectator) return refuse(id, "this host does not take spectators yet", out);
+    if (hello->role == Role::Spectator) return onSpectatorHello(id, conn, *hello, out);
     if (opponent_ != 0)
       return refuse(id, "the match is full: " + config_.name + " is already playing another player", out);
     if (hello->model_hash != config_.model_hash)
@@ -243,6 +266,55 @@ void PeerLink::onStrangerMessage(PeerId id, Conn& conn, const Message& m, std::v
     if (pong->sent_us <= now) rtt_.add(static_cast<double>(now - pong->sent_us) / 1000.0);
     last_ping_ = {};  // probe again at once: the Welcome waits for these
   }
+}
+
+void PeerLink::onSpectatorHello(PeerId id, Conn& conn, const Hello& hello, std::vector<LinkEvent>& out) {
+  const std::string who = "'" + hello.name + "'";
+  if (!config_.host || config_.max_spectators <= 0) return refuse(id, "this host takes no spectators", out);
+  if (hello.model_hash != config_.model_hash)
+    return refuse(id, "the game data differ: the host's model hash is " + shortHash(config_.model_hash) + ", spectator " + who +
+                          " has " + shortHash(hello.model_hash) + " (both need the same data/ folder and version)",
+                  out);
+  if (spectators_.size() >= static_cast<std::size_t>(config_.max_spectators))
+    return refuse(id, "the host is full: " + std::to_string(spectators_.size()) + " spectators are watching (at most " +
+                          std::to_string(config_.max_spectators) + ")",
+                  out);
+  spectators_.insert(id);
+  sendTo(id, ownHello());
+  Welcome w = config_.welcome;
+  w.fighter = kSpectatorSeat;
+  w.seed = config_.seed;
+  w.start_distance = config_.start_distance;
+  sendTo(id, w);
+  LinkEvent ev;
+  ev.kind = LinkEvent::Kind::SpectatorJoined;
+  ev.peer = id;
+  ev.hello = hello;
+  ev.text = conn.address;
+  out.push_back(std::move(ev));
+}
+
+void PeerLink::onSpectatorReceived(const TransportEvent& e, std::vector<LinkEvent>& out) {
+  Message m;
+  try {
+    m = decode(e.bytes);
+  } catch (const DecodeError& err) {
+    dropSpectator(e.peer, std::string("could not decode your message: ") + err.what());
+    LinkEvent ev;
+    ev.text = "dropped spectator " + conns_[e.peer].address + ": it sent undecodable data: " + err.what();
+    out.push_back(std::move(ev));
+    return;
+  }
+  if (const auto* ping = std::get_if<Ping>(&m)) {
+    sendTo(e.peer, Pong{ping->sequence, ping->sent_us});
+    return;
+  }
+  if (std::holds_alternative<Pong>(m)) return;
+  LinkEvent ev;
+  ev.kind = LinkEvent::Kind::SpectatorMessage;
+  ev.peer = e.peer;
+  ev.message = std::move(m);
+  out.push_back(std::move(ev));
 }
 
 void PeerLink::finishHostHandshake(std::vector<LinkEvent>& out) {
@@ -281,11 +353,13 @@ void PeerLink::onHostMessage(const Message& m, std::vector<LinkEvent>& out) {
       ev.text = "the host is '" + hello->name + "'";
     out.push_back(std::move(ev));
   } else if (const auto* welcome = std::get_if<Welcome>(&m)) {
-    if (welcome->fighter != 1) {
-      leave(ByeCode::ProtocolError, "expected seat 1");
+    const std::uint8_t seat = config_.role == Role::Spectator ? kSpectatorSeat : 1;
+    if (welcome->fighter != seat) {
+      leave(ByeCode::ProtocolError, "expected seat " + std::to_string(seat));
       LinkEvent ev;
       ev.kind = LinkEvent::Kind::Failed;
-      ev.text = "the host offered seat " + std::to_string(welcome->fighter) + ", not the joiner's seat 1";
+      ev.text = "the host offered seat " + std::to_string(welcome->fighter) + ", not the " +
+                (seat == 1 ? std::string("joiner's seat 1") : std::string("spectator's seat"));
       out.push_back(std::move(ev));
       return;
     }
@@ -315,6 +389,14 @@ void PeerLink::onDisconnected(const TransportEvent& e, std::vector<LinkEvent>& o
   const auto it = conns_.find(e.peer);
   const std::string address = it != conns_.end() ? it->second.address : e.address;
   if (it != conns_.end()) conns_.erase(it);
+  if (spectators_.erase(e.peer)) {
+    LinkEvent ev;
+    ev.kind = LinkEvent::Kind::SpectatorLeft;
+    ev.peer = e.peer;
+    ev.text = e.reason == DisconnectReason::Timeout ? "it stopped answering" : "it closed the connection";
+    out.push_back(std::move(ev));
+    return;
+  }
   if (e.peer != opponent_) return;
   if (config_.host && !started_) {
     opponent_ = 0;

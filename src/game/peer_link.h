@@ -1,9 +1,11 @@
 #pragma once
 // The connection under a peer session: the ENet transport, the handshake (Hello, Welcome,
 // Refuse), round-trip probes (Ping/Pong) and the defence against everyone who is not the
-// opponent. It hands the session only messages from the opponent, decoded; strangers,
-// third players, spectators and senders of garbage are refused or dropped here, with a line
-// in the log, without the match noticing.
+// opponent or a welcomed spectator. It hands the session messages from the opponent and from
+// spectators, decoded, each tagged with who sent it; strangers, third players, spectators
+// beyond the limit and senders of garbage are refused or dropped here, with a line in the
+// log, without the match noticing. A spectator runs the same link in the joiner's place
+// (LinkConfig::role).
 //
 // Channels: 0 unreliable (Actions, Ack, Ping, Pong), 1 reliable (everything else). A lost
 // reliable packet would hold back everything behind it on its channel, so the frequent
@@ -13,6 +15,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -41,6 +44,8 @@ struct LinkConfig {
   double frame_ms = 33.3;             ///< host: wall time of a frame at the start speed, for the first delay
   double plan_ms = 0;                 ///< host: expected planning time of a frame, for the first delay
   int timeout_ms = 5000;
+  Role role = Role::Player;           ///< joiner: play, or only watch
+  int max_spectators = 32;            ///< host: more are refused ("the host is full")
 };
 
 /// What service() reports.
@@ -54,6 +59,9 @@ struct LinkEvent {
     Failed,         ///< the handshake could not complete (`text`); the link is closed
     Lost,           ///< the opponent went away without a goodbye (`text`; `timeout` if silent)
     ProtocolError,  ///< the opponent sent something undecodable (`text`); a Bye was sent
+    SpectatorJoined,   ///< host: a spectator was welcomed (`peer`, `hello`, `text` its address)
+    SpectatorMessage,  ///< host: `message` from spectator `peer`
+    SpectatorLeft,     ///< host: spectator `peer` is gone (`text` why)
   };
   Kind kind = Kind::Log;
   std::string text;
@@ -61,6 +69,7 @@ struct LinkEvent {
   Message message;
   Welcome welcome;
   Hello hello;
+  PeerId peer = 0;  ///< the spectator of a Spectator* event
 };
 
 /// The transport and the handshake of one peer.
@@ -76,6 +85,12 @@ class PeerLink {
   /// Puts what is queued on the wire now instead of at the next service() (a window may not
   /// call again for a whole drawn frame).
   void flush() { transport_.flush(); }
+  /// Host: sends `message` to spectator `peer`. False when it is not a connected spectator.
+  bool sendToSpectator(PeerId peer, const Message& message);
+  /// Host: closes spectator `peer`'s connection (a SpectatorLeft event follows).
+  void dropSpectator(PeerId peer, const std::string& reason);
+  /// Host: spectators connected.
+  std::size_t spectators() const { return spectators_.size(); }
   /// Sends Bye(code, reason) to the opponent and closes the connection once it is delivered.
   void leave(ByeCode code, const std::string& reason);
   /// True once the opponent's connection is gone (or never came).
@@ -105,6 +120,8 @@ class PeerLink {
   void onDisconnected(const TransportEvent& e, std::vector<LinkEvent>& out);
   void onStrangerMessage(PeerId id, Conn& conn, const Message& m, std::vector<LinkEvent>& out);
   void onHostMessage(const Message& m, std::vector<LinkEvent>& out);
+  void onSpectatorHello(PeerId id, Conn& conn, const Hello& hello, std::vector<LinkEvent>& out);
+  void onSpectatorReceived(const TransportEvent& e, std::vector<LinkEvent>& out);
   void refuse(PeerId id, const std::string& reason, std::vector<LinkEvent>& out);
   void drop(PeerId id, const std::string& reason, std::vector<LinkEvent>& out);
   void probe();
@@ -119,6 +136,7 @@ class PeerLink {
   Transport transport_;
   std::chrono::steady_clock::time_point start_;
   std::map<PeerId, Conn> conns_;
+  std::set<PeerId> spectators_;  // host: welcomed spectators
   PeerId opponent_ = 0;  // the joiner's host, or the host's candidate/joiner
   std::string opponent_address_;
   Hello opponent_hello_;

@@ -75,6 +75,17 @@ PeerMatch::PeerMatch(PeerContext& ctx, const net::LinkEvent& started, const Peer
   message("match started: " + names_[0] + " (host) against " + names_[1] + ", input delay " + std::to_string(d0) +
           " frames, hash check every " + std::to_string(hashInterval()) + " frames");
   if (config_.perturb_frame == 0) perturb();
+  StreamHeader header;
+  header.program_version = "kumite";
+  header.model_hash = model_.hash();
+  header.seed = seed_;
+  header.start_distance = welcome_.start_distance;
+  header.names = names_;
+  header.hash_interval = welcome_.hash_interval;
+  header.input_delay = welcome_.input_delay;
+  header.game_speed = welcome_.game_speed;
+  header.paused = welcome_.paused;
+  ctx_.hub->start(header, cur_, ctx_.nowS());
   takeFinished();
   hashFrame(cur_);
 }
@@ -141,6 +152,18 @@ void PeerMatch::takeFinished() {
   for (net::FinishedFrame& f : channel_.takeFinished()) finished_.push_back(std::move(f));
 }
 
+std::array<FighterTasks, 2> PeerMatch::hudTasksOf(const net::FinishedFrame& f) const {
+  std::array<FighterTasks, 2> t{};
+  for (std::size_t k = 0; k < 2; ++k) {
+    try {
+      t[k] = decodeHudTasks(f.hud[k]);
+    } catch (const DecodeError&) {
+      // cannot happen: onActions refused the frame
+    }
+  }
+  return t;
+}
+
 FighterTasks PeerMatch::opponentTasks() const {
   const auto& newest = channel_.remote().newest();
   if (!newest) return FighterTasks{};
@@ -190,6 +213,7 @@ bool PeerMatch::stepOne() {
   cur_ = world_.save();
   if (config_.perturb_frame >= 0 && cur_.frame == static_cast<std::uint64_t>(config_.perturb_frame)) perturb();
   remember(cur_);
+  ctx_.hub->played(a, hudTasksOf(finished_[f]), cur_, ctx_.nowS());
   for (const Hit& h : ev.hits) ctx_.events.push_back(SessionEvent::ofHit(h));
   hashFrame(cur_);
   net::expireTasks(tasks_, cur_, me_, channel_.local().next(), task_frames_);
@@ -249,6 +273,9 @@ void PeerMatch::onLinkEvent(const net::LinkEvent& e) {
     case K::Failed: finish(RecordEnd::PeerLost, e.text, false, SessionEvent::Kind::PeerLost); break;
     case K::Lost: finish(RecordEnd::PeerLost, e.text, false, SessionEvent::Kind::PeerLost); break;
     case K::ProtocolError: finish(RecordEnd::ProtocolError, e.text, false, SessionEvent::Kind::PeerLost); break;
+    case K::SpectatorJoined:
+    case K::SpectatorMessage:
+    case K::SpectatorLeft: ctx_.onSpectatorEvent(e); break;
   }
 }
 
@@ -260,6 +287,9 @@ void PeerMatch::onMessage(const net::Message& m) {
   else if (const auto* s = std::get_if<net::Snapshot>(&m)) onSnapshot(*s);
   else if (const auto* c = std::get_if<net::Control>(&m)) onControl(*c);
   else if (const auto* b = std::get_if<net::Bye>(&m)) onBye(*b);
+  else if (const auto* au = std::get_if<net::Audience>(&m)) {
+    if (!config_.host) status_.spectators = au->spectators;
+  }
 }
 
 void PeerMatch::protocolError(const std::string& reason) {
@@ -311,6 +341,7 @@ void PeerMatch::refreshStatus() {
   status_.input_delay = delay_.frames();
   status_.desyncs = hashes_.detected();
   status_.planner = planner_stats_;
+  if (config_.host) status_.spectators = ctx_.hub->count();
 }
 
 void PeerMatch::quit(const std::string& reason) {
@@ -351,6 +382,7 @@ void PeerMatch::setPaused(bool p) {
   c.paused = p;
   schedule_.add(c);
   link_.send(c);
+  ctx_.hub->control({c.frame, c.game_speed, c.paused}, ctx_.nowS());
 }
 
 void PeerMatch::setGameSpeed(double speed) {
@@ -362,6 +394,7 @@ void PeerMatch::setGameSpeed(double speed) {
   c.paused = schedule_.at(c.frame).paused;
   schedule_.add(c);
   link_.send(c);
+  ctx_.hub->control({c.frame, c.game_speed, c.paused}, ctx_.nowS());
   inputs_dirty_ = true;
 }
 

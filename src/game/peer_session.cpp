@@ -62,13 +62,50 @@ PeerSession::Impl::Impl(const Model& m, const PeerSessionConfig& c) : ctx(m, c),
   ctx.plan_ms = warmUpPlanMs(m, c, ctx.me, 0.7 * lc.frame_ms);
   lc.plan_ms = ctx.plan_ms;
   lc.timeout_ms = c.timeout_ms;
+  lc.max_spectators = c.host ? c.max_spectators : 0;
   ctx.link = std::make_unique<net::PeerLink>(lc);
+  SpectatorHubConfig hc;
+  hc.delay_s = std::max(0.0, c.spectator_delay);
+  net::PeerLink& link = *ctx.link;
+  ctx.hub = std::make_unique<SpectatorHub>(
+      m, hc,
+      [&link](net::PeerId id, const net::Message& msg) { return id == 0 ? link.send(msg) : link.sendToSpectator(id, msg); },
+      [&link](net::PeerId id, const std::string& why) { link.dropSpectator(id, why); });
   if (c.host) ctx.event(SessionEvent::Kind::Message, "waiting for a joiner on UDP port " + std::to_string(ctx.link->port()));
   else ctx.event(SessionEvent::Kind::Message, "connecting to " + lc.join.text());
 }
 
+bool PeerContext::onSpectatorEvent(const net::LinkEvent& e) {
+  using K = net::LinkEvent::Kind;
+  switch (e.kind) {
+    case K::SpectatorJoined: hub->join(e.peer, e.hello.name, e.text, nowS()); return true;
+    case K::SpectatorMessage: hub->onMessage(e.peer, e.message, nowS()); return true;
+    case K::SpectatorLeft: hub->leave(e.peer, e.text, nowS()); return true;
+    default: return false;
+  }
+}
+
+void PeerContext::pumpSpectators(std::uint32_t frame) {
+  hub->pump(nowS());
+  for (std::string& line : hub->takeLog()) event(SessionEvent::Kind::Message, std::move(line), frame);
+}
+
+void PeerContext::fillSpectatorSummary() {
+  const SpectatorTotals t = hub->totals(nowS());
+  sum.spectators_served = t.served;
+  sum.spectators_most = t.most_at_once;
+  sum.spectators_dropped = t.dropped;
+  sum.spectator_ignored = t.ignored;
+  sum.spectator_resyncs = t.resyncs;
+  sum.spectators.clear();
+  for (const net::SpectatorFigures& f : t.finished)
+    sum.spectators.push_back({f.name, f.address, f.seconds, f.seconds > 0 ? double(f.payload_bytes) / f.seconds : 0.0,
+                              f.snapshots, f.ignored});
+}
+
 void PeerSession::Impl::onConnectingEvent(PeerConnecting& c, const net::LinkEvent& e) {
   using K = net::LinkEvent::Kind;
+  if (ctx.onSpectatorEvent(e)) return;
   const auto end = [&](std::string end_name, std::string reason) {
     ctx.sum.end = std::move(end_name);
     ctx.sum.reason = std::move(reason);
@@ -87,13 +124,27 @@ void PeerSession::Impl::onConnectingEvent(PeerConnecting& c, const net::LinkEven
     case K::Failed: end("failed", e.text); break;
     case K::Lost: end(recordEndName(RecordEnd::PeerLost), e.text); break;
     case K::ProtocolError: end(recordEndName(RecordEnd::ProtocolError), e.text); break;
+    default: break;
   }
 }
 
 void PeerSession::Impl::update(double wall_seconds) {
-  if (PeerMatch* m = match()) return m->update(wall_seconds);
+  if (PeerMatch* m = match()) {
+    if (m->phase() != Phase::Ended) {
+      m->update(wall_seconds);
+    } else {
+      // The match is over but spectators may still be owed its last delayed seconds.
+      for (const net::LinkEvent& e : ctx.link->service(0)) ctx.onSpectatorEvent(e);
+      ctx.link->flush();
+    }
+    ctx.pumpSpectators(m->current().frame);
+    if (m->phase() == Phase::Ended && !drain_until)
+      drain_until = Clock::now() + std::chrono::milliseconds(static_cast<int>(1000 * (ctx.hub->delaySeconds() + 5)));
+    return;
+  }
   auto& c = std::get<PeerConnecting>(stage);
   if (c.ended) return;
+  ctx.pumpSpectators(c.start.frame);
   const std::vector<net::LinkEvent> events = ctx.link->service(0);
   for (std::size_t i = 0; i < events.size(); ++i) {
     onConnectingEvent(c, events[i]);
@@ -118,7 +169,11 @@ void PeerSession::Impl::quit(const std::string& reason) {
 }
 
 PeerSession::Phase PeerSession::Impl::phase() const {
-  if (const PeerMatch* m = match()) return m->phase();
+  if (const PeerMatch* m = match()) {
+    // Ended only once the spectators have the end too (or waiting for them is over).
+    if (m->phase() == Phase::Ended && !ctx.hub->drained() && (!drain_until || Clock::now() < *drain_until)) return Phase::Ending;
+    return m->phase();
+  }
   return std::get<PeerConnecting>(stage).ended ? Phase::Ended : Phase::Connecting;
 }
 
@@ -203,6 +258,7 @@ std::uint16_t PeerSession::listeningPort() const { return impl_->ctx.link->port(
 
 PeerSummary PeerSession::summary() const {
   if (PeerMatch* m = impl_->match()) m->refreshSummary();
+  impl_->ctx.fillSpectatorSummary();
   return impl_->ctx.sum;
 }
 

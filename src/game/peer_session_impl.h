@@ -25,6 +25,7 @@
 #include "game/match_record.h"
 #include "game/peer_link.h"
 #include "game/peer_planner.h"
+#include "game/spectator_hub.h"
 #include "kumite/game/peer_session.h"
 #include "net/channel.h"
 
@@ -53,9 +54,18 @@ struct PeerContext {
   std::vector<SessionEvent> events;
   PeerSummary sum;
   double plan_ms = 0;  // the warm-up plan's time, then the match's smoothed figure
+  std::unique_ptr<SpectatorHub> hub;  // the host's spectators (a joiner never has any)
+  const PeerClock::time_point born = PeerClock::now();
 
   PeerContext(const Model& m, const PeerSessionConfig& c) : model(m), config(c), me(c.host ? 0 : 1) {}
-
+  /// Seconds since the session began (the spectator hub's clock).
+  double nowS() const { return std::chrono::duration<double>(PeerClock::now() - born).count(); }
+  /// Hands a spectator's link event to the hub; false for any other event.
+  bool onSpectatorEvent(const net::LinkEvent& e);
+  /// Lets the hub release and send what is due; its lines become messages.
+  void pumpSpectators(std::uint32_t frame);
+  /// The hub's figures in the summary.
+  void fillSpectatorSummary();
   /// Wall time of a frame at `speed`, ms.
   double frameMs(double speed) const { return 1000.0 * model.paper.dt / std::max(0.01, speed); }
   /// Queues an event for pollEvents().
@@ -123,6 +133,8 @@ class PeerMatch {
   void onActions(const net::Actions& a);
   void onControl(const net::Control& c);
   void onMessage(const net::Message& m);
+  /// Both players' tasks of a finished frame, as the HUD bytes sent with it say.
+  std::array<FighterTasks, 2> hudTasksOf(const net::FinishedFrame& f) const;
   void protocolError(const std::string& reason);
   void refreshStatus();
 
@@ -191,6 +203,7 @@ class PeerMatch {
 struct PeerSession::Impl {
   PeerContext ctx;
   std::variant<PeerConnecting, PeerMatch> stage;
+  std::optional<PeerClock::time_point> drain_until;  // after the match: how long spectators are waited for
 
   Impl(const Model& m, const PeerSessionConfig& c);
   void update(double wall_seconds);

@@ -61,7 +61,10 @@ void PeerMatch::onDesync(const net::HashEvent& ev) {
   else text += "; waiting for the host's snapshot";
   logDesync(ev.frame, text);
   ctx_.event(SessionEvent::Kind::DesyncDetected, text, ev.frame);
-  if (config_.host) sendSnapshot(ev.frame);
+  if (config_.host) {
+    sendSnapshot(ev.frame);
+    ctx_.hub->desync({ev.frame, text.substr(0, kMaxStreamTextBytes)}, ctx_.nowS());
+  }
 }
 
 void PeerMatch::logDesync(std::uint32_t frame, const std::string& text) {
@@ -238,6 +241,7 @@ void PeerMatch::finish(RecordEnd kind, const std::string& reason, bool agreed, S
   fillSummary();
   ctx_.event(event_kind, reason, cur_.frame);
   saveRecord();
+  ctx_.hub->end(endOf(cur_, model_, kind, agreed, reason.substr(0, kMaxStreamTextBytes)), ctx_.nowS());
 }
 
 void PeerMatch::fillSummary() {

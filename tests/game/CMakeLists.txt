@@ -13,7 +13,7 @@ target_link_libraries(game_tests PRIVATE kumite_test_support kumite_peer)
 catch_discover_tests(game_tests TEST_PREFIX "game: " PROPERTIES TIMEOUT 120)
 
 add_executable(kumite-test-intruder net_intruder.cpp)
-target_link_libraries(kumite-test-intruder PRIVATE kumite_net)
+target_link_libraries(kumite-test-intruder PRIVATE kumite_peer)
 
 foreach(case play600 perturb netcond mismatch intruders kill)
   add_test(NAME "peer: ${case}"
@@ -21,3 +21,16 @@ foreach(case play600 perturb netcond mismatch intruders kill)
                    $<TARGET_FILE:kumite-test-intruder> ${PROJECT_SOURCE_DIR}/data)
   set_tests_properties("peer: ${case}" PROPERTIES TIMEOUT 240)
 endforeach()
+
+# Spectators (issue 10): headless `kumite spectate` processes following real matches.
+foreach(case follow many frozen)
+  add_test(NAME "spectate: ${case}"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/spectate_test.sh ${case} $<TARGET_FILE:kumite> ${PROJECT_SOURCE_DIR}/data)
+  set_tests_properties("spectate: ${case}" PROPERTIES TIMEOUT 300)
+endforeach()
+if(KUMITE_BUILD_CLIENT)
+  add_test(NAME "spectate: networked windows under Xvfb"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/spectate_test.sh window $<TARGET_FILE:kumite> ${PROJECT_SOURCE_DIR}/data
+                   $<TARGET_FILE:png_probe>)
+  set_tests_properties("spectate: networked windows under Xvfb" PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+endif()

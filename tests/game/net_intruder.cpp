@@ -2,7 +2,9 @@
 //   garbage   connect over ENet and send random bytes; expects to be dropped
 //   udp       send raw random UDP datagrams (no ENet at all) for a while
 //   early     connect and send Actions before any Hello; expects to be dropped
-//   spectator say Hello as a spectator; prints the Refuse reason
+//   spectator watch as a spectator, then send what only players may send (Actions, a
+//             Snapshot, speed and pause Controls, a StateHash, an Ack); expects to stay
+//             connected and to keep getting the stream (the host ignores and counts them)
 //   version   say Hello in protocol version 99; prints the Refuse reason
 //   rogue     complete the handshake as the joiner, then send garbage as the opponent
 // Prints one line per outcome ("refused: ...", "dropped", "welcomed", "sent N") and exits 0
@@ -19,6 +21,7 @@
 #include <string>
 #include <thread>
 
+#include "game/stream_payload.h"
 #include "net/endpoint.h"
 #include "net/transport.h"
 #include "net/wire.h"
@@ -33,7 +36,7 @@ namespace {
 std::vector<std::uint8_t> noise(std::mt19937& rng, std::size_t max_len) {
   std::vector<std::uint8_t> b(1 + rng() % max_len);
   for (auto& x : b) x = static_cast<std::uint8_t>(rng());
-  if (b[0] >= 1 && b[0] <= 11) b[0] = static_cast<std::uint8_t>(100 + b[0]);  // never a valid type by chance
+  if (b[0] >= 1 && b[0] <= 14) b[0] = static_cast<std::uint8_t>(100 + b[0]);  // never a valid type by chance
   return b;
 }
 
@@ -117,10 +120,65 @@ int main(int argc, char** argv) {
   Hello hello;
   hello.name = "intruder";
   hello.role = mode == "spectator" ? Role::Spectator : Role::Player;
-  if (mode == "rogue") hello.model_hash = loadModel(defaultDataDir()).hash();  // a convincing joiner
+  if (mode == "rogue" || mode == "spectator") hello.model_hash = loadModel(defaultDataDir()).hash();  // convincing
   std::vector<std::uint8_t> bytes = encode(hello);
   if (mode == "version") bytes[5] = 99, bytes[6] = 0;  // type, magic, then the version
   t.send(host, 1, bytes, true);
+
+  if (mode == "spectator") {
+    bool welcomed = false;
+    int streamed = 0;
+    std::uint32_t held = 0;
+    auto follow = [&](const TransportEvent& e) {
+      if (e.kind == TransportEvent::Kind::Disconnected) dropped = true;
+      if (e.kind != TransportEvent::Kind::Received) return false;
+      try {
+        const auto m = decode(e.bytes);
+        welcomed |= std::holds_alternative<Welcome>(m);
+        if (const auto* r = std::get_if<Refuse>(&m)) refused = r->reason;
+        if (const auto* st = std::get_if<Stream>(&m)) {
+          // Acknowledge like a spectator, so only the messages below can get it dropped.
+          ++streamed;
+          const StreamEntry entry = unpackStreamEntry(st->encoding, st->payload);
+          if (const auto* snap = std::get_if<StreamSnapshot>(&entry)) held = snap->frame;
+          if (const auto* f = std::get_if<StreamFrames>(&entry)) held = f->endFrame();
+          t.send(host, 0, encode(StreamAck{held, false}), false);
+        }
+      } catch (const DecodeError&) {
+      }
+      return false;
+    };
+    pumpUntil(t, 3, follow);
+    if (!welcomed) {
+      std::printf("not welcomed: %s\n", refused.c_str());
+      return 1;
+    }
+    std::printf("welcomed as a spectator\n");
+    Actions a;
+    for (std::uint32_t f = 0; f < 4; ++f) {
+      FrameAction fa;
+      fa.frame = 200 + f;
+      fa.action.rail = 1000;
+      a.frames.push_back(fa);
+    }
+    Snapshot snap;
+    snap.frame = 1;
+    snap.state.assign(64, 0x5a);
+    const std::vector<Message> rogue = {a, snap, Control{0, 0.12f, false}, Control{0, 1.0f, true}, StateHash{30, 0xbad}, Ack{500}};
+    int sent = 0;
+    for (int round = 0; round < 5; ++round)
+      for (const Message& m : rogue) {
+        const MessageType type = typeOf(m);
+        const bool fast = type == MessageType::Actions || type == MessageType::Ack;
+        sent += t.send(host, fast ? 0 : 1, encode(m), !fast) ? 1 : 0;
+        pumpUntil(t, 0.02, follow);
+      }
+    std::printf("sent %d messages only players may send\n", sent);
+    const int before = streamed;
+    pumpUntil(t, 3, follow);
+    std::printf("%s; %d stream messages in all, %d after them\n", dropped ? "dropped" : "still connected", streamed, streamed - before);
+    return !dropped && streamed > before ? 0 : 1;
+  }
 
   if (mode == "rogue") {
     bool welcomed = false;

@@ -178,7 +178,9 @@ mismatch)
   ;;
 
 intruders)
-  # (e) while a match runs: a third player is refused, a spectator is refused, garbage over
+  # (e) while a match runs: a third player is refused, a spectator that sends what only
+  # players may send (actions, a snapshot, speed and pause changes, a hash, an ack) is
+  # ignored and counted and keeps watching, garbage over
   # ENet and raw UDP garbage are dropped, Actions before a Hello are dropped; the match ends
   # in sync. Then a rogue joiner that sends garbage as the opponent ends its match cleanly.
   intrude() {
@@ -211,8 +213,14 @@ intruders)
     fail "e: the third player was not refused ($third_rc): $(cat "$scratch/e-third.err")"
   [[ $garbage_rc -eq 0 ]] || fail "e: the garbage sender was not dropped: $(cat "$scratch/e-garbage.out")"
   [[ $early_rc -eq 0 ]] || fail "e: Actions before a Hello were not dropped: $(cat "$scratch/e-early.out")"
-  [[ $spectator_rc -eq 0 ]] && grep -q 'spectators' "$scratch/e-spectator.out" ||
-    fail "e: the spectator was not refused: $(cat "$scratch/e-spectator.out")"
+  [[ $spectator_rc -eq 0 ]] && grep -q 'welcomed as a spectator' "$scratch/e-spectator.out" ||
+    fail "e: the rogue spectator was not welcomed, or dropped: $(cat "$scratch/e-spectator.out")"
+  for kind in Actions Snapshot Control StateHash Ack; do
+    grep -q "ignored $kind from spectator 'intruder'" "$scratch/e-host.err" || fail "e: the host did not log the spectator's $kind once"
+  done
+  grep -q 'sets the game speed\|pauses the match' "$scratch/e-join.err" && fail "e: the spectator's Control reached the joiner"
+  [[ $(json_number "$scratch/e-host.json" spectator_ignored) -ge 30 ]] ||
+    fail "e: the host counted $(json_number "$scratch/e-host.json" spectator_ignored) ignored spectator messages, wanted 30"
   grep -q 'refused .*the match is full' "$scratch/e-host.err" || fail "e: the host did not log the third player"
   grep -q 'dropped .*before its Hello' "$scratch/e-host.err" || fail "e: the host did not log the early sender"
   cat "$scratch/e-host.err" "$scratch/e-third.err" "$scratch/e-garbage.out" "$scratch/e-udp.out" "$scratch/e-spectator.out"

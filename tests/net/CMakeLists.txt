@@ -4,6 +4,7 @@
 add_executable(net_tests
   channel_test.cpp
   lockstep_test.cpp
+  spectator_channel_test.cpp
   wire_test.cpp
   transport_test.cpp
   netcond_test.cpp)

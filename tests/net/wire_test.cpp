@@ -82,6 +82,9 @@ std::vector<std::pair<std::string, Message>> samples() {
       {"09_pong", Pong{7, 1'700'000'000'000'000ull}},
       {"10_control", Control{450, 0.25f, false}},
       {"11_bye", Bye{ByeCode::MatchOver, "good match"}},
+      {"12_stream", Stream{StreamEncoding::Deflate, {0x78, 0xda, 1, 2, 3, 250, 251}}},
+      {"13_stream_ack", StreamAck{9000, true}},
+      {"14_audience", Audience{16, 2000}},
   };
 }
 
@@ -147,7 +150,7 @@ TEST_CASE("the byte layout is the documented one", "[wire]") {
   const auto s = samples();
   const auto hello = encode(s[0].second);
   REQUIRE(hello.size() >= 7);
-  CHECK(std::vector<std::uint8_t>(hello.begin(), hello.begin() + 7) == std::vector<std::uint8_t>{1, 'K', 'M', 'T', 'E', 1, 0});
+  CHECK(std::vector<std::uint8_t>(hello.begin(), hello.begin() + 7) == std::vector<std::uint8_t>{1, 'K', 'M', 'T', 'E', 2, 0});
   CHECK(hello.size() == 34 + std::get<Hello>(s[0].second).name.size());
   CHECK(encode(Welcome{}).size() == 26);
   CHECK(encode(Ack{5}) == std::vector<std::uint8_t>{5, 5, 0, 0, 0});
@@ -236,7 +239,7 @@ TEST_CASE("random byte flips never crash, and whatever decodes re-encodes to the
 TEST_CASE("packets that are not one message are refused with the reason", "[wire]") {
   CHECK_THAT(refusal({}), Catch::Contains("empty"));
   CHECK_THAT(refusal({0}), Catch::Contains("unknown message type 0"));
-  CHECK_THAT(refusal({12, 0, 0}), Catch::Contains("unknown message type 12"));
+  CHECK_THAT(refusal({15, 0, 0}), Catch::Contains("unknown message type 15"));
   CHECK_THAT(refusal({255}), Catch::Contains("unknown message type 255"));
   std::vector<std::uint8_t> huge(kMaxPacketBytes + 1, 0);
   huge[0] = 7;
@@ -247,7 +250,7 @@ TEST_CASE("packets that are not one message are refused with the reason", "[wire
 TEST_CASE("bad Hello fields are refused with the reason", "[wire]") {
   const auto b = encode(samples()[0].second);
   CHECK_THAT(refusal(patched(b, 1, 'X')), Catch::Contains("bad magic"));
-  CHECK_THAT(refusal(patchedLe<std::uint16_t>(b, 5, 2)), Catch::Contains("protocol version 2, this program speaks version 1"));
+  CHECK_THAT(refusal(patchedLe<std::uint16_t>(b, 5, 1)), Catch::Contains("protocol version 1, this program speaks version 2"));
   CHECK_THAT(refusal(patched(b, 15, 2)), Catch::Contains("role 2"));
 
   const auto withName = [](const std::string& name) {
@@ -338,6 +341,20 @@ TEST_CASE("bad Actions fields are refused with the reason", "[wire]") {
   CHECK_THROWS_AS(encode(wrap), std::invalid_argument);
 }
 
+TEST_CASE("bad Stream, StreamAck and Audience fields are refused with the reason", "[wire]") {
+  const auto b = encode(Stream{StreamEncoding::Plain, {1, 2, 3}});
+  CHECK_THAT(refusal(patched(b, 1, 2)), Catch::Contains("encoding 2 is neither plain (0) nor deflate (1)"));
+  CHECK_THAT(refusal(patchedLe<std::uint32_t>(b, 2, 0)), Catch::Contains("payload of 0 bytes"));
+  CHECK_THAT(refusal(patchedLe<std::uint32_t>(b, 2, 4)), Catch::Contains("truncated"));
+  CHECK_THROWS_AS(encode(Stream{StreamEncoding::Plain, {}}), std::invalid_argument);
+  CHECK_THROWS_AS(encode(Stream{StreamEncoding::Plain, std::vector<std::uint8_t>(kMaxStreamPayloadBytes + 1, 0)}),
+                  std::invalid_argument);
+  CHECK_THAT(refusal(patched(encode(StreamAck{5, false}), 5, 2)), Catch::Contains("resync: 2 is not a boolean"));
+  const auto a = encode(Audience{3, 0});
+  CHECK(a.size() == 7);
+  CHECK_THAT(refusal(std::vector<std::uint8_t>(a.begin(), a.end() - 1)), Catch::Contains("truncated"));
+}
+
 TEST_CASE("bad Snapshot lengths are refused with the reason", "[wire]") {
   CHECK_THAT(refusal(patchedLe<std::uint32_t>(encode(Snapshot{1, {1, 2}}), 5, 0)), Catch::Contains("state of 0 bytes"));
   ByteWriter w;
@@ -361,7 +378,7 @@ TEST_CASE("encode refuses what decode would refuse", "[wire]") {
   h.name = std::string(33, 'n');
   CHECK_THROWS_AS(encode(h), std::invalid_argument);
   h.name = "ok";
-  h.version = 2;
+  h.version = 1;
   CHECK_THROWS_AS(encode(h), std::invalid_argument);
   CHECK_THROWS_AS(encode(Refuse{std::string(201, 'r')}), std::invalid_argument);
   CHECK_THROWS_AS(encode(Refuse{"tab\there"}), std::invalid_argument);

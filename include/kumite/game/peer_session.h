@@ -38,6 +38,18 @@ struct PeerSessionConfig {
   std::uint32_t stop_frame = 0;        ///< end the match after this frame (0: play until it is over)
   std::int64_t perturb_frame = -1;     ///< debug: add ε to one joint velocity right after this frame
   std::string record_path;             ///< where the match record is saved at the end (empty: nowhere)
+  double spectator_delay = 2.0;        ///< host: s between a frame being played and spectators seeing it (anti-ghosting)
+  int max_spectators = 32;             ///< host: spectators served at once (0: none); more are refused
+};
+
+/// One spectator as the host served it.
+struct SpectatorServed {
+  std::string name;
+  std::string address;
+  double seconds = 0;             ///< connected for
+  double upload_bytes_per_s = 0;  ///< stream payload sent to it (ENet's headers not included)
+  int snapshots = 0;              ///< snapshots sent to it (the first and one per resync)
+  int ignored = 0;                ///< messages it sent that a spectator may not send
 };
 
 /// Figures of a networked run, for the summary line and --json.
@@ -63,6 +75,12 @@ struct PeerSummary {
   int plans = 0, skips = 0;       ///< frames planned, frames sent as the shifted previous plan
   double plan_ms_mean = 0;
   std::vector<std::string> desync_log;  ///< one line per desync: frame, fields that differed and by how much
+  int spectators_served = 0;      ///< host: spectators welcomed
+  int spectators_most = 0;        ///< host: most at once
+  int spectators_dropped = 0;     ///< host: dropped for falling behind
+  int spectator_ignored = 0;      ///< host: messages spectators sent that they may not send
+  int spectator_resyncs = 0;      ///< host: snapshots sent to spectators that reported drift
+  std::vector<SpectatorServed> spectators;  ///< host: every spectator, with its figures
 };
 
 /// One player's side of a network match.

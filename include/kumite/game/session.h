@@ -4,6 +4,7 @@
 // The caller pumps it with update() and drains tagged events with pollEvents() (ENet's
 // one-pump style); the window never knows which backend it shows.
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -52,6 +53,10 @@ struct SessionStatus {
   double bytes_out_per_s = 0;
   int desyncs = 0;
   PlannerStats planner;
+  int spectators = 0;           ///< how many watch this match (network play)
+  bool spectating = false;      ///< this program only watches
+  double behind_live_s = 0;     ///< spectating: how far behind live the shown frame is, s
+  std::array<std::string, 2> names;  ///< spectating: both players' names, fighter 0 first
 };
 
 /// A running match as the player sees it.

@@ -1,0 +1,54 @@
+#pragma once
+// What the network commands (host, join, spectate) share around a session: taking the
+// window's own options out of the command line, copying a session's log to stderr, and the
+// window wrapper that does so while the window drains the events.
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "kumite/game/session.h"
+
+namespace kumite::app {
+
+/// `args` (after the subcommand) split into the command's own options and the window's
+/// (--size, --palette, --script, --screenshot, --swap-buttons, --mute, --no-hud, with their values).
+void splitWindowArgs(const std::vector<std::string>& args, std::vector<std::string>& own, std::vector<std::string>& window);
+
+/// Prints every event of `session` but hits to stderr as "kumite WHO: text" (nothing when quiet).
+void printEvents(Session& session, const char* who, bool quiet);
+
+/// A session shown in a window: everything passes through, and each event but hits is also
+/// copied to stderr, so the terminal keeps the log (the port, refusals, desyncs).
+class LoggedSession final : public Session {
+ public:
+  /// Wraps `s` (which must outlive the wrapper); lines start with "kumite WHO:".
+  LoggedSession(Session& s, const char* who) : s_(s), who_(who) {}
+  void update(double wall_seconds) override { s_.update(wall_seconds); }
+  std::vector<SessionEvent> pollEvents() override {
+    auto events = s_.pollEvents();
+    for (const SessionEvent& e : events)
+      if (e.kind != SessionEvent::Kind::Hit) std::fprintf(stderr, "kumite %s: %s\n", who_, e.text.c_str());
+    return events;
+  }
+  const Model& model() const override { return s_.model(); }
+  const MatchState& current() const override { return s_.current(); }
+  const MatchState& previous() const override { return s_.previous(); }
+  double blend() const override { return s_.blend(); }
+  int localFighter() const override { return s_.localFighter(); }
+  std::array<FighterTasks, 2> tasks() const override { return s_.tasks(); }
+  SessionStatus status() const override { return s_.status(); }
+  void setTask(int hand, const Task& task) override { s_.setTask(hand, task); }
+  void setRail(double fraction) override { s_.setRail(fraction); }
+  void setPaused(bool paused) override { s_.setPaused(paused); }
+  bool paused() const override { return s_.paused(); }
+  void setGameSpeed(double speed) override { s_.setGameSpeed(speed); }
+  double gameSpeed() const override { return s_.gameSpeed(); }
+  void restart() override { s_.restart(); }
+
+ private:
+  Session& s_;
+  const char* who_;
+};
+
+}  // namespace kumite::app
