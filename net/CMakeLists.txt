@@ -24,6 +24,7 @@ add_library(kumite_net STATIC
   port_mapping.cpp
   rendezvous.cpp
   stun.cpp
+  spectator_channel.cpp
   transport.cpp
   wire.cpp)
 target_link_libraries(kumite_net PUBLIC kumite_sim kumite_options PkgConfig::ENET

@@ -7,6 +7,7 @@
 
 #include "cli.h"
 #include "headless.h"
+#include "spectate_main.h"
 #include "kumite/sim/errors.h"
 #include "kumite/version.h"
 #include "peer_main.h"
@@ -28,18 +29,16 @@ struct Command {
 
 // Watching a Redis stream is the spectator mode this build has; anything else is refused
 // with the form it takes.
-int runSpectate(const std::vector<std::string>& args) {
-  bool help = false;
-  for (const auto& a : args) help |= a == "--help" || a == "-h";
-  if (help || kumite::app::isRedisSpectate(args)) return kumite::app::runRedisSpectate(args);
-  throw kumite::app::UsageError("kumite spectate needs a stream address: kumite spectate redis://HOST[:PORT]/MATCH --headless");
+int runSpectateCommand(const std::vector<std::string>& args) {
+  if (kumite::app::isRedisSpectate(args)) return kumite::app::runRedisSpectate(args);
+  return kumite::app::runSpectate(args);
 }
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> kCommands = {
       {"host", "host [--port P] [--headless --ai LEVEL]", "internet play: wait for a joiner", kumite::app::runPeer},
       {"join", "join HOST[:PORT] [--headless --ai LEVEL]", "internet play: join a host", kumite::app::runPeer},
-      {"spectate", "spectate redis://HOST[:PORT]/MATCH --headless", "watch a match published to Redis", runSpectate},
+      {"spectate", "spectate HOST[:PORT] | redis://HOST[:PORT]/MATCH", "watch a hosted match, or one published to Redis", runSpectateCommand},
       {"replay", "replay FILE [--headless]", "play back (or re-simulate) a match record", kumite::app::runReplay},
   };
   return kCommands;

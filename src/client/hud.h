@@ -56,6 +56,7 @@ struct HudInput {
   std::vector<std::string> notices;  ///< recent session messages (desync, peer lost)
   bool network = false;              ///< a network match: the round trip and input delay are shown
   bool desync_corrected = false;     ///< a desync was corrected a moment ago: a warning is shown
+  std::array<FighterTasks, 2> tasks{};  ///< spectating: both players' tasks (status.spectating)
 };
 
 /// The HUD's fonts and drawing.
