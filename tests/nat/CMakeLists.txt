@@ -8,7 +8,7 @@ add_executable(nat_tests
   rendezvous_test.cpp
   stun_test.cpp
   transport_datagram_test.cpp)
-target_link_libraries(nat_tests PRIVATE kumite_test_support kumite_net Threads::Threads)
+target_link_libraries(nat_tests PRIVATE kumite_test_support kumite_net kumite_internal Threads::Threads)
 catch_discover_tests(nat_tests TEST_PREFIX "nat: " PROPERTIES TIMEOUT 60)
 
 # One ctest test per case, so they run in parallel; each builds namespaces named after its

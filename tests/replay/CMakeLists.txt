@@ -3,7 +3,7 @@
 # pair over 127.0.0.1 included (replay_cli_test.sh, one ctest test per case); and the replay
 # window and the instant replay under Xvfb (replay_window_test.sh).
 add_executable(replay_tests replay_test.cpp)
-target_link_libraries(replay_tests PRIVATE kumite_test_support kumite_replay)
+target_link_libraries(replay_tests PRIVATE kumite_test_support kumite_replay kumite_internal)
 catch_discover_tests(replay_tests TEST_PREFIX "replay: " PROPERTIES TIMEOUT 300)
 
 foreach(case network local refused)
