@@ -81,9 +81,9 @@ replica)
 
 kill)
   redis_start primary
-  spawn reference 200 "$kumite" "${match[@]}" --frames 200 --quiet
+  spawn reference 200 "$kumite" "${match[@]}" --frames 400 --quiet
   reference=$spawned
-  spawn match 200 "$kumite" "${match[@]}" --frames 200 --publish "redis://127.0.0.1:$primary/k1"
+  spawn match 200 "$kumite" "${match[@]}" --frames 400 --publish "redis://127.0.0.1:$primary/k1"
   match_pid=$spawned
   wait_until 100 bash -c "timeout 5 redis-cli -p $primary XRANGE kumite:k1 - + | grep -q '^frames\$'" || fail "no frames reached Redis"
   redis_kill "$primary"
@@ -97,8 +97,8 @@ kill)
   n=$(grep -c 'the match goes on' "$scratch/match.err")
   [[ $n -eq 1 ]] || fail "the outage was logged $n times"
   grep -q 'again' "$scratch/match.err" || fail "the publisher never said it publishes again: $(cat "$scratch/match.err")"
-  # The restarted Redis got the header again and the rest of the match (with the snapshot of
-  # frame 150): a spectator of it ends with the match's line.
+  # The restarted Redis got the header again and the rest of the match (with its later snapshots):
+  # a spectator of it ends with the match's line.
   timeout 60 "$kumite" spectate "redis://127.0.0.1:$primary/k1" --headless --data "$data" >"$scratch/after.out" 2>"$scratch/after.err" ||
     fail "the spectator after the restart exited $?: $(cat "$scratch/after.err")"
   [[ $(last_line after) == "$(last_line match)" ]] || fail "after the restart: '$(last_line after)', the match: '$(last_line match)'"
