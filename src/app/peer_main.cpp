@@ -325,47 +325,9 @@ void codeHint(const PeerOptions& p, const PeerSummary& s) {
                p.join_code.c_str());
 }
 
-#if KUMITE_HAS_CLIENT
-// The window drains the session's events for its notices; this passes them on and copies
-// each line to stderr too, so the terminal keeps the log (the port, refusals, desyncs).
-class InterruptibleSession final : public Session {
- public:
-  /// Thrown out of the window's loop by a stop signal, so the window closes and the session
-  /// ends (goodbye, record, port mapping removed) on the way out.
-  struct Interrupted {};
-
-  InterruptibleSession(PeerSession& s, const char* who, const sigset_t& stop) : s_(s), who_(who), stop_(stop) {}
-  void update(double wall_seconds) override {
-    if (takeStopSignal(stop_)) throw Interrupted{};
-    s_.update(wall_seconds);
-  }
-  std::vector<SessionEvent> pollEvents() override {
-    auto events = s_.pollEvents();
-    for (const SessionEvent& e : events)
-      if (e.kind != SessionEvent::Kind::Hit) std::fprintf(stderr, "kumite %s: %s\n", who_, e.text.c_str());
-    return events;
-  }
-  const Model& model() const override { return s_.model(); }
-  const MatchState& current() const override { return s_.current(); }
-  const MatchState& previous() const override { return s_.previous(); }
-  double blend() const override { return s_.blend(); }
-  int localFighter() const override { return s_.localFighter(); }
-  std::array<FighterTasks, 2> tasks() const override { return s_.tasks(); }
-  SessionStatus status() const override { return s_.status(); }
-  void setTask(int hand, const Task& task) override { s_.setTask(hand, task); }
-  void setRail(double fraction) override { s_.setRail(fraction); }
-  void setPaused(bool paused) override { s_.setPaused(paused); }
-  bool paused() const override { return s_.paused(); }
-  void setGameSpeed(double speed) override { s_.setGameSpeed(speed); }
-  double gameSpeed() const override { return s_.gameSpeed(); }
-  void restart() override { s_.restart(); }
-
- private:
-  PeerSession& s_;
-  const char* who_;
-  sigset_t stop_;
-};
-#endif
+// Thrown out of the window's loop by a stop signal, so the window closes and the session ends
+// (goodbye, record, port mapping removed) on the way out.
+struct Interrupted {};
 
 // The headless pump: real time at the game speed, the network serviced every millisecond.
 int runHeadlessPeer(const Model& model, const PeerOptions& p) {
@@ -429,7 +391,7 @@ int runPeer(const std::vector<std::string>& args) {
   const char* who = host ? "host" : "join";
   const sigset_t stop = blockStopSignals();
   std::unique_ptr<PeerSession> session;
-  std::unique_ptr<InterruptibleSession> logged;
+  std::unique_ptr<LoggedSession> logged;
   int code = 0;
   bool interrupted = false;
   try {
@@ -437,14 +399,16 @@ int runPeer(const std::vector<std::string>& args) {
         p.window_args,
         [&]() -> Session& {
           session = std::make_unique<PeerSession>(model, p.config);
-          logged = std::make_unique<InterruptibleSession>(*session, who, stop);
+          logged = std::make_unique<LoggedSession>(*session, who, [&stop] {
+            if (takeStopSignal(stop)) throw Interrupted{};
+          });
           return *logged;
         },
         host ? "the joiner" : "the host",
         // With --frames the window closes once the match has ended (the final state agreed or
         // given up on) and the goodbye is done, like a headless peer.
         [&] { return p.config.stop_frame > 0 && session->finished(); });
-  } catch (const InterruptibleSession::Interrupted&) {
+  } catch (const Interrupted&) {
     interrupted = true;
     code = 130;
   }

@@ -4,7 +4,9 @@
 // window wrapper that does so while the window drains the events.
 
 #include <cstdio>
+#include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "kumite/game/session.h"
@@ -22,9 +24,14 @@ void printEvents(Session& session, const char* who, bool quiet);
 /// copied to stderr, so the terminal keeps the log (the port, refusals, desyncs).
 class LoggedSession final : public Session {
  public:
-  /// Wraps `s` (which must outlive the wrapper); lines start with "kumite WHO:".
-  LoggedSession(Session& s, const char* who) : s_(s), who_(who) {}
-  void update(double wall_seconds) override { s_.update(wall_seconds); }
+  /// Wraps `s` (which must outlive the wrapper); lines start with "kumite WHO:". `before_update`,
+  /// when given, runs before each update (it may throw to leave the window's loop).
+  LoggedSession(Session& s, const char* who, std::function<void()> before_update = {})
+      : s_(s), who_(who), before_update_(std::move(before_update)) {}
+  void update(double wall_seconds) override {
+    if (before_update_) before_update_();
+    s_.update(wall_seconds);
+  }
   std::vector<SessionEvent> pollEvents() override {
     auto events = s_.pollEvents();
     for (const SessionEvent& e : events)
@@ -49,6 +56,7 @@ class LoggedSession final : public Session {
  private:
   Session& s_;
   const char* who_;
+  std::function<void()> before_update_;
 };
 
 }  // namespace kumite::app
