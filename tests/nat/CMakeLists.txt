@@ -9,7 +9,9 @@ add_executable(nat_tests
   stun_test.cpp
   transport_datagram_test.cpp)
 target_link_libraries(nat_tests PRIVATE kumite_test_support kumite_net kumite_internal Threads::Threads)
-catch_discover_tests(nat_tests TEST_PREFIX "nat: " PROPERTIES TIMEOUT 60)
+# NAT-PMP has one fixed port (5351): the port-mapping cases play or probe a gateway on
+# 127.0.0.1:5351, so two of them at once (ctest -j) would answer each other's requests.
+catch_discover_tests(nat_tests TEST_PREFIX "nat: " PROPERTIES TIMEOUT 60 RESOURCE_LOCK natpmp_loopback_5351)
 
 # One ctest test per case, so they run in parallel; each builds namespaces named after its
 # own process id. Exit 77: namespaces cannot be built here (skipped, never passed).
