@@ -27,8 +27,7 @@ struct Command {
   int (*run)(const std::vector<std::string>&);
 };
 
-// Watching a Redis stream is the spectator mode this build has; anything else is refused
-// with the form it takes.
+// A redis:// address watches the stream published there; anything else is the host itself.
 int runSpectateCommand(const std::vector<std::string>& args) {
   if (kumite::app::isRedisSpectate(args)) return kumite::app::runRedisSpectate(args);
   return kumite::app::runSpectate(args);

@@ -17,7 +17,9 @@
 #include <thread>
 
 #include "cli.h"
+#include "game/replay_folder.h"
 #include "session_runner.h"
+#include "stream_outputs.h"
 #include "kumite/game/peer_session.h"
 #include "kumite/sim/hash.h"
 #include "net/endpoint.h"
@@ -75,10 +77,10 @@ po::options_description commonOptions(bool host) {
         "spectator-delay", po::value<double>()->default_value(2.0, "2")->value_name("S"),
         "spectators see each frame S seconds after it was played (anti-ghosting; 0 for friends)")(
         "max-spectators", po::value<int>()->default_value(32)->value_name("N"), "spectators served at once (0: none); more are refused")(
-
         "no-port-mapping", "do not ask the router to forward the port (UPnP IGD, NAT-PMP)")(
         "peer", po::value<std::string>()->value_name("CODE"),
         "the joiner's match code (from kumite join HOSTCODE --code-out): punch a hole to it through both routers");
+  if (host) addPublishOption(o, "the match as spectators see it (--spectator-delay behind)");
   else
     o.add_options()("code-out", "joining by the host's match code: print this side's code for the host and punch a hole to it");
   addDataOption(o);
@@ -330,12 +332,12 @@ void codeHint(const PeerOptions& p, const PeerSummary& s) {
 struct Interrupted {};
 
 // The headless pump: real time at the game speed, the network serviced every millisecond.
-int runHeadlessPeer(const Model& model, const PeerOptions& p) {
+int runHeadlessPeer(const Model& model, const PeerOptions& p, const PeerSessionConfig& config, StreamOutputs* outputs) {
   // SIGINT and SIGTERM are taken by polling, not by a handler: a Ctrl-C still says goodbye and
   // saves the record. Blocked before any thread starts, so every thread inherits the mask.
   const sigset_t stop = blockStopSignals();
   const char* who = p.config.host ? "host" : "join";
-  PeerSession session(model, p.config);
+  PeerSession session(model, config);
   auto last = std::chrono::steady_clock::now();
   while (!session.finished()) {
     if (takeStopSignal(stop)) session.quit("interrupted");
@@ -346,6 +348,7 @@ int runHeadlessPeer(const Model& model, const PeerOptions& p) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   printEvents(session, who, p.quiet);
+  if (outputs) outputs->finish();
   const PeerSummary s = session.summary();
   const MatchState& end = session.current();
   if (!s.started) {
@@ -386,8 +389,18 @@ int runPeer(const std::vector<std::string>& args) {
     return 0;
   }
   const Model model = loadModelFrom(vm);
-  if (p.headless) return runHeadlessPeer(model, p);
+  // --publish: the hub's delayed stream goes to Redis; declared before the session, which
+  // feeds it, so it outlives it.
+  std::unique_ptr<StreamOutputs> outputs;
+  PeerSessionConfig config = p.config;
+  if (host && vm.count("publish")) {
+    outputs = std::make_unique<StreamOutputs>(model, StreamOutputsConfig::publishing(vm["publish"].as<std::string>(), "kumite host", p.quiet));
+    config.delayed_stream = outputs.get();
+  }
+  if (p.headless) return runHeadlessPeer(model, p, config, outputs.get());
 #if KUMITE_HAS_CLIENT
+  // The window keeps every match in the replays folder (README, "Replays").
+  if (const auto folder = replayFolder()) config.replay_folder = folder->string();
   const char* who = host ? "host" : "join";
   const sigset_t stop = blockStopSignals();
   std::unique_ptr<PeerSession> session;
@@ -398,7 +411,7 @@ int runPeer(const std::vector<std::string>& args) {
     code = client::runSessionWindow(
         p.window_args,
         [&]() -> Session& {
-          session = std::make_unique<PeerSession>(model, p.config);
+          session = std::make_unique<PeerSession>(model, config);
           logged = std::make_unique<LoggedSession>(*session, who, [&stop] {
             if (takeStopSignal(stop)) throw Interrupted{};
           });
@@ -420,6 +433,7 @@ int runPeer(const std::vector<std::string>& args) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   logged->pollEvents();
+  if (outputs) outputs->finish();
   const PeerSummary s = session->summary();
   if (!s.started) codeHint(p, s);
   if (s.started) std::cout << summaryText(s);

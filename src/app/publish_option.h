@@ -1,14 +1,14 @@
 #pragma once
-// `--publish redis://HOST[:PORT]/MATCH`: a match as it is played, cut into match stream
-// entries (StreamBuilder) and appended to a Redis stream (RedisPublisher) without ever
-// making the match wait; at the end, what is still queued gets a bounded time to go out.
+// `kumite --headless --publish redis://HOST[:PORT]/MATCH`: a match as it is played, cut into
+// match stream entries (StreamBuilder) and appended to a Redis stream (StreamOutputs) without
+// ever making the match wait; at the end, what is still queued gets a bounded time to go out.
 
 #include <array>
 #include <memory>
 #include <string>
 
-#include "game/redis_publisher.h"
 #include "game/stream_builder.h"
+#include "stream_outputs.h"
 
 namespace kumite::app {
 
@@ -26,9 +26,8 @@ class MatchPublisher {
 
  private:
   void send();
-  bool quiet_;
   StreamBuilder builder_;
-  std::unique_ptr<RedisPublisher> publisher_;
+  StreamOutputs out_;
 };
 
 }  // namespace kumite::app

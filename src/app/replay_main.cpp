@@ -7,9 +7,11 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <thread>
 
 #include "cli.h"
 #include "game/record_file.h"
+#include "game/redis_reader.h"
 #include "game/replay_timeline.h"
 #include "game/replay_verify.h"
 #include "kumite/game/replay_session.h"
@@ -33,6 +35,45 @@ const std::map<std::string, bool>& windowOptions() {
                                                       {"--frames", true}, {"--screenshot", true},    {"--swap-buttons", false},
                                                       {"--mute", false},  {"--no-hud", false}};
   return options;
+}
+
+// Reads a whole match stream from Redis, from its header to its End (waiting while the match
+// is still being played); gives up after `timeout_ms` without anything new.
+Record readRedisStream(const Model& model, const std::string& url, int timeout_ms, bool show) {
+  RedisTarget target;
+  try {
+    target = parseRedisUrl(url);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  RedisReaderOptions o;
+  o.from_start = true;
+  o.log = [show](const std::string& line) {
+    if (show) std::fprintf(stderr, "kumite replay: redis: %s\n", line.c_str());
+  };
+  RedisReader reader(target, o);
+  Record r;
+  r.model_hash = model.hash();
+  auto last = std::chrono::steady_clock::now();
+  for (;;) {
+    std::vector<StreamEntry> got = reader.poll();
+    if (!got.empty()) last = std::chrono::steady_clock::now();
+    for (StreamEntry& e : got) r.entries.push_back(std::move(e));
+    const RedisReaderStatus st = reader.status();
+    if (st.state == RedisReadState::Failed) throw RecordError(target.url() + ": " + st.last_error);
+    if (st.state == RedisReadState::Ended && got.empty()) break;
+    if (std::chrono::steady_clock::now() - last > std::chrono::milliseconds(timeout_ms)) {
+      if (r.entries.empty())
+        throw RecordError(target.url() + ": nothing read for " + std::to_string(timeout_ms / 1000) + " s (" +
+                          redisReadStateName(st.state) + (st.last_error.empty() ? "" : ": " + st.last_error) + ")");
+      std::fprintf(stderr, "kumite replay: %s: nothing new for %d s: checking the %zu entries read (no end yet)\n",
+                   target.url().c_str(), timeout_ms / 1000, r.entries.size());
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (show) std::fprintf(stderr, "kumite replay: read %zu entries from %s\n", r.entries.size(), target.url().c_str());
+  return r;
 }
 
 int verify(const Model& model, const Record& record, const po::variables_map& vm) {
@@ -64,10 +105,12 @@ int runReplay(const std::vector<std::string>& args) {
       "speed", po::value<double>()->default_value(1.0, "1.0")->value_name("X"), "window: playback speed, 0.12 to 4")(
       "start", po::value<long long>()->value_name("FRAME"), "window: start at this frame (default: the first)")(
       "paused", "window: start paused")(
+      "timeout-ms", po::value<int>()->default_value(10000)->value_name("MS"),
+      "a redis:// stream: give up waiting for more after MS ms with nothing new")(
       "side", po::value<int>()->value_name("F"), "window: show the match from fighter F's side, 0 (host) or 1 (default: the recorder's)");
   addDataOption(opts);
   po::options_description all = opts;
-  all.add_options()("file", po::value<std::string>(), "the record");
+  all.add_options()("file", po::value<std::string>(), "the record, or redis://HOST[:PORT]/MATCH");
   po::positional_options_description pos;
   pos.add("file", 1);
 
@@ -84,7 +127,9 @@ int runReplay(const std::vector<std::string>& args) {
   const auto vm = parseArgs(own, all, &pos);
   if (vm.count("help")) {
     std::cout << "usage: kumite replay FILE [options]            play a match record in a window\n"
-                 "       kumite replay FILE --headless [options] re-simulate it and check every recorded hash\n\n"
+                 "       kumite replay FILE --headless [options] re-simulate it and check every recorded hash\n"
+                 "       kumite replay redis://HOST[:PORT]/MATCH --headless [options]\n"
+                 "                                               the same for a match stream in Redis (read to its end)\n\n"
               << opts
               << "\nIn a window the window's own options also apply (--size, --palette, --script, --frames, --screenshot,\n"
                  "--swap-buttons, --mute, --no-hud). Keys: Space pause, Left/Right -/+5 s, ',' '.' one frame, Home/End,\n"
@@ -114,6 +159,12 @@ int runReplay(const std::vector<std::string>& args) {
   }
   const Model model = loadModelFrom(vm);
   const std::string file = vm["file"].as<std::string>();
+  if (isRedisUrl(file)) {
+    if (!headless) throw UsageError("a Redis stream is re-simulated with --headless; to watch it: kumite spectate " + file);
+    const int timeout_ms = vm["timeout-ms"].as<int>();
+    if (timeout_ms < 200 || timeout_ms > 86'400'000) throw UsageError("--timeout-ms must be 200 to 86400000");
+    return verify(model, readRedisStream(model, file, timeout_ms, !vm.count("quiet")), vm);
+  }
   const auto record = std::make_shared<const Record>(loadRecord(file));
   if (headless) return verify(model, *record, vm);
 #if KUMITE_HAS_CLIENT

@@ -20,6 +20,7 @@
 #include "net/endpoint.h"
 #include "net/wire.h"
 #include "session_runner.h"
+#include "stream_outputs.h"
 #if KUMITE_HAS_CLIENT
 #include "client/client_main.h"
 #endif
@@ -45,6 +46,8 @@ po::options_description spectateOptions() {
       "frames", po::value<long long>()->value_name("N"), "leave after frame N (default: at the end of the match)")(
       "json", po::value<std::string>()->value_name("FILE"), "also write the end-of-run numbers as JSON to FILE")(
       "quiet", "headless: no log lines on stderr");
+  addPublishOption(o, "the match as you watch it (re-publishing it for more spectators)");
+  addRecordOption(o, "the match as you watch it");
   addDataOption(o);
   return o;
 }
@@ -70,8 +73,6 @@ SpectateOptions parseSpectate(const std::vector<std::string>& args, const po::op
   if (vm.count("help")) return p;
   if (!vm.count("address")) throw UsageError("kumite spectate needs the host's address: kumite spectate HOST[:PORT]");
   const std::string address = vm["address"].as<std::string>();
-  if (address.rfind("redis://", 0) == 0)
-    throw UsageError("watching a Redis stream (" + address + ") is not in this build yet; spectate the host itself: HOST[:PORT]");
   try {
     const net::Endpoint e = net::parseEndpoint(address);
     p.config.host_address = e.host;
@@ -135,7 +136,7 @@ int exitCode(const SpectatorSummary& s, bool stopped) {
   return s.complete || stopped ? 0 : 6;
 }
 
-int runHeadlessSpectator(const Model& model, const SpectateOptions& p) {
+int runHeadlessSpectator(const Model& model, const SpectateOptions& p, StreamOutputs* outputs) {
   sigset_t stop;
   sigemptyset(&stop);
   sigaddset(&stop, SIGINT);
@@ -163,6 +164,7 @@ int runHeadlessSpectator(const Model& model, const SpectateOptions& p) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   printEvents(session, "spectate", p.quiet);
+  if (outputs) outputs->finish();
   const SpectatorSummary s = session.summary();
   const MatchState& end = session.current();
   if (!s.started) {
@@ -182,7 +184,7 @@ int runHeadlessSpectator(const Model& model, const SpectateOptions& p) {
 int runSpectate(const std::vector<std::string>& args) {
   const po::options_description opts = spectateOptions();
   po::variables_map vm;
-  const SpectateOptions p = parseSpectate(args, opts, vm);
+  SpectateOptions p = parseSpectate(args, opts, vm);
   if (vm.count("help")) {
     std::cout << "usage: kumite spectate HOST[:PORT] [options]\n\n"
               << opts
@@ -195,7 +197,10 @@ int runSpectate(const std::vector<std::string>& args) {
     return 0;
   }
   const Model model = loadModelFrom(vm);
-  if (p.headless) return runHeadlessSpectator(model, p);
+  // Declared before the session, which feeds it, so it outlives it.
+  const std::unique_ptr<StreamOutputs> outputs = streamOutputsFrom(vm, model, "kumite spectate", p.quiet, !p.headless);
+  p.config.copy = outputs.get();
+  if (p.headless) return runHeadlessSpectator(model, p, outputs.get());
 #if KUMITE_HAS_CLIENT
   std::unique_ptr<SpectatorSession> session;
   std::unique_ptr<LoggedSession> logged;
@@ -212,6 +217,7 @@ int runSpectate(const std::vector<std::string>& args) {
   const bool stopped = p.stop_frame > 0 && session->current().frame >= p.stop_frame;
   session->quit("the spectator closed the window");
   logged->pollEvents();
+  if (outputs) outputs->finish();
   const SpectatorSummary s = session->summary();
   if (s.started) std::cout << summaryText(s);
   if (!p.json.empty() && s.started) writeFile(p.json, summaryJson(s, session->current(), model));

@@ -80,7 +80,9 @@ void Hud::scorePanel(sf::RenderTarget& t, const HudInput& in, int fighter, bool 
   text(t, std::to_string(score), right ? x + w - pad : x + pad, y + 8 * s, unsigned(44 * s), in.palette.text, true,
        right ? 1.f : 0.f);
   const float lx = right ? x + pad : x + w - pad;
-  const std::string name = in.status.spectating ? in.status.names[static_cast<std::size_t>(fighter)] : me ? "YOU" : in.opponent_name;
+  // Names when the session knows both (spectators, replays): "YOU" only for a player.
+  const std::string& known = in.status.names[static_cast<std::size_t>(fighter)];
+  const std::string name = !known.empty() ? known : me ? "YOU" : in.opponent_name;
   text(t, name, lx, y + 12 * s, unsigned(18 * s), c, true, right ? 0.f : 1.f);
   // Progress towards points_to_win.
   const float bw = 150 * s, bh = 9 * s, by = y + h - 24 * s, bx = right ? x + pad : x + w - pad - bw;
@@ -119,7 +121,7 @@ void Hud::matchOverScreen(sf::RenderTarget& t, const HudInput& in) const {
   const MatchResult r = in.state.result;
   const int winner = r == MatchResult::FirstWins ? 0 : r == MatchResult::SecondWins ? 1 : -1;
   const std::string title = winner < 0                 ? "DRAW"
-                            : in.status.spectating     ? in.status.names[static_cast<std::size_t>(winner)] + " WINS"
+                            : !in.status.names[static_cast<std::size_t>(winner)].empty() ? in.status.names[static_cast<std::size_t>(winner)] + " WINS"
                             : winner == in.local       ? "YOU WIN"
                                                        : in.opponent_name + " WINS";
   const Rgb c = winner < 0 ? in.palette.text : winner == in.local ? in.palette.player : in.palette.opponent;
@@ -200,9 +202,12 @@ void Hud::draw(sf::RenderTarget& t, const HudInput& in) const {
       text(t, label, x, by, unsigned(17 * s), f == 0 ? in.palette.player : in.palette.opponent, true);
       x += 300 * s;
     }
-    text(t, "watching, " + fixed(in.status.behind_live_s, 1) + " s behind live  \xC2\xB7  " + std::to_string(in.status.spectators) +
-                " watching",
-         W / 2, 40 * s, unsigned(17 * s), in.palette.text, true, 0.5f);
+    const std::string where = in.status.watching_from.empty()
+                                  ? "watching, " + fixed(in.status.behind_live_s, 1) + " s behind live  \xC2\xB7  " +
+                                        std::to_string(in.status.spectators) + " watching"
+                                  : "watching " + in.status.watching_from + ", " + fixed(in.status.behind_live_s, 1) +
+                                        " s behind the stream";
+    text(t, where, W / 2, 40 * s, unsigned(17 * s), in.palette.text, true, 0.5f);
   } else {
     for (int h = 0; h < 2; ++h) {
       const Task& task = in.local_tasks[static_cast<std::size_t>(h)];

@@ -104,7 +104,8 @@ void PeerMatch::remember(const MatchState& s) {
   while (!recent_.empty() && recent_.back().frame >= s.frame) recent_.pop_back();  // a replay rewrites history
   recent_.push_back(s);
   while (recent_.size() > kRecentStates) recent_.pop_front();
-  if (!config_.record_path.empty() && s.frame % kRecordKeyframeInterval == 0) keyframes_[s.frame] = s;
+  if ((!config_.record_path.empty() || !config_.replay_folder.empty()) && s.frame % kRecordKeyframeInterval == 0)
+    keyframes_[s.frame] = s;
 }
 
 void PeerMatch::publishInputs() {

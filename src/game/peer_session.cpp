@@ -79,6 +79,7 @@ PeerSession::Impl::Impl(const Model& m, const PeerSessionConfig& c) : ctx(m, c),
       m, hc,
       [&link](net::PeerId id, const net::Message& msg) { return id == 0 ? link.send(msg) : link.sendToSpectator(id, msg); },
       [&link](net::PeerId id, const std::string& why) { link.dropSpectator(id, why); });
+  if (c.host) ctx.hub->setSink(c.delayed_stream);
   if (c.host) ctx.event(SessionEvent::Kind::Message, "waiting for a joiner on UDP port " + std::to_string(ctx.link->port()));
   else if (lc.rendezvous.peer)
     ctx.event(SessionEvent::Kind::Message, "probing the host at " + lc.join.text() + " to open a path through the routers");

@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 
 #include "game/hud_tasks.h"
 #include "game/peer_session_impl.h"
+#include "game/replay_folder.h"
 #include "kumite/sim/hash.h"
 
 namespace kumite {
@@ -266,7 +268,7 @@ void PeerMatch::fillSummary() {
 }
 
 void PeerMatch::saveRecord() {
-  if (record_saved_ || config_.record_path.empty()) return;
+  if (record_saved_ || (config_.record_path.empty() && config_.replay_folder.empty())) return;
   record_saved_ = true;
   MatchRecord r;
   r.model_hash = model_.hash();
@@ -299,11 +301,22 @@ void PeerMatch::saveRecord() {
   r.end = end_kind_;
   r.agreed = ctx_.sum.agreed;
   r.reason = ctx_.sum.reason;
-  try {
-    kumite::saveRecord(config_.record_path, recordOfNetworkMatch(model_, r, keyframes_, tasks));  // version 2, atomically
-    message("match record saved to " + config_.record_path);
-  } catch (const std::exception& e) {
-    message(std::string("could not save the match record: ") + e.what());
+  const Record record = recordOfNetworkMatch(model_, r, keyframes_, tasks);  // version 2
+  if (!config_.record_path.empty()) {
+    try {
+      kumite::saveRecord(config_.record_path, record);  // atomically
+      message("match record saved to " + config_.record_path);
+    } catch (const std::exception& e) {
+      message(std::string("could not save the match record: ") + e.what());
+    }
+  }
+  if (!config_.replay_folder.empty() && cur_.frame > 0) {
+    try {
+      const std::time_t started = std::time(nullptr) - static_cast<std::time_t>(ctx_.sum.seconds);
+      message("replay kept as " + saveToReplayFolder(config_.replay_folder, record, started).string());
+    } catch (const std::exception& e) {
+      message(std::string("could not keep the replay: ") + e.what());
+    }
   }
 }
 

@@ -7,6 +7,7 @@
 
 #include "game/redis_reader.h"
 #include "game/stream_follower.h"
+#include "game/stream_sink.h"
 
 namespace kumite {
 namespace {
@@ -105,7 +106,10 @@ struct RedisSpectatorSession::Impl {
     if (ended) return;
     const auto entries = reader->poll();
     if (!entries.empty()) last_progress = Clock::now();
-    for (const auto& e : entries) follower.push(e);
+    for (const auto& e : entries) {
+      follower.push(e);
+      if (config.copy) config.copy->put(e);
+    }
     stepFrames(wall_seconds);
     for (auto& e : follower.pollEvents()) events.push_back(std::move(e));
     drainLog();
@@ -118,6 +122,12 @@ struct RedisSpectatorSession::Impl {
     status.waiting = follower.phase() != FollowPhase::Following || rs.state == RedisReadState::Stalled || rs.state == RedisReadState::Down;
     status.stalls = sum.stalls;
     status.desyncs = follower.desyncs();
+    status.spectating = true;
+    status.watching_from = target.url();
+    // The host's delay before it published is not in the stream: this counts from its newest frame.
+    status.behind_live_s = follower.framesBehind() * model.paper.dt / std::max(0.01, follower.gameSpeed()) +
+                           (rs.state == RedisReadState::Ended ? 0.0 : rs.idle_seconds);
+    if (follower.header()) status.names = follower.header()->names;
     if (follower.phase() == FollowPhase::Failed) return end("refused", follower.error());
     if (rs.state == RedisReadState::Failed) return end("refused", rs.last_error);
     if (follower.finished() && follower.end()) {

@@ -45,7 +45,11 @@ double ReplaySession::blend() const { return std::clamp(accum_ / model_.paper.dt
 int ReplaySession::localFighter() const { return viewpoint_; }
 std::array<FighterTasks, 2> ReplaySession::tasks() const { return player_->tasks(); }
 
-SessionStatus ReplaySession::status() const { return {}; }
+SessionStatus ReplaySession::status() const {
+  SessionStatus st;
+  st.names = timeline().header().names;  // the HUD names both players, never "YOU"
+  return st;
+}
 
 void ReplaySession::setTask(int, const Task&) {}
 void ReplaySession::setRail(double) {}

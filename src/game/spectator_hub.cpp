@@ -78,6 +78,10 @@ void SpectatorHub::start(const StreamHeader& header, const MatchState& start, do
   released_ = start;
   in_force_ = StreamControl{start.frame, header.game_speed, header.paused};
   started_ = true;
+  if (sink_) {
+    sink_builder_ = std::make_unique<StreamBuilder>(model_, header_, start, config_.published);
+    feedSink();
+  }
   for (auto& [id, s] : spectators_) startStream(s, now_s);
   announced_ = -1;  // the opponent has just arrived: tell it who watches
   announce();
@@ -111,17 +115,22 @@ void SpectatorHub::end(const StreamEnd& e, double now_s) {
 void SpectatorHub::release(const Item& item) {
   if (const auto* f = std::get_if<Frame>(&item)) {
     released_ = f->after;
+    // Frames come in order; one past a rolled-back end (rare, --spectator-delay 0) is left out.
+    if (sink_builder_ && f->after.frame == sink_builder_->frame() + 1) sink_builder_->addFrame(f->actions, f->tasks, f->after);
     for (auto& [id, s] : spectators_)
       if (s.builder) s.builder->addFrame(f->actions, f->tasks, f->after);
   } else if (const auto* c = std::get_if<StreamControl>(&item)) {
     in_force_ = *c;
+    if (sink_builder_) sink_builder_->addControl(*c);
     for (auto& [id, s] : spectators_)
       if (s.builder) s.builder->addControl(*c);
   } else if (const auto* d = std::get_if<StreamDesync>(&item)) {
+    if (sink_builder_) sink_builder_->addDesync(*d);
     for (auto& [id, s] : spectators_)
       if (s.builder) s.builder->addDesync(*d);
   } else if (const auto* e = std::get_if<StreamEnd>(&item)) {
     end_ = *e;
+    if (sink_builder_) sink_builder_->finish(*e);
     for (auto& [id, s] : spectators_)
       if (s.builder) s.builder->finish(*e);
   }
@@ -155,6 +164,7 @@ void SpectatorHub::pump(double now_s) {
     release(held_.front().item);
     held_.pop_front();
   }
+  feedSink();
   std::vector<net::PeerId> behind;
   for (auto& [id, s] : spectators_) {
     if (s.builder) send(s, now_s);
@@ -169,8 +179,13 @@ void SpectatorHub::pump(double now_s) {
   }
 }
 
+void SpectatorHub::feedSink() {
+  if (!sink_builder_) return;
+  for (const StreamEntry& e : sink_builder_->take()) sink_->put(e);
+}
+
 bool SpectatorHub::drained() const {
-  if (spectators_.empty()) return true;
+  if (spectators_.empty() && !sink_builder_) return true;
   if (!end_) return false;
   return std::all_of(spectators_.begin(), spectators_.end(), [](const auto& kv) { return kv.second.channel.allAcknowledged(); });
 }

@@ -7,6 +7,8 @@
 // SpectatorChannel: a spectator starts from a snapshot of the newest released state, so
 // joining late costs one snapshot, and gets a new one when it reports drift. A spectator that
 // stops acknowledging for `max_lag_s` is dropped: the players never wait for anyone watching.
+// The same delayed stream can also go to a StreamSink (the host's --publish and --record of
+// what spectators see), cut as Redis readers want it: short batches, a snapshot every 5 s.
 
 #include <array>
 #include <deque>
@@ -20,6 +22,7 @@
 #include <vector>
 
 #include "game/stream_builder.h"
+#include "game/stream_sink.h"
 #include "net/spectator_channel.h"
 #include "net/transport.h"
 
@@ -31,6 +34,7 @@ struct SpectatorHubConfig {
   double max_lag_s = 2.0;      ///< a spectator silent on the stream this long is dropped
   double min_resync_s = 1.0;   ///< at most one new snapshot per spectator this often
   StreamBuilderConfig stream{30, 900};  ///< 1 s batches; snapshots only on joining and on request
+  StreamBuilderConfig published{};      ///< the sink's stream: 0.5 s batches, a snapshot every 5 s
 };
 
 /// What the host's summary says about its spectators.
@@ -61,6 +65,10 @@ class SpectatorHub {
   /// Something a spectator sent.
   void onMessage(net::PeerId id, const net::Message& m, double now_s);
 
+  /// The delayed stream also goes to `sink` (which must outlive the hub; null: nowhere).
+  /// Set before start().
+  void setSink(StreamSink* sink) { sink_ = sink; }
+
   /// The match begins at `start` (frame 0).
   void start(const StreamHeader& header, const MatchState& start, double now_s);
   /// The host stepped a confirmed frame: both actions, both players' tasks, the state after.
@@ -77,8 +85,8 @@ class SpectatorHub {
 
   /// Spectators connected.
   int count() const { return static_cast<int>(spectators_.size()); }
-  /// True once nothing is left for anyone: the end was released and every spectator has
-  /// acknowledged it (or none is connected).
+  /// True once nothing is left for anyone: the end was released to the sink and every
+  /// spectator has acknowledged it (or, without a sink, none is connected).
   bool drained() const;
   /// The lines worth logging since the last call.
   std::vector<std::string> takeLog() { return std::exchange(log_, {}); }
@@ -109,6 +117,7 @@ class SpectatorHub {
   void startStream(Spectator& s, double now_s);
   void send(Spectator& s, double now_s);
   void announce();
+  void feedSink();
 
   const Model& model_;
   SpectatorHubConfig config_;
@@ -124,6 +133,8 @@ class SpectatorHub {
   SpectatorTotals totals_;
   std::vector<std::string> log_;
   int announced_ = -1;
+  StreamSink* sink_ = nullptr;
+  std::unique_ptr<StreamBuilder> sink_builder_;  // null until the match begins (and without a sink)
 };
 
 }  // namespace kumite

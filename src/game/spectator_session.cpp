@@ -14,6 +14,7 @@
 #include "game/peer_link.h"
 #include "game/stream_follower.h"
 #include "game/stream_payload.h"
+#include "game/stream_sink.h"
 
 namespace kumite {
 namespace {
@@ -122,6 +123,7 @@ struct SpectatorSession::Impl {
         }
         if (const auto* h = std::get_if<StreamHeader>(&entry)) sum.names = h->names;
         follower.push(entry);
+        if (config.copy) config.copy->put(entry);
       } catch (const DecodeError& err) {
         link->leave(net::ByeCode::ProtocolError, std::string("could not decode your stream: ") + err.what());
         message(std::string("the host sent an undecodable stream entry: ") + err.what());

@@ -19,76 +19,9 @@ fail() {
   echo "FAIL: $*"
   failures=$((failures + 1))
 }
-bots=(--headless --ai 1 --generations 1 --threads 1)
-line='^frame=[0-9]+ hash=[0-9a-f]{16} score=-?[0-9]+:-?[0-9]+$'
-
-# spawn NAME SECONDS CMD...: CMD in the background, stdout/stderr in NAME.out/.err, killed
-# after SECONDS; sets spawned.
-spawn() {
-  local name=$1 seconds=$2
-  shift 2
-  "$@" >"$scratch/$name.out" 2>"$scratch/$name.err" &
-  spawned=$!
-  pids+=("$spawned")
-  (
-    timeout "$seconds" tail --pid="$spawned" -f /dev/null
-    [[ $? -eq 124 ]] && kill -9 "$spawned"
-  ) >/dev/null 2>&1 &
-}
-
-wait_for() {  # FILE REGEX [SECONDS]: prints the first match once FILE has one
-  local file=$1 regex=$2 seconds=${3:-20} i
-  for ((i = 0; i < seconds * 10; i++)); do
-    if grep -Eo "$regex" "$file" 2>/dev/null | head -n1 | grep .; then return 0; fi
-    sleep 0.1
-  done
-  return 1
-}
-
-wait_pid() {
-  wait "$1"
-  rc=$?
-}
-
-json_number() { grep -Eo "\"$2\": -?[0-9.e+]+" "$1" | head -n1 | grep -Eo -- '-?[0-9.e+]+$'; }
-last_line() { tail -n1 "$scratch/$1.out"; }
-
-# start_match NAME FRAMES HOST_ARGS...: host NAME-host and joiner NAME-join in the background;
-# sets host_pid, join_pid, host_port. The joiner starts once the caller calls start_joiner.
-start_host() {
-  local name=$1 frames=$2
-  shift 2
-  spawn "$name-host" 200 "$kumite" host "${bots[@]}" --port 0 --bind 127.0.0.1 --name H --data "$data" --frames "$frames" \
-    --json "$scratch/$name-host.json" "$@"
-  host_pid=$spawned
-  host_port=$(wait_for "$scratch/$name-host.err" 'UDP port [0-9]+' | grep -Eo '[0-9]+$')
-  [[ -n $host_port ]] || { fail "$name: the host never said its port: $(cat "$scratch/$name-host.err")"; exit 1; }
-}
-start_joiner() {
-  local name=$1 frames=$2
-  spawn "$name-join" 200 "$kumite" join "127.0.0.1:$host_port" "${bots[@]}" --name J --data "$data" --frames "$frames"
-  join_pid=$spawned
-}
-spectator() {  # NAME ARGS...: a headless spectator of the current host
-  local name=$1
-  shift
-  spawn "$name" 200 "$kumite" spectate "127.0.0.1:$host_port" --headless --name "$name" --data "$data" --json "$scratch/$name.json" "$@"
-  spectator_pid=$spawned
-}
-end_match() {  # NAME: waits for both players; checks exits and equal final lines
-  wait_pid "$join_pid"
-  local jrc=$rc
-  wait_pid "$host_pid"
-  [[ $rc -eq 0 && $jrc -eq 0 ]] || fail "$1: exits host $rc joiner $jrc: $(tail -n 5 "$scratch/$1-host.err")"
-  players=$(last_line "$1-host")
-  [[ $players =~ $line && $players == "$(last_line "$1-join")" ]] ||
-    fail "$1: the players' final lines differ: '$players' vs '$(last_line "$1-join")'"
-}
-same_as_players() {  # NAME WHO: spectator NAME ended with the players' line
-  local s
-  s=$(last_line "$1")
-  [[ $s == "$players" ]] || fail "$2: spectator $1 ended with '$s', the players with '$players': $(tail -n 3 "$scratch/$1.err")"
-}
+here=$(cd "$(dirname "$0")/.." && pwd)
+# shellcheck source=../match_fixture.sh
+source "$here/match_fixture.sh"  # spawn, wait_for, start_host, start_joiner, spectator, end_match, ...
 
 case $case_name in
 follow)
@@ -187,18 +120,13 @@ window)
   # Networked windows on a private Xvfb, driven by --script: a click on the opponent's head in
   # the host's window becomes a punch the joiner's window reports as the opponent's task; a
   # spectator window shows the match and writes its screenshot.
-  if ! command -v Xvfb >/dev/null; then
-    echo "SKIP: Xvfb is not installed (Debian: xvfb)"
-    exit 77
-  fi
-  Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp 3>"$scratch/display" 2>"$scratch/xvfb.err" &
-  pids+=($!)
-  for _ in $(seq 100); do
-    [[ -s $scratch/display ]] && break
-    sleep 0.1
-  done
-  [[ -s $scratch/display ]] || { fail "Xvfb did not start: $(cat "$scratch/xvfb.err")"; exit 1; }
-  export DISPLAY=":$(head -1 "$scratch/display")"
+  # shellcheck source=../client/xvfb.sh
+  source "$here/client/xvfb.sh"
+  start_xvfb "$scratch"
+  xrc=$?
+  [[ -n ${xvfb_pid:-} ]] && pids+=("$xvfb_pid")
+  [[ $xrc -eq 0 ]] || exit "$xrc"  # 77: skipped without Xvfb
+  export XDG_DATA_HOME=$scratch/xdg  # the windows keep their matches in the replays folder: here, not in $HOME
   # A loaded machine draws these windows slowly (llvmpipe): a long timeout, so a window busy
   # drawing is not taken for a lost peer.
   win=(--generations 1 --threads 1 --mute --size 640x360 --timeout-ms 30000 --data "$data")
@@ -233,6 +161,16 @@ window)
   grep -Eq 'watching=[1-9]' "$scratch/w-host.out" || fail "the host's window does not count the spectator: $(cat "$scratch/w-host.out")"
   grep -Eq 'watching=[1-9]' "$scratch/w-join.out" || fail "the joiner's window does not count the spectator"
   [[ -s $scratch/spectator.png && -s $scratch/host.png ]] || fail "a screenshot is missing"
+  # Every window kept its match in the replays folder without being asked.
+  for w in w-host w-join w-spec; do
+    kept=$(grep -Eo 'replay kept as .*\.kmr' "$scratch/$w.err" | head -n1 | sed 's/^replay kept as //')
+    [[ -n $kept && -s $kept ]] || fail "$w kept no replay: $(grep -i replay "$scratch/$w.err")"
+  done
+  kept=$(grep -Eo 'replay kept as .*\.kmr' "$scratch/w-host.err" | head -n1 | sed 's/^replay kept as //')
+  if [[ -n $kept ]]; then
+    timeout 120 "$kumite" replay "$kept" --headless --quiet --data "$data" >"$scratch/kept.out" 2>&1 ||
+      fail "the host window's kept replay does not verify: $(cat "$scratch/kept.out")"
+  fi
   if [[ -n $probe && -s $scratch/spectator.png ]]; then
     # Both fighters drawn (the host's in the player colour, the joiner's in the opponent's).
     p=$("$probe" "$scratch/spectator.png" shade 232 206 150 40 150 90 810 490)

@@ -11,9 +11,16 @@ add_executable(redis_tests
 target_link_libraries(redis_tests PRIVATE kumite_test_support kumite_redis kumite_redis_fixture kumite_recorded_match kumite_internal)
 catch_discover_tests(redis_tests TEST_PREFIX "redis: " PROPERTIES TIMEOUT 120)
 
-# `kumite --headless --publish` and `kumite spectate redis://` as real processes.
-foreach(case replica kill usage)
+# `kumite --headless --publish`, `kumite host --publish`, `kumite spectate redis://` (headless,
+# re-publishing, recording) and `kumite replay redis://` as real processes.
+foreach(case replica kill host host-kill usage)
   add_test(NAME "redis: spectate ${case}"
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/spectate_test.sh ${case} $<TARGET_FILE:kumite> ${PROJECT_SOURCE_DIR}/data)
   set_tests_properties("redis: spectate ${case}" PROPERTIES TIMEOUT 300)
 endforeach()
+if(KUMITE_BUILD_CLIENT)
+  add_test(NAME "redis: spectate window under Xvfb"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/spectate_test.sh window $<TARGET_FILE:kumite> ${PROJECT_SOURCE_DIR}/data
+                   $<TARGET_FILE:png_probe>)
+  set_tests_properties("redis: spectate window under Xvfb" PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+endif()

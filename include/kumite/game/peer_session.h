@@ -19,6 +19,8 @@
 
 namespace kumite {
 
+class StreamSink;  // game/stream_sink.h
+
 /// How a peer is set up. The defaults suit a LAN and the internet with a forwarded UDP port.
 struct PeerSessionConfig {
   bool host = true;                    ///< true: listen for a joiner; false: join `join_address`
@@ -39,6 +41,7 @@ struct PeerSessionConfig {
   std::uint32_t stop_frame = 0;        ///< end the match after this frame (0: play until it is over)
   std::int64_t perturb_frame = -1;     ///< debug: add ε to one joint velocity right after this frame
   std::string record_path;             ///< where the match record is saved at the end (empty: nowhere)
+  std::string replay_folder;           ///< a window's replays folder: the record is kept there too (empty: not kept)
   // Reaching a peer behind a home router (net/rendezvous.h); all off unless asked for, as
   // everything here sends packets beyond this machine. `kumite host` turns the first two on.
   bool port_mapping = false;           ///< host: ask the router to forward `port` (UPnP IGD, then NAT-PMP)
@@ -50,6 +53,9 @@ struct PeerSessionConfig {
   std::function<void(const std::string&)> late_log;
   double spectator_delay = 2.0;        ///< host: s between a frame being played and spectators seeing it (anti-ghosting)
   int max_spectators = 32;             ///< host: spectators served at once (0: none); more are refused
+  /// Host: the delayed match stream (what spectators see, --spectator-delay behind) also goes
+  /// here (kumite host --publish); null: nowhere. Must outlive the session.
+  StreamSink* delayed_stream = nullptr;
 };
 
 /// One spectator as the host served it.

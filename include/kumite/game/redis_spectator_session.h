@@ -14,12 +14,17 @@
 
 namespace kumite {
 
+class StreamSink;  // game/stream_sink.h
+
 /// Where and how a Redis spectator watches.
 struct RedisSpectatorConfig {
   std::string url;             ///< redis://HOST[:PORT]/MATCH
   bool from_start = false;     ///< frame 0 instead of the latest snapshot
   int stall_ms = 3000;         ///< nothing new for this long: "stalled"
   int timeout_ms = 30000;      ///< nothing usable for this long: give up (0: never)
+  /// Every stream entry read also goes here, in order (--record, --publish: re-publishing
+  /// what this spectator watches); null: nowhere. Must outlive the session.
+  StreamSink* copy = nullptr;
 };
 
 /// Figures of a Redis spectator's run, for the summary and --json.

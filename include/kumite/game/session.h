@@ -56,7 +56,10 @@ struct SessionStatus {
   int spectators = 0;           ///< how many watch this match (network play)
   bool spectating = false;      ///< this program only watches
   double behind_live_s = 0;     ///< spectating: how far behind live the shown frame is, s
-  std::array<std::string, 2> names;  ///< spectating: both players' names, fighter 0 first
+  std::array<std::string, 2> names;  ///< spectating or replaying: both players' names, fighter 0 first
+  /// Spectating a Redis stream: its address; behind_live_s then counts from the stream's newest
+  /// entry (the host's own delay is not in the stream). Empty: watching the host itself.
+  std::string watching_from;
 };
 
 /// A running match as the player sees it.

@@ -16,12 +16,17 @@
 
 namespace kumite {
 
+class StreamSink;  // game/stream_sink.h
+
 /// How a spectator connects.
 struct SpectatorSessionConfig {
   std::string host_address;       ///< the host's name or address
   std::uint16_t host_port = 7777;
   std::string name = "spectator"; ///< shown in the host's log (printable UTF-8, at most 32 bytes)
   int timeout_ms = 5000;          ///< a silent host is lost after this long
+  /// Every stream entry received also goes here, in order (--record, --publish: re-publishing
+  /// what this spectator watches); null: nowhere. Must outlive the session.
+  StreamSink* copy = nullptr;
 };
 
 /// Figures of a spectator's run, for the summary line and --json.
