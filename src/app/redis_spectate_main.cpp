@@ -15,7 +15,7 @@
 #include "session_runner.h"
 #include "stream_outputs.h"
 #if KUMITE_HAS_CLIENT
-#include "client/client_main.h"
+#include "spectator_window.h"
 #endif
 
 namespace po = boost::program_options;
@@ -190,28 +190,14 @@ int runRedisSpectate(const std::vector<std::string>& args) {
   p.config.copy = outputs.get();
   if (p.headless) return runHeadless(model, p, outputs.get());
 #if KUMITE_HAS_CLIENT
-  std::unique_ptr<RedisSpectatorSession> session;
-  std::unique_ptr<LoggedSession> logged;
-  const int code = client::runSessionWindow(
-      p.window_args,
-      [&]() -> Session& {
-        session = std::make_unique<RedisSpectatorSession>(model, p.config);
-        logged = std::make_unique<LoggedSession>(*session, "spectate");
-        return *logged;
-      },
-      "the stream",
-      [&] { return session->finished() || (p.stop_frame > 0 && session->current().frame >= p.stop_frame); });
-  if (!session) return code;
-  const bool stopped = p.stop_frame > 0 && session->current().frame >= p.stop_frame;
-  session->quit("the spectator closed the window");
-  logged->pollEvents();
-  if (outputs) outputs->finish();
-  const RedisSpectatorSummary s = session->summary();
+  const auto w = watchInWindow<RedisSpectatorSession>(p.window_args, model, p.config, p.stop_frame, outputs.get(), "the stream");
+  if (!w.session) return w.code;
+  const RedisSpectatorSummary s = w.session->summary();
   if (s.started) std::cout << summaryText(s, p.config.url);
-  if (!p.json.empty() && s.started) writeFile(p.json, summaryJson(s, session->current(), model, p.config.url));
-  if (code != 0) return code;
+  if (!p.json.empty() && s.started) writeFile(p.json, summaryJson(s, w.session->current(), model, p.config.url));
+  if (w.code != 0) return w.code;
   if (!s.started) return 5;
-  return s.complete || stopped || s.end == "quit" ? 0 : 6;
+  return s.complete || w.stopped || s.end == "quit" ? 0 : 6;
 #else
   throw UsageError("this build has no window: use --headless");
 #endif

@@ -22,7 +22,7 @@
 #include "session_runner.h"
 #include "stream_outputs.h"
 #if KUMITE_HAS_CLIENT
-#include "client/client_main.h"
+#include "spectator_window.h"
 #endif
 
 namespace po = boost::program_options;
@@ -202,26 +202,12 @@ int runSpectate(const std::vector<std::string>& args) {
   p.config.copy = outputs.get();
   if (p.headless) return runHeadlessSpectator(model, p, outputs.get());
 #if KUMITE_HAS_CLIENT
-  std::unique_ptr<SpectatorSession> session;
-  std::unique_ptr<LoggedSession> logged;
-  const int code = client::runSessionWindow(
-      p.window_args,
-      [&]() -> Session& {
-        session = std::make_unique<SpectatorSession>(model, p.config);
-        logged = std::make_unique<LoggedSession>(*session, "spectate");
-        return *logged;
-      },
-      "the host",
-      [&] { return session->finished() || (p.stop_frame > 0 && session->current().frame >= p.stop_frame); });
-  if (!session) return code;
-  const bool stopped = p.stop_frame > 0 && session->current().frame >= p.stop_frame;
-  session->quit("the spectator closed the window");
-  logged->pollEvents();
-  if (outputs) outputs->finish();
-  const SpectatorSummary s = session->summary();
+  const auto w = watchInWindow<SpectatorSession>(p.window_args, model, p.config, p.stop_frame, outputs.get(), "the host");
+  if (!w.session) return w.code;
+  const SpectatorSummary s = w.session->summary();
   if (s.started) std::cout << summaryText(s);
-  if (!p.json.empty() && s.started) writeFile(p.json, summaryJson(s, session->current(), model));
-  return code != 0 || s.started ? code : exitCode(s, stopped);
+  if (!p.json.empty() && s.started) writeFile(p.json, summaryJson(s, w.session->current(), model));
+  return w.code != 0 || s.started ? w.code : exitCode(s, w.stopped);
 #else
   throw UsageError("this build has no window: use --headless");
 #endif

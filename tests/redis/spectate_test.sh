@@ -120,7 +120,8 @@ host)
   wait_until 100 bash -c "(( \$(timeout 5 redis-cli -p $replica XRANGE kumite:h1 - + | grep -c '^snapshot\$') >= 2 ))" ||
     fail "the host's snapshot of frame 150 never reached the replica"
   kill -0 "$host_pid" 2>/dev/null || fail "the match ended before the late spectator joined (nothing to join mid-match)"
-  spawn rlate 200 "$kumite" spectate "redis://127.0.0.1:$replica/h1" --headless --json "$scratch/rlate.json" --data "$data"
+  spawn rlate 200 "$kumite" spectate "redis://127.0.0.1:$replica/h1" --headless --json "$scratch/rlate.json" \
+    --record "$scratch/rlate.kmr" --data "$data"
   rlate_pid=$spawned
   end_match h
   wait_pid "$rlate_pid"
@@ -144,8 +145,9 @@ host)
   timeout 60 "$kumite" spectate "redis://127.0.0.1:$replica/h2" --headless --data "$data" >"$scratch/late.out" 2>"$scratch/late.err" ||
     fail "the spectator of the re-published stream exited $?: $(tail -n 3 "$scratch/late.err")"
   same_as_players late "on the re-published stream"
-  # Both streams and both records re-simulate to the players' final line, every hash agreeing.
-  for src in "redis://127.0.0.1:$replica/h1" "redis://127.0.0.1:$primary/h2" "$scratch/rspec.kmr" "$scratch/espec.kmr"; do
+  # Both streams and the three records (one from the frame-150 snapshot on) re-simulate to the
+  # players' final line, every hash agreeing.
+  for src in "redis://127.0.0.1:$replica/h1" "redis://127.0.0.1:$primary/h2" "$scratch/rspec.kmr" "$scratch/espec.kmr" "$scratch/rlate.kmr"; do
     timeout 120 "$kumite" replay "$src" --headless --quiet --data "$data" >"$scratch/v.out" 2>"$scratch/v.err"
     rc=$?
     [[ $rc -eq 0 ]] || fail "kumite replay $src --headless exited $rc: $(cat "$scratch/v.out" "$scratch/v.err")"
