@@ -4,8 +4,6 @@
 
 #include "peer_main.h"
 
-#include <signal.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -294,29 +292,6 @@ int exitCode(const PeerSummary& s) {
   return 6;
 }
 
-// SIGINT, SIGTERM and SIGHUP are taken by polling, not by a handler: a Ctrl-C (or a closed
-// terminal) still says goodbye, saves the record and removes the router's port mapping.
-// Blocked before any thread starts, so every thread inherits the mask.
-sigset_t blockStopSignals() {
-  sigset_t stop;
-  sigemptyset(&stop);
-  sigaddset(&stop, SIGINT);
-  sigaddset(&stop, SIGTERM);
-  sigaddset(&stop, SIGHUP);
-  pthread_sigmask(SIG_BLOCK, &stop, nullptr);
-  return stop;
-}
-
-// True (and the signal consumed) when one of `stop` is pending.
-bool takeStopSignal(const sigset_t& stop) {
-  sigset_t pending;
-  sigpending(&pending);
-  if (!sigismember(&pending, SIGINT) && !sigismember(&pending, SIGTERM) && !sigismember(&pending, SIGHUP)) return false;
-  int sig = 0;
-  sigwait(&stop, &sig);
-  return true;
-}
-
 // A join by match code that got no answer: the host's router may forward nothing, and then
 // only the code exchange gets through.
 void codeHint(const PeerOptions& p, const PeerSummary& s) {
@@ -327,9 +302,6 @@ void codeHint(const PeerOptions& p, const PeerSummary& s) {
                p.join_code.c_str());
 }
 
-// Thrown out of the window's loop by a stop signal, so the window closes and the session ends
-// (goodbye, record, port mapping removed) on the way out.
-struct Interrupted {};
 
 // The headless pump: real time at the game speed, the network serviced every millisecond.
 int runHeadlessPeer(const Model& model, const PeerOptions& p, const PeerSessionConfig& config, StreamOutputs* outputs) {
@@ -389,6 +361,7 @@ int runPeer(const std::vector<std::string>& args) {
     return 0;
   }
   const Model model = loadModelFrom(vm);
+  blockStopSignals();  // before the publisher's thread starts, so it inherits the mask
   // --publish: the hub's delayed stream goes to Redis; declared before the session, which
   // feeds it, so it outlives it.
   std::unique_ptr<StreamOutputs> outputs;

@@ -1,7 +1,5 @@
 #include "redis_spectate_main.h"
 
-#include <signal.h>
-
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -74,21 +72,13 @@ std::string summaryJson(const RedisSpectatorSummary& s, const MatchState& end, c
 
 // Headless: follows the stream, the log on stderr, the summary and the final line on stdout.
 int runHeadless(const Model& model, const RedisSpectateOptions& p, StreamOutputs* outputs) {
-  // SIGINT/SIGTERM end the run cleanly (summary and final line), never mid-write.
-  sigset_t stop;
-  sigemptyset(&stop);
-  sigaddset(&stop, SIGINT);
-  sigaddset(&stop, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &stop, nullptr);
+  // A stop signal ends the run cleanly (summary, record, final line), never mid-write.
+  const sigset_t stop = blockStopSignals();
   RedisSpectatorSession session(model, p.config);
   bool stopped = false, interrupted = false;
   auto last = std::chrono::steady_clock::now();
   while (!session.finished()) {
-    sigset_t pending;
-    sigpending(&pending);
-    if (sigismember(&pending, SIGINT) || sigismember(&pending, SIGTERM)) {
-      int sig = 0;
-      sigwait(&stop, &sig);
+    if (takeStopSignal(stop)) {
       interrupted = true;
       session.quit("interrupted");
       break;
@@ -185,6 +175,7 @@ int runRedisSpectate(const std::vector<std::string>& args) {
     if (to.url() == source.url()) throw UsageError("--publish " + to.url() + " is the stream being watched: publish to another one");
   }
   const Model model = loadModelFrom(vm);
+  blockStopSignals();  // before the publisher's thread starts, so it inherits the mask
   // Declared before the session, which feeds it, so it outlives it.
   const std::unique_ptr<StreamOutputs> outputs = streamOutputsFrom(vm, model, "kumite spectate", p.quiet, !p.headless);
   p.config.copy = outputs.get();

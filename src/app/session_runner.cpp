@@ -28,6 +28,25 @@ void splitWindowArgs(const std::vector<std::string>& args, std::vector<std::stri
   }
 }
 
+sigset_t blockStopSignals() {
+  sigset_t stop;
+  sigemptyset(&stop);
+  sigaddset(&stop, SIGINT);
+  sigaddset(&stop, SIGTERM);
+  sigaddset(&stop, SIGHUP);
+  pthread_sigmask(SIG_BLOCK, &stop, nullptr);
+  return stop;
+}
+
+bool takeStopSignal(const sigset_t& stop) {
+  sigset_t pending;
+  sigpending(&pending);
+  if (!sigismember(&pending, SIGINT) && !sigismember(&pending, SIGTERM) && !sigismember(&pending, SIGHUP)) return false;
+  int sig = 0;
+  sigwait(&stop, &sig);
+  return true;
+}
+
 void printEvents(Session& session, const char* who, bool quiet) {
   for (const SessionEvent& e : session.pollEvents()) {
     if (quiet || e.kind == SessionEvent::Kind::Hit) continue;

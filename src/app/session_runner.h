@@ -3,6 +3,8 @@
 // window's own options out of the command line, copying a session's log to stderr, and the
 // window wrapper that does so while the window drains the events.
 
+#include <signal.h>
+
 #include <cstdio>
 #include <functional>
 #include <string>
@@ -16,6 +18,16 @@ namespace kumite::app {
 /// `args` (after the subcommand) split into the command's own options and the window's
 /// (--size, --palette, --script, --screenshot, --swap-buttons, --mute, --no-hud, with their values).
 void splitWindowArgs(const std::vector<std::string>& args, std::vector<std::string>& own, std::vector<std::string>& window);
+
+/// SIGINT, SIGTERM and SIGHUP are taken by polling, not by a handler, so a Ctrl-C (or a closed
+/// terminal) still says goodbye, saves the record and removes the router's port mapping:
+/// blocks them (before any thread starts, so every thread inherits the mask) and returns the set.
+sigset_t blockStopSignals();
+/// True (and the signal consumed) when one of `stop` is pending.
+bool takeStopSignal(const sigset_t& stop);
+/// Thrown out of a window's loop by a stop signal, so the window closes and the session ends
+/// (goodbye, record) on the way out.
+struct Interrupted {};
 
 /// Prints every event of `session` but hits to stderr as "kumite WHO: text" (nothing when quiet).
 void printEvents(Session& session, const char* who, bool quiet);

@@ -4,8 +4,6 @@
 
 #include "spectate_main.h"
 
-#include <signal.h>
-
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -137,22 +135,12 @@ int exitCode(const SpectatorSummary& s, bool stopped) {
 }
 
 int runHeadlessSpectator(const Model& model, const SpectateOptions& p, StreamOutputs* outputs) {
-  sigset_t stop;
-  sigemptyset(&stop);
-  sigaddset(&stop, SIGINT);
-  sigaddset(&stop, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &stop, nullptr);
+  const sigset_t stop = blockStopSignals();
   SpectatorSession session(model, p.config);
   auto last = std::chrono::steady_clock::now();
   bool stopped = false;
   while (!session.finished()) {
-    sigset_t pending;
-    sigpending(&pending);
-    if (sigismember(&pending, SIGINT) || sigismember(&pending, SIGTERM)) {
-      int sig = 0;
-      sigwait(&stop, &sig);
-      session.quit("interrupted");
-    }
+    if (takeStopSignal(stop)) session.quit("interrupted");
     const auto now = std::chrono::steady_clock::now();
     session.update(std::chrono::duration<double>(now - last).count());
     last = now;
@@ -197,6 +185,7 @@ int runSpectate(const std::vector<std::string>& args) {
     return 0;
   }
   const Model model = loadModelFrom(vm);
+  blockStopSignals();  // before the publisher's thread starts, so it inherits the mask
   // Declared before the session, which feeds it, so it outlives it.
   const std::unique_ptr<StreamOutputs> outputs = streamOutputsFrom(vm, model, "kumite spectate", p.quiet, !p.headless);
   p.config.copy = outputs.get();

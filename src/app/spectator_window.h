@@ -30,19 +30,28 @@ template <class S, class Config>
 WatchedInWindow<S> watchInWindow(const std::vector<std::string>& window_args, const Model& model, const Config& config,
                                  std::uint32_t stop_frame, StreamOutputs* outputs, const std::string& source) {
   WatchedInWindow<S> w;
+  const sigset_t stop = blockStopSignals();  // a Ctrl-C still saves the record
   std::unique_ptr<LoggedSession> logged;
   const auto reached = [&] { return stop_frame > 0 && w.session->current().frame >= stop_frame; };
-  w.code = client::runSessionWindow(
-      window_args,
-      [&]() -> Session& {
-        w.session = std::make_unique<S>(model, config);
-        logged = std::make_unique<LoggedSession>(*w.session, "spectate");
-        return *logged;
-      },
-      source, [&] { return w.session->finished() || reached(); });
+  bool interrupted = false;
+  try {
+    w.code = client::runSessionWindow(
+        window_args,
+        [&]() -> Session& {
+          w.session = std::make_unique<S>(model, config);
+          logged = std::make_unique<LoggedSession>(*w.session, "spectate", [&stop] {
+            if (takeStopSignal(stop)) throw Interrupted{};
+          });
+          return *logged;
+        },
+        source, [&] { return w.session->finished() || reached(); });
+  } catch (const Interrupted&) {
+    interrupted = true;
+    w.code = 130;
+  }
   if (!w.session) return w;
   w.stopped = reached();
-  w.session->quit("the spectator closed the window");
+  w.session->quit(interrupted ? "interrupted" : "the spectator closed the window");
   logged->pollEvents();
   if (outputs) outputs->finish();
   return w;
