@@ -217,6 +217,10 @@ window)
   spawn w-spec 200 "$kumite" spectate "127.0.0.1:$host_port" --name Sam --frames 150 --script "$scratch/spec.txt" \
     --screenshot "$scratch/spectator.png" --mute --size 960x540 --timeout-ms 30000 --data "$data"
   spec_pid=$spawned
+  # The joiner starts once the spectator is in: a window that starts slowly (a cold font cache,
+  # a loaded machine) would otherwise join after the frames where the counts are checked.
+  wait_for "$scratch/w-host.err" 'is watching' 90 >/dev/null ||
+    fail "the spectator window never joined: $(tail -n 4 "$scratch/w-spec.err" "$scratch/w-host.err")"
   spawn w-join 200 "$kumite" join "127.0.0.1:$host_port" --name Jo --ai 1 --frames 240 --script "$scratch/join.txt" "${win[@]}"
   join_pid=$spawned
   wait_pid "$join_pid"
