@@ -161,9 +161,14 @@ case_natpmp() {
 # code back, the host restarts with --peer; both punch and play.
 punch() {
   topo_up "$prefix" "$1" "$2"
+  local queued=""
   if [[ ${3:-} == netem ]] && ! why=$(topo_netem "$4" "$5"); then
-    echo "SKIP: this kernel has no netem ($why); the punch-loss case covers loss with nftables"
-    exit 77
+    # No netem in this kernel: the same path through the kernel's own token-bucket queue (a
+    # rate below a match's bursts, so datagrams wait) and nftables loss instead.
+    echo "this kernel has no netem ($why): a tbf queue (48 kbit/s, up to 60 ms) and ${5%\%} % nftables loss instead"
+    why=$(topo_queue 48kbit 60ms) || { echo "SKIP: no netem and no tbf qdisc either ($why)"; exit 77; }
+    topo_loss "${5%\%}"
+    queued=1
   fi
   [[ ${3:-} == loss ]] && topo_loss "$4"
   topo_stun "$scratch" || { fail "no STUN server"; return; }
@@ -185,6 +190,13 @@ punch() {
     "$scratch/join.err" || { fail "the joiner did not show the path and round trip"; show join; }
   grep -Eq 'hole punching: (path open|the joiner got through from 11.77.2.2)' "$scratch/host.err" ||
     { fail "the host did not show the path"; show host; }
+  if [[ -n $queued ]]; then
+    local figures
+    figures=$(topo_queue_figures)
+    echo "kernel queues: $figures"
+    [[ $figures =~ overlimits\ ([0-9]+) && ${BASH_REMATCH[1]} -gt 0 ]] ||
+      fail "no datagram ever waited in the kernel's queue ($figures)"
+  fi
   echo "punch $1/$2${3:+ $3 ${*:4}}: codes $hcode / $jcode; $(grep -Eo 'path open.*' "$scratch/join.err" | head -n1)"
 }
 

@@ -202,6 +202,24 @@ topo_netem() {
   in_ns ra tc qdisc add dev wan root netem delay "$1" loss "$2" && in_ns rb tc qdisc add dev wan root netem delay "$1" loss "$2"
 }
 
+# topo_queue RATE LATENCY: the kernel's token-bucket queue (tbf) on both internet links, both
+# directions: bursts above RATE wait in the queue up to LATENCY (for kernels without netem, so
+# the case still runs through real kernel queueing). False when tbf is missing too.
+topo_queue() {
+  local dev
+  for dev in ra rb; do in_ns inet tc qdisc add dev "$dev" root tbf rate "$1" burst 1600 latency "$2" 2>&1 || return 1; done
+  in_ns ra tc qdisc add dev wan root tbf rate "$1" burst 1600 latency "$2" &&
+    in_ns rb tc qdisc add dev wan root tbf rate "$1" burst 1600 latency "$2"
+}
+
+# topo_queue_figures: "sent N pkt, overlimits N, dropped N" summed over the queues topo_queue made.
+topo_queue_figures() {
+  { in_ns inet tc -s qdisc show; in_ns ra tc -s qdisc show dev wan; in_ns rb tc -s qdisc show dev wan; } 2>/dev/null |
+    awk '/^qdisc tbf/ {q = 1} q && /Sent/ {gsub(/[(),]/, " "); for (i = 1; i <= NF; i++) {
+           if ($i == "pkt") p += $(i - 1); if ($i == "dropped") d += $(i + 1); if ($i == "overlimits") o += $(i + 1) } q = 0 }
+         END {printf "sent %d pkt, overlimits %d, dropped %d\n", p, o, d}'
+}
+
 # topo_loss PERCENT: the internet namespace drops PERCENT % of what it forwards, at random
 # (nftables; for kernels without netem).
 topo_loss() {
