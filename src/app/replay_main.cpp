@@ -56,12 +56,13 @@ Record readRedisStream(const Model& model, const std::string& url, int timeout_m
   r.model_hash = model.hash();
   auto last = std::chrono::steady_clock::now();
   for (;;) {
+    // The state before the entries: "ended" then means the End is among them.
+    const RedisReaderStatus st = reader.status();
     std::vector<StreamEntry> got = reader.poll();
     if (!got.empty()) last = std::chrono::steady_clock::now();
     for (StreamEntry& e : got) r.entries.push_back(std::move(e));
-    const RedisReaderStatus st = reader.status();
     if (st.state == RedisReadState::Failed) throw RecordError(target.url() + ": " + st.last_error);
-    if (st.state == RedisReadState::Ended && got.empty()) break;
+    if (st.state == RedisReadState::Ended) break;
     if (std::chrono::steady_clock::now() - last > std::chrono::milliseconds(timeout_ms)) {
       if (r.entries.empty())
         throw RecordError(target.url() + ": nothing read for " + std::to_string(timeout_ms / 1000) + " s (" +

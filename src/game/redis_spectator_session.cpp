@@ -104,6 +104,9 @@ struct RedisSpectatorSession::Impl {
 
   void update(double wall_seconds) {
     if (ended) return;
+    // The state first: "ended" then means the End is among the entries polled next (the reader
+    // queues it and says so at once), so a stream read whole at once is not taken for a lost one.
+    const RedisReaderStatus rs = reader->status();
     const auto entries = reader->poll();
     if (!entries.empty()) last_progress = Clock::now();
     for (const auto& e : entries) {
@@ -113,7 +116,6 @@ struct RedisSpectatorSession::Impl {
     stepFrames(wall_seconds);
     for (auto& e : follower.pollEvents()) events.push_back(std::move(e));
     drainLog();
-    const RedisReaderStatus rs = reader->status();
     if (rs.state != last_state) {
       if (rs.state == RedisReadState::Stalled) ++sum.stalls;
       if (rs.state == RedisReadState::Down) ++sum.outages;
