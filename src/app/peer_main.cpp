@@ -407,7 +407,7 @@ int runPeer(const std::vector<std::string>& args) {
         host ? "the joiner" : "the host",
         // With --frames the window closes once the match has ended (the final state agreed or
         // given up on) and the goodbye is done, like a headless peer.
-        [&] { return p.config.stop_frame > 0 && session->finished(); });
+        [&] { return p.config.stop_frame > 0 && session->finished(); }, p.config.record_path);
   } catch (const Interrupted&) {
     interrupted = true;
     code = 130;

@@ -31,7 +31,7 @@ constexpr int kDisagrees = 7;
 const std::map<std::string, bool>& windowOptions() {
   static const std::map<std::string, bool> options = {{"--size", true},   {"--palette", true},       {"--script", true},
                                                       {"--frames", true}, {"--screenshot", true},    {"--swap-buttons", false},
-                                                      {"--mute", false},  {"--no-hud", false}};
+                                                      {"--mute", false},  {"--no-hud", false},        {"--script-start", true}};
   return options;
 }
 

@@ -24,9 +24,12 @@ add_library(kumite_client STATIC
   hit_sound.cpp
   hud.cpp
   input_event.cpp
+  invite.cpp
   instant_replay_mode.cpp
   interpolate.cpp
   key_bindings.cpp
+  match_summary.cpp
+  match_tally.cpp
   menu.cpp
   menu_window.cpp
   palette.cpp
@@ -37,7 +40,8 @@ add_library(kumite_client STATIC
   screenshot.cpp
   script.cpp
   script_input.cpp
-  settings_file.cpp)
+  settings_file.cpp
+  tutorial.cpp)
 # Headers are included as "client/...": kumite_internal gives the src/ root, privately.
 target_link_libraries(kumite_client
   PUBLIC kumite_sim kumite_game kumite_replay kumite_command_line sfml-graphics sfml-window sfml-system sfml-audio

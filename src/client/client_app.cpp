@@ -1,6 +1,8 @@
 #include "client/client_app.h"
 
+#include <SFML/Graphics/RectangleShape.hpp>
 #include <SFML/System/Clock.hpp>
+#include <SFML/Window/Clipboard.hpp>
 #include <SFML/System/Err.hpp>
 #include <SFML/System/Sleep.hpp>
 #include <algorithm>
@@ -9,6 +11,7 @@
 #include <ctime>
 #include <numbers>
 #include <sstream>
+#include <utility>
 
 #include "client/highlights.h"
 #include "client/interpolate.h"
@@ -115,6 +118,13 @@ void ClientApp::input(const InputEvent& original) {
       return;
     }
   }
+  if (tutorial_ && tutorial_->done() && e.kind == InputKind::KeyDown && e.key == sf::Keyboard::Q) {
+    controls_.ui().quit = true;  // the tutorial's last step says so
+    return;
+  }
+  if (inviteShows() && inviteInput(e)) return;
+  // The Save field types the keys as pressed; the summary's buttons take the bound keys.
+  if (summaryShows() && summaryInput(summary_->naming() ? original : e)) return;
   if (e.kind == InputKind::MouseMove || e.kind == InputKind::MouseDown || e.kind == InputKind::MouseUp) mouse_ = {e.x, e.y};
   if (e.kind == InputKind::Resized) {
     window_.setView(sf::View(sf::FloatRect(0, 0, float(e.x), float(e.y))));
@@ -159,10 +169,177 @@ void ClientApp::refreshView(double blend) {
   camera_.follow(pivot, forward);
 }
 
+void ClientApp::setSummary(SummaryHooks hooks) { summary_ = std::make_unique<MatchSummary>(std::move(hooks)); }
+
+bool ClientApp::summaryShows() const {
+  // Hidden while an instant replay shows earlier frames, and under the Esc screen.
+  return summary_ && ended_frame_ >= 0 && session_.current().frame >= ended_frame_ && !controls_.ui().help;
+}
+
+std::vector<Hit> ClientApp::hardestHits() const {
+  return summary_ && summary_->hooks().hardest_hits ? summary_->hooks().hardest_hits() : std::vector<Hit>{};
+}
+
+bool ClientApp::summaryInput(const InputEvent& e) {
+  SummaryAction action = SummaryAction::None;
+  int index = 0;
+  if (!summary_->handle(e, controls_.viewport(), hardestHits().size(), action, index)) return false;
+  switch (action) {
+    case SummaryAction::None: break;
+    case SummaryAction::Rematch:
+      // The same path as R on the result screen: the controls restart the match.
+      controls_.handle(InputEvent::keyEvent(InputKind::KeyDown, sf::Keyboard::R));
+      controls_.handle(InputEvent::keyEvent(InputKind::KeyUp, sf::Keyboard::R));
+      break;
+    case SummaryAction::Save:
+      summary_->save();
+      std::printf("summary: %s\n", summary_->message().c_str());
+      std::fflush(stdout);
+      break;
+    case SummaryAction::Menu: controls_.ui().quit = true; break;
+    case SummaryAction::WatchHit:
+      // The instant replay's key for that hit (F5-F7).
+      if (mode_) mode_->handle(InputEvent::keyEvent(InputKind::KeyDown, static_cast<sf::Keyboard::Key>(sf::Keyboard::F5 + index)), controls_.viewport());
+      break;
+  }
+  return true;
+}
+
+void ClientApp::drawSummary() {
+  const int me = session_.localFighter();
+  const SessionStatus status = session_.status();
+  SummaryInput in(session_.current(), tally_, palette_);
+  in.local = me;
+  if (status.spectating) {
+    in.names[0] = status.names[0];
+    in.names[1] = status.names[1];
+  } else {
+    in.names[me] = "you";
+    in.names[1 - me] = opponent_name_;
+  }
+  in.spectating = status.spectating;
+  in.points_to_win = model_.score.points_to_win;
+  in.frame_seconds = model_.paper.dt;
+  in.hardest = hardestHits();
+  summary_->draw(window_, controls_.viewport(), in, hud_);
+}
+
+bool ClientApp::inviteShows() const { return invite_ && session_.current().frame == 0 && !summaryShows(); }
+
+bool ClientApp::inviteInput(const InputEvent& e) {
+  if (e.kind != InputKind::MouseDown || e.button != sf::Mouse::Left) return false;
+  const Viewport vp = controls_.viewport();
+  for (const InviteButton& b : inviteButtons(*invite_, vp.width, vp.height))
+    if (e.x >= b.x && e.x <= b.x + b.w && e.y >= b.y && e.y <= b.y + b.h) {
+      const std::string& command = invite_->commands[b.command];
+      sf::Clipboard::setString(sf::String::fromUtf8(command.begin(), command.end()));
+      notices_.push_back({"copied to the clipboard: " + command, wall_ + kNoticeSeconds});
+      std::printf("invite: copied %s\n", command.c_str());
+      std::fflush(stdout);
+      return true;
+    }
+  return false;
+}
+
+void ClientApp::drawInvite() {
+  const Viewport vp = controls_.viewport();
+  const float s = std::max(0.6f, float(vp.height) / 720.f), x = (float(vp.width) - 760 * s) / 2, y = float(vp.height) * 0.3f;
+  const auto buttons = inviteButtons(*invite_, vp.width, vp.height);
+  sf::RectangleShape panel({760 * s, (70 + 40 * float(buttons.size())) * s});
+  panel.setPosition(x, y);
+  panel.setFillColor(sf::Color(10, 12, 22, 225));
+  window_.draw(panel);
+  hud_.label(window_, "Tell your friend to run:", x + 20 * s, y + 14 * s, unsigned(20 * s), palette_.text, true);
+  for (const InviteButton& b : buttons) {
+    hud_.label(window_, invite_->commands[b.command], x + 20 * s, b.y + 5 * s, unsigned(18 * s), palette_.move, true);
+    sf::RectangleShape r({b.w, b.h});
+    r.setPosition(b.x, b.y);
+    r.setFillColor(sf::Color(40, 46, 70, 240));
+    r.setOutlineColor(sf::Color(190, 194, 204, 160));
+    r.setOutlineThickness(1.5f);
+    window_.draw(r);
+    hud_.label(window_, "Copy", b.x + b.w / 2, b.y + 5 * s, unsigned(17 * s), palette_.text, true, 0.5f);
+  }
+}
+
+void ClientApp::checkTutorial() {
+  const int me = session_.localFighter();
+  TutorialView v;
+  v.frame = session_.current().frame;
+  v.hits = std::exchange(tutorial_hits_, {});
+  v.tasks = session_.tasks()[static_cast<std::size_t>(me)];
+  for (int h = 0; h < 2; ++h) v.hands[static_cast<std::size_t>(h)] = view_.handPosition(me, h);
+  v.rail = session_.current().fighters[static_cast<std::size_t>(me)].rail_pos;
+  v.camera_yaw = camera_.angles().yaw;
+  v.camera_pitch = camera_.angles().pitch;
+  v.game_speed = session_.gameSpeed();
+  const std::size_t was = tutorial_->step();
+  if (!tutorial_->observe(v)) return;
+  const TutorialStep& done = Tutorial::steps()[was];
+  notices_.push_back({"done: " + done.title, wall_ + kNoticeSeconds});
+  std::printf("tutorial: step %zu done (%s) at frame %u\n", was + 1, done.name.c_str(), v.frame);
+  std::fflush(stdout);
+}
+
+namespace {
+
+// `text` in lines of at most `width` characters, broken between words.
+std::vector<std::string> wrap(const std::string& text, std::size_t width) {
+  std::vector<std::string> lines;
+  std::istringstream words(text);
+  std::string line;
+  for (std::string w; words >> w;) {
+    if (!line.empty() && line.size() + 1 + w.size() > width) {
+      lines.push_back(line);
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + w;
+  }
+  if (!line.empty()) lines.push_back(line);
+  return lines;
+}
+
+}  // namespace
+
+void ClientApp::drawTutorial() {
+  const Viewport vp = controls_.viewport();
+  const float s = std::max(0.6f, float(vp.height) / 720.f), W = float(vp.width);
+  const auto& steps = Tutorial::steps();
+  std::vector<std::string> hint;
+  std::string title;
+  if (tutorial_->done()) {
+    title = "Tutorial done: that is middle-level control";
+    hint = wrap("Play against the AI or practise from the menu. Q: back to the menu.", 84);
+  } else {
+    title = "Step " + std::to_string(tutorial_->step() + 1) + " of " + std::to_string(steps.size()) + ": " + steps[tutorial_->step()].title;
+    hint = wrap(steps[tutorial_->step()].hint, 84);
+    if (const std::string p = tutorial_->progress(); !p.empty()) hint.push_back(p);
+  }
+  // Above the bottom line of the HUD (the hands' tasks), clear of the scores and the notices.
+  const float w = 760 * s, h = (44 + 22 * float(hint.size())) * s, x = (W - w) / 2, y = float(vp.height) - 56 * s - h;
+  sf::RectangleShape panel({w, h});
+  panel.setPosition(x, y);
+  panel.setFillColor(sf::Color(10, 12, 22, 215));
+  panel.setOutlineColor(sf::Color(palette_.move.r, palette_.move.g, palette_.move.b, 200));
+  panel.setOutlineThickness(1.5f);
+  window_.draw(panel);
+  hud_.label(window_, title, W / 2, y + 8 * s, unsigned(20 * s), tutorial_->done() ? palette_.player : palette_.text, true, 0.5f);
+  for (std::size_t i = 0; i < hint.size(); ++i)
+    hud_.label(window_, hint[i], W / 2, y + (38 + 22 * float(i)) * s, unsigned(15 * s), palette_.move, false, 0.5f);
+}
+
 void ClientApp::drainSessionEvents(double wall_now) {
   const MatchState& cur = session_.current();
-  if (cur.frame < last_frame_) effects_.clear();  // a new match
+  if (cur.frame < last_frame_) effects_.clear();  // a new match (or an instant replay)
   last_frame_ = cur.frame;
+  if (controls_.ui().restarts != restarts_seen_) {  // a new match: the summary counts afresh
+    restarts_seen_ = controls_.ui().restarts;
+    tally_.reset();
+    ended_frame_ = -1;
+    if (summary_) summary_->reset();
+  }
+  tally_.reached(cur.frame);
+  if (cur.result != MatchResult::Running && ended_frame_ < 0) ended_frame_ = cur.frame;
   const int me = session_.localFighter();
   for (const SessionEvent& e : session_.pollEvents()) {
     switch (e.kind) {
@@ -174,9 +351,15 @@ void ClientApp::drainSessionEvents(double wall_now) {
         const Rgb text = lighter(mine ? palette_.player : palette_.opponent, 0.45);
         effects_.hit(where, h.points, palette_.hit, text, (std::uint64_t(h.frame) << 2) | std::uint64_t(h.fighter * 2 + h.hand));
         if (!controls_.ui().muted) sounds_.play(h.points, mine);
+        tally_.add(h);  // an instant replay's hits again are not counted twice
+        if (tutorial_) tutorial_hits_.push_back(h);
         break;
       }
-      case SessionEvent::Kind::MatchOver: break;  // the HUD reads the result from the state
+      case SessionEvent::Kind::MatchOver:
+        // The HUD reads the result from the state; a network match that stopped at its agreed
+        // frame is over without a winner.
+        if (ended_frame_ < 0) ended_frame_ = std::max<std::int64_t>(e.frame, cur.frame);
+        break;
       case SessionEvent::Kind::DesyncDetected:
         notices_.push_back({"desync at frame " + std::to_string(e.frame) + ": " + e.text, wall_now + kNoticeSeconds});
         break;
@@ -185,9 +368,19 @@ void ClientApp::drainSessionEvents(double wall_now) {
         desync_warning_until_ = wall_now + kNoticeSeconds;
         break;
       case SessionEvent::Kind::PeerLost: notices_.push_back({"opponent lost: " + e.text, wall_now + 3600}); break;
-      case SessionEvent::Kind::Message: notices_.push_back({e.text, wall_now + kNoticeSeconds}); break;
+      case SessionEvent::Kind::Message:
+        if (auto in = inviteOf(e.text)) {
+          // Shown in its own panel, with Copy buttons (and as a notice, as every message).
+          if (invite_)
+            invite_->merge(*in);
+          else
+            invite_ = std::move(in);
+        }
+        notices_.push_back({e.text, wall_now + kNoticeSeconds});
+        break;
     }
   }
+  if (tutorial_) checkTutorial();
   std::erase_if(notices_, [wall_now](const auto& n) { return n.second < wall_now; });
   if (notices_.size() > 3) notices_.erase(notices_.begin(), notices_.end() - 3);
 }
@@ -201,20 +394,64 @@ void ClientApp::report() const {
   const MatchState& s = session_.current();
   std::printf(
       "script frame=%u left=%s right=%s rail=%g yaw=%.1f pitch=%.1f distance=%.2f view=%s speed=%.2f paused=%d help=%d "
-      "overlay=%d muted=%d score=%d:%d result=%s opponent_left=%s opponent_right=%s watching=%d fullscreen=%d window=%ux%u%s\n",
+      "overlay=%d muted=%d score=%d:%d result=%s opponent_left=%s opponent_right=%s watching=%d fullscreen=%d window=%ux%u%s%s\n",
       s.frame, taskWord(tasks[0]).c_str(), taskWord(tasks[1]).c_str(), controls_.rail(), a.yaw * 180 / std::numbers::pi,
       a.pitch * 180 / std::numbers::pi, a.distance, viewName(camera_.view()), session_.gameSpeed(), session_.paused() ? 1 : 0,
       controls_.ui().help ? 1 : 0, controls_.ui().overlay ? 1 : 0, controls_.ui().muted ? 1 : 0,
       s.fighters[static_cast<std::size_t>(me)].score, s.fighters[static_cast<std::size_t>(1 - me)].score, resultName(s.result),
       taskWord(theirs[0]).c_str(), taskWord(theirs[1]).c_str(), session_.status().spectators, fullscreen_ ? 1 : 0,
-      window_.getSize().x, window_.getSize().y, mode_ ? mode_->reportFields().c_str() : "");
+      window_.getSize().x, window_.getSize().y, mode_ ? mode_->reportFields().c_str() : "", reportExtras().c_str());
   std::fflush(stdout);
+}
+
+std::string ClientApp::reportExtras() const {
+  // The summary's, the tutorial's and the invitation's fields, at the end of the line (so
+  // scripts that count report lines or read the fields before them see nothing new).
+  const int me = session_.localFighter();
+  const auto under = [](std::string t) {
+    std::replace(t.begin(), t.end(), ' ', '_');
+    return t;
+  };
+  const auto at = [](const std::string& name, float x, float y, float w, float h) {
+    return name + "@" + std::to_string(int(x + w / 2)) + "," + std::to_string(int(y + h / 2));
+  };
+  std::string out;
+  if (summary_) {
+    // Its state and where its buttons are, so a script can click them.
+    std::string buttons;
+    if (summaryShows())
+      for (const SummaryButton& b : summary_->buttons(controls_.viewport(), hardestHits().size()))
+        buttons += (buttons.empty() ? "" : ";") + at(b.name, b.x, b.y, b.w, b.h);
+    out += " summary=" + std::to_string(summaryShows() ? 1 : 0) + " summary_hits=" + std::to_string(tally_.hits().size()) +
+           " summary_points=" + std::to_string(tally_.points(me)) + ":" + std::to_string(tally_.points(1 - me)) +
+           " summary_strongest=" + std::to_string(tally_.strongest() ? tally_.strongest()->points : 0) +
+           " summary_naming=" + std::to_string(summary_->naming() ? 1 : 0) + " summary_buttons=" + (buttons.empty() ? "-" : buttons);
+  }
+  if (tutorial_) {
+    const auto& steps = Tutorial::steps();
+    out += " tutorial_step=" + std::to_string(std::min(tutorial_->step() + 1, steps.size())) + " tutorial_of=" + std::to_string(steps.size()) +
+           " tutorial_name=" + (tutorial_->done() ? std::string("done") : steps[tutorial_->step()].name) +
+           " tutorial_done=" + (tutorial_->done() ? "1" : "0");
+  }
+  if (invite_) {
+    // What the Copy buttons copy, where they are, and what the clipboard holds now.
+    std::string commands, buttons;
+    for (const InviteButton& b : inviteButtons(*invite_, controls_.viewport().width, controls_.viewport().height)) {
+      commands += (commands.empty() ? "" : ";") + under(invite_->commands[b.command]);
+      buttons += (buttons.empty() ? "" : ";") + at("copy" + std::to_string(b.command + 1), b.x, b.y, b.w, b.h);
+    }
+    const std::string clip = sf::Clipboard::getString().toAnsiString();
+    out += " invite=" + std::to_string(inviteShows() ? 1 : 0) + " invite_commands=" + commands + " invite_buttons=" + buttons +
+           " clipboard=" + (clip.empty() ? "-" : under(clip));
+  }
+  return out;
 }
 
 void ClientApp::runCommand(const ScriptCommand& c) {
   switch (c.kind) {
     case ScriptCommand::Kind::Report: report(); return;
     case ScriptCommand::Kind::Quit: controls_.ui().quit = true; return;
+    case ScriptCommand::Kind::Wait: return;  // runScript held the script until it was over
     case ScriptCommand::Kind::Screenshot:
       render();
       if (!screenshot(c.path)) failed_ = true;
@@ -236,8 +473,11 @@ void ClientApp::advanceScriptClock(double idle_frames) {
 }
 
 void ClientApp::runScript() {
-  while (next_command_ < script_.size() && script_[next_command_].frame <= script_clock_ && !controls_.ui().quit)
+  while (next_command_ < script_.size() && script_[next_command_].frame <= script_clock_ && !controls_.ui().quit) {
+    const ScriptCommand& c = script_[next_command_];
+    if (c.kind == ScriptCommand::Kind::Wait && !(invite_ && invite_->hasCode())) return;  // "wait invite": not yet
     runCommand(script_[next_command_++]);
+  }
 }
 
 bool ClientApp::screenshot(const std::string& path) {
@@ -294,6 +534,7 @@ void ClientApp::render() {
   HudInput hud(vp, palette_, cur);
   hud.local = me;
   hud.points_to_win = model_.score.points_to_win;
+  hud.round_label = round_label_;
   hud.opponent_name = opponent_name_;
   hud.local_tasks = tasks[static_cast<std::size_t>(me)];
   hud.game_speed = session_.gameSpeed();
@@ -313,9 +554,14 @@ void ClientApp::render() {
   for (const auto& n : notices_) hud.notices.push_back(n.first);
   hud.network = hud.status.input_delay > 0 || hud.status.rtt_ms > 0;  // only peers have either
   hud.desync_corrected = wall_ < desync_warning_until_;
+  const bool summary = summaryShows();
+  hud.summary = summary;
   window_.pushGLStates();
   window_.setView(sf::View(sf::FloatRect(0, 0, float(vp.width), float(vp.height))));
   hud_.draw(window_, hud);
+  if (summary) drawSummary();
+  if (tutorial_ && !summary) drawTutorial();
+  if (inviteShows()) drawInvite();
   if (mode_) mode_->draw(window_, vp);
   window_.popGLStates();
 }

@@ -19,10 +19,14 @@
 #include "client/effects.h"
 #include "client/hit_sound.h"
 #include "client/hud.h"
+#include "client/invite.h"
+#include "client/match_summary.h"
+#include "client/match_tally.h"
 #include "client/palette.h"
 #include "client/picking.h"
 #include "client/scene_renderer.h"
 #include "client/script.h"
+#include "client/tutorial.h"
 #include "client/window_mode.h"
 #include "kumite/game/local_session.h"
 
@@ -49,6 +53,14 @@ class ClientApp {
   int runFrames(long long frames);
   /// Adds a mode (replay timeline, instant replay; it outlives the window), or none.
   void setMode(WindowMode* mode) { mode_ = mode; }
+  /// Shows the match summary when a match ends, with what `hooks` allow (without this call:
+  /// the plain result screen, as a replay's end shows).
+  void setSummary(SummaryHooks hooks);
+  /// Replaces the HUD's "first to N" (practice says that nothing ends the round).
+  void setRoundLabel(std::string label) { round_label_ = std::move(label); }
+  /// Runs `tutorial` (which outlives the window) over the match: its panel shows the step, and
+  /// each frame it checks whether the step was done.
+  void setTutorial(Tutorial* tutorial) { tutorial_ = tutorial; }
 
  private:
   void openWindow(bool fullscreen);  // (re)creates the window: at start and on F11
@@ -60,10 +72,20 @@ class ClientApp {
   void advanceScriptClock(double idle_frames);
   void runCommand(const ScriptCommand& c);
   void report() const;
+  std::string reportExtras() const;
   void render();
   void pollWindow(bool player_input);
   bool screenshot(const std::string& path);
   void keyScreenshot();  // F12: a timestamped PNG in the pictures folder
+  bool summaryShows() const;
+  bool summaryInput(const InputEvent& e);  // true if the summary took it
+  void drawSummary();
+  std::vector<Hit> hardestHits() const;
+  void checkTutorial();
+  bool inviteShows() const;
+  bool inviteInput(const InputEvent& e);  // true if a Copy button took it
+  void drawInvite();
+  void drawTutorial();
 
   Session& session_;
   LocalSession* stepper_;
@@ -94,6 +116,14 @@ class ClientApp {
   bool failed_ = false;
   bool fullscreen_ = false;
   double desync_warning_until_ = -1;  // wall time the "desync corrected" warning shows until
+  std::unique_ptr<MatchSummary> summary_;  // null: no summary (a replay's window)
+  MatchTally tally_;
+  std::int64_t ended_frame_ = -1;  // the frame the match ended at (-1: not over)
+  int restarts_seen_ = 0;
+  std::string round_label_;
+  Tutorial* tutorial_ = nullptr;
+  std::optional<Invite> invite_;  // what the host tells a friend (host windows, until the friend is in)
+  std::vector<Hit> tutorial_hits_;  // hits since the tutorial last looked
   WindowSize windowed_size_;  // the size the window has (or will have again) out of fullscreen
 };
 

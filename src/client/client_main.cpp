@@ -1,7 +1,9 @@
 #include "client/client_main.h"
 
 #include <cstdio>
+#include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <iostream>
 
 #include "kumite/command_line.h"
@@ -40,19 +42,44 @@ std::vector<ScriptCommand> scriptOf(const ClientOptions& o) {
     throw UsageError(std::string("--script ") + e.what());
   }
   // --script-start F (from the menu): the frames before F were the menu's; F is frame 0.
-  std::vector<ScriptCommand> rest;
-  for (ScriptCommand c : all)
-    if (c.frame >= o.script_start) {
-      c.frame -= o.script_start;
-      rest.push_back(c);
+  return scriptFrom(all, o.script_start);
+}
+
+// Writes `recorder`'s match to `path`, making its folder.
+void saveRecordTo(const MatchRecorder& recorder, const std::filesystem::path& path) {
+  std::error_code ec;
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
+  if (ec) throw std::runtime_error("cannot create " + path.parent_path().string() + ": " + ec.message());
+  recorder.save(path);
+}
+
+// Copies the record a network match saved (`from`) to `to`, making its folder.
+std::filesystem::path copyRecord(const std::filesystem::path& from, const std::filesystem::path& to) {
+  std::error_code ec;
+  if (!std::filesystem::exists(from, ec)) throw std::runtime_error("the match record " + from.string() + " is not written yet");
+  if (to.has_parent_path()) std::filesystem::create_directories(to.parent_path(), ec);
+  std::filesystem::copy_file(from, to, std::filesystem::copy_options::overwrite_existing, ec);
+  if (ec) throw std::runtime_error("cannot write " + to.string() + ": " + ec.message());
+  return to;
+}
+
+std::string practicePartnerName(const SparringOptions& p, double punch_every) {
+  switch (p.kind) {
+    case SparringKind::Guard: return "a partner who guards";
+    case SparringKind::Block: return "a partner who blocks";
+    case SparringKind::Punch: {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "a partner who punches every %g s", punch_every);
+      return buf;
     }
-  return rest;
+  }
+  return "a partner";
 }
 
 }  // namespace
 
 int runSessionWindow(const std::vector<std::string>& window_args, const std::function<Session&()>& make,
-                     const std::string& opponent_name, const std::function<bool()>& done) {
+                     const std::string& opponent_name, const std::function<bool()>& done, const std::filesystem::path& record_file) {
   const ClientOptions o = parseClientOptions(window_args, settingsPath());
   std::vector<ScriptCommand> script = scriptOf(o);
   if (const auto problem = displayProblem()) {
@@ -62,6 +89,12 @@ int runSessionWindow(const std::vector<std::string>& window_args, const std::fun
   HitSounds sounds(!o.mute && o.volume > 0);
   Session& session = make();
   ClientApp app(session, nullptr, sounds, o, std::move(script), opponent_name);
+  // Network matches and spectators end on the summary too; a network match is not restarted.
+  SummaryHooks hooks;
+  hooks.can_rematch = false;
+  if (!record_file.empty() && replayFolder())
+    hooks.save = [record_file, folder = *replayFolder()](const std::string& name) { return copyRecord(record_file, summaryRecordPath(name, folder)); };
+  app.setSummary(std::move(hooks));
   return app.play(done);
 }
 
@@ -71,7 +104,10 @@ int runClient(const std::vector<std::string>& args) {
     printHelp(o);
     return 0;
   }
-  const Model model = loadModel(o.data ? std::filesystem::path(*o.data) : defaultDataDir());
+  Model model = loadModel(o.data ? std::filesystem::path(*o.data) : defaultDataDir());
+  // Practice: nothing ends the round (the score rule's target is out of reach); not kept as a
+  // match, since its model is not the one records are played back with.
+  if (o.practice || o.tutorial) model.score.points_to_win = std::numeric_limits<std::int32_t>::max();
   std::vector<ScriptCommand> script = scriptOf(o);
   // SFML 2.5 aborts when it cannot open a display: ask Xlib first.
   if (const auto problem = displayProblem()) {
@@ -87,16 +123,24 @@ int runClient(const std::vector<std::string>& args) {
   // Stepped runs (--frames, screenshots, tests) plan by generations only, so every run of the
   // same command shows the same frames; live play caps planning by wall time instead.
   config.wall_clock_cap = !o.frames.has_value();
+  if (o.tutorial) config.sparring = SparringOptions{SparringKind::Guard, 1};  // a partner who stands and guards
+  if (o.practice) {
+    SparringOptions partner = *o.practice;
+    partner.punch_interval = std::max(1, static_cast<int>(std::lround(o.punch_every / model.paper.dt)));
+    config.sparring = partner;
+  }
   // Every match is recorded: kept in the replays folder (and --record FILE), and read back
   // by the instant replay.
-  const std::string opponent = "AI level " + std::to_string(o.ai_level);
+  const std::string opponent = o.tutorial   ? "your tutorial partner"
+                               : o.practice ? practicePartnerName(*o.practice, o.punch_every)
+                                            : "AI level " + std::to_string(o.ai_level);
   RecorderSetup rs;
   const char* user = std::getenv("USER");
   rs.names = {user && *user ? user : "player", opponent};
   rs.seed = o.seed;
   rs.start_distance = o.distance;
   rs.recorder = 0;
-  RecordKeeper keeper(model, rs, {o.record, replayFolder()}, [](const std::string& m) { std::fprintf(stderr, "kumite: %s\n", m.c_str()); });
+  RecordKeeper keeper(model, rs, o.practice || o.tutorial ? RecordDestinations{} : RecordDestinations{o.record, replayFolder()}, [](const std::string& m) { std::fprintf(stderr, "kumite: %s\n", m.c_str()); });
   LocalSession session(model, config);
   session.setObserver(&keeper);
   InstantReplaySession shown(session, keeper.recorder());
@@ -104,6 +148,21 @@ int runClient(const std::vector<std::string>& args) {
   InstantReplayMode mode(shown, palette(o.palette));
   ClientApp app(shown, &session, sounds, o, std::move(script), opponent);
   app.setMode(&mode);
+  if (o.practice) app.setRoundLabel("practice: " + opponent + ", nothing ends the round");
+  Tutorial tutorial(session.localFighter());
+  if (o.tutorial) {
+    app.setRoundLabel("tutorial: nothing ends the round");
+    app.setTutorial(&tutorial);
+  }
+  SummaryHooks hooks;
+  hooks.hardest_hits = [&shown] { return shown.hardestHits(); };
+  if (const auto folder = replayFolder())
+    hooks.save = [&keeper, folder = *folder](const std::string& name) {
+      const std::filesystem::path path = summaryRecordPath(name, folder);
+      saveRecordTo(keeper.recorder(), path);
+      return path;
+    };
+  app.setSummary(std::move(hooks));
   const int code = o.frames ? app.runFrames(*o.frames) : app.play();
   keeper.keep(RecordEnd::Quit, "the player closed the window");
   session.setObserver(nullptr);

@@ -1,6 +1,7 @@
 #pragma once
 // `kumite` with no subcommand: a local match against the AI in a window.
 
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -22,9 +23,11 @@ int runClient(const std::vector<std::string>& args);
 /// ready and returns the session, which the caller owns and may still use afterwards. When
 /// `done` says so the window closes by itself, writing the --screenshot first. Returns 0, 1
 /// when the screenshot could not be written, or 4 without a display; throws UsageError
-/// for a bad option.
+/// for a bad option. The window ends the match on the match summary, whose Save copies
+/// `record_file` (the record the session writes when the match ends; empty: no Save).
 int runSessionWindow(const std::vector<std::string>& window_args, const std::function<Session&()>& make,
-                     const std::string& opponent_name, const std::function<bool()>& done = {});
+                     const std::string& opponent_name, const std::function<bool()>& done = {},
+                     const std::filesystem::path& record_file = {});
 
 /// `kumite` without a mode (menuFirst): the main menu in a window, then the chosen mode's
 /// command line through `run_mode` (main's dispatcher), then the menu again when the mode

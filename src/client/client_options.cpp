@@ -1,5 +1,6 @@
 #include "client/client_options.h"
 
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -71,7 +72,12 @@ ClientOptions parseClientOptions(const std::vector<std::string>& args, const std
       "with --script: the script's frame F is this run's first (the menu hands its script on this way)")(
       "record", po::value<std::string>()->value_name("FILE"),
       "also save the match record to FILE (every match is kept in the replays folder anyway)")(
-      "replay-hits", "after each of your scoring hits, replay the last 3 s at normal speed (key I does it on demand)");
+      "replay-hits", "after each of your scoring hits, replay the last 3 s at normal speed (key I does it on demand)")(
+      "practice", po::value<std::string>()->value_name("KIND"),
+      "practice against a sparring partner that only guards, only blocks or only punches (guard, block, punch); the scores "
+      "show, nothing ends the round")(
+      "punch-every", po::value<double>()->value_name("S"), "with --practice punch: seconds of game time between its punches, 0.5 to 10 (default 2)")(
+      "tutorial", "the tutorial: short steps that teach the controls, each done in the match before the next");
   addDataOption(opts);
   // The caption names the file generically: help2man turns this text into the man page.
   po::options_description saved(
@@ -167,6 +173,21 @@ ClientOptions parseClientOptions(const std::vector<std::string>& args, const std
     if (o.record.empty()) throw UsageError("--record needs a file name");
   }
   o.replay_hits = vm.count("replay-hits") > 0;
+  if (vm.count("practice")) {
+    const auto kind = sparringKindOf(vm["practice"].as<std::string>());
+    if (!kind) throw UsageError("--practice must be guard, block or punch, got '" + vm["practice"].as<std::string>() + "'");
+    o.practice = SparringOptions{*kind, 60};
+  }
+  if (vm.count("punch-every")) {
+    const double s = vm["punch-every"].as<double>();
+    if (!o.practice || o.practice->kind != SparringKind::Punch) throw UsageError("--punch-every goes with --practice punch");
+    if (!(s >= 0.5 && s <= 10)) throw UsageError("--punch-every must be between 0.5 and 10 seconds");
+    o.punch_every = s;
+  }
+  o.tutorial = vm.count("tutorial") > 0;
+  if (o.tutorial && o.practice) throw UsageError("--tutorial and --practice are two modes: choose one");
+  if ((o.practice || o.tutorial) && !o.record.empty())
+    throw UsageError(std::string("--record does not go with --") + (o.tutorial ? "tutorial" : "practice") + ": nothing is recorded there");
   if (vm.count("data")) o.data = vm["data"].as<std::string>();
   return o;
 }

@@ -11,6 +11,7 @@
 
 #include "client/key_bindings.h"
 #include "client/palette.h"
+#include "kumite/control/sparring.h"
 
 namespace kumite::client {
 
@@ -43,6 +44,9 @@ struct ClientOptions {
   std::uint32_t script_start = 0;   ///< --script-start: the script's frame that is this run's frame 0
   std::string record;               ///< also save the match record here (empty: only the replays folder)
   bool replay_hits = false;         ///< an instant replay after each of the player's scoring hits
+  std::optional<SparringOptions> practice;  ///< --practice KIND: a round against a sparring partner that nothing ends
+  double punch_every = 2;           ///< --punch-every: s of game time between the punching partner's punches
+  bool tutorial = false;            ///< --tutorial: the steps that teach the controls
   std::optional<std::string> data;  ///< --data DIR
   std::string help_text;            ///< the option list, for --help
 };

@@ -155,6 +155,7 @@ void Controls::key(sf::Keyboard::Key k, bool down) {
       // Only from the pause or match-over screen, so a stray key cannot end a match.
       if (stopped) {
         session_.restart();
+        ++ui_.restarts;
         ui_.help = false;
         session_.setPaused(false);
         drag_.reset();

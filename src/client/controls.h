@@ -39,6 +39,7 @@ struct UiState {
   bool muted = false;
   bool quit = false;
   bool screenshot = false;  ///< F12 asked for a screenshot; the window clears it
+  int restarts = 0;         ///< new matches started with R (the window resets what it counts per match)
 };
 
 /// A hand being dragged, or a Move target being placed, while a button is held.

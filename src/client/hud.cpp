@@ -186,7 +186,8 @@ void Hud::draw(sf::RenderTarget& t, const HudInput& in) const {
 
   scorePanel(t, in, in.local, false);
   scorePanel(t, in, 1 - in.local, true);
-  text(t, "first to " + std::to_string(in.points_to_win), W / 2, 18 * s, unsigned(15 * s), kGrey, false, 0.5f);
+  text(t, in.round_label.empty() ? "first to " + std::to_string(in.points_to_win) : in.round_label, W / 2, 18 * s, unsigned(15 * s), kGrey,
+       false, 0.5f);
 
   // Bottom line: the hands' tasks (left), the speed and the help hint (right).
   const float by = H - 36 * s;
@@ -233,6 +234,7 @@ void Hud::draw(sf::RenderTarget& t, const HudInput& in) const {
   if (in.desync_corrected) warning(t, in, "desync corrected: the host's state was loaded", H * 0.3f + 48 * s);
   if (in.overlay) overlay(t, in);
 
+  if (in.summary && !in.help) return;  // the match summary takes the result screen's place
   if (in.state.result != MatchResult::Running && !in.help)
     matchOverScreen(t, in);
   else if (in.help)

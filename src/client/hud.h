@@ -40,6 +40,7 @@ struct HudInput {
   const MatchState& state;  ///< the newest confirmed state (scores, result)
   int local = 0;
   int points_to_win = 100;
+  std::string round_label;  ///< over the scores instead of "first to N" (empty: that)
   std::string opponent_name = "AI";
   FighterTasks local_tasks{};
   double game_speed = 0.2;
@@ -57,6 +58,7 @@ struct HudInput {
   bool network = false;              ///< a network match: the round trip and input delay are shown
   bool desync_corrected = false;     ///< a desync was corrected a moment ago: a warning is shown
   std::array<FighterTasks, 2> tasks{};  ///< spectating: both players' tasks (status.spectating)
+  bool summary = false;                 ///< the match summary shows over the HUD: no result screen of its own
 };
 
 /// The HUD's fonts and drawing.

@@ -80,7 +80,7 @@ std::optional<sf::Keyboard::Key> keyFromName(const std::string& name) {
     const int k = std::stoi(n.substr(1));
     if (k >= 1 && k <= 15) return static_cast<sf::Keyboard::Key>(sf::Keyboard::F1 + (k - 1));
   }
-  static const std::array<std::pair<const char*, sf::Keyboard::Key>, 18> named{{
+  static const std::array<std::pair<const char*, sf::Keyboard::Key>, 19> named{{
       {"ESC", sf::Keyboard::Escape},
       {"ESCAPE", sf::Keyboard::Escape},
       {"SPACE", sf::Keyboard::Space},
@@ -99,6 +99,7 @@ std::optional<sf::Keyboard::Key> keyFromName(const std::string& name) {
       {"END", sf::Keyboard::End},
       {",", sf::Keyboard::Comma},
       {".", sf::Keyboard::Period},
+      {"BACKSPACE", sf::Keyboard::Backspace},
   }};
   for (const auto& [k, v] : named)
     if (n == k) return v;

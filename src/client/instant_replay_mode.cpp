@@ -52,22 +52,6 @@ std::uint32_t InstantReplayMode::scriptClock(std::uint32_t window_clock) const {
 void InstantReplayMode::draw(sf::RenderTarget& t, const Viewport& v) {
   const float s = std::max(0.6f, float(v.height) / 720.f);
   const float W = float(v.width);
-  const auto& hits = session_.hardestHits();
-  if (!session_.replaying() && session_.live().current().result != MatchResult::Running && !hits.empty()) {
-    // Below the match-over panel: the hardest hits, to watch again at normal speed.
-    const float y = float(v.height) / 2 + 126 * s;
-    sf::RectangleShape panel({560 * s, (34 + 22 * float(hits.size())) * s});
-    panel.setPosition(W / 2 - 280 * s, y);
-    panel.setFillColor(sf::Color(12, 14, 24, 225));
-    t.draw(panel);
-    hud_.label(t, "watch again at normal speed:", W / 2, y + 6 * s, unsigned(15 * s), palette_.text, true, 0.5f);
-    for (std::size_t i = 0; i < hits.size(); ++i) {
-      char line[128];
-      std::snprintf(line, sizeof line, "F%zu: %s, %d points at %.1f m/s (%.1f s)", 5 + i, hits[i].fighter == session_.localFighter() ? "your hit" : "their hit",
-                    hits[i].points, hits[i].speed, hits[i].frame * session_.model().paper.dt);
-      hud_.label(t, line, W / 2, y + (28 + 22 * float(i)) * s, unsigned(15 * s), palette_.move, false, 0.5f);
-    }
-  }
   if (!session_.replaying()) return;
   sf::RectangleShape panel({420 * s, 34 * s});
   panel.setPosition(W / 2 - 210 * s, 150 * s);  // below the HUD's notices

@@ -3,7 +3,7 @@
 // 3 s of game time at 1.0x from the recorded frames (I or Esc again: back at once), then the
 // match resumes where it stood. With --replay-hits it also starts after each of the
 // player's own scoring hits. When the match is over, F5-F7 replay its three hardest hits the
-// same way (the summary lists them). A banner says that what shows is a replay.
+// same way (the match summary lists them and its buttons press those keys). A banner says that what shows is a replay.
 
 #include "client/hud.h"
 #include "client/palette.h"

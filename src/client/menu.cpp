@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 
 #include "client/game_speed.h"
 
@@ -20,13 +21,27 @@ std::string speedText(double s) {
   return buf;
 }
 
-// The main page's fixed entries around the extra modes.
-enum MainEntry { kPlay = 0, kHost = 1, kJoin = 2 };
+// The main page's fixed entries before the extra modes (then Settings and Quit).
+enum MainEntry { kPlay = 0, kPractice, kTutorial, kHost, kJoin, kSpectate, kReplays, kExtraFirst };
+
+// The sparring partners the Practice entry offers (Left/Right): kind and seconds between punches.
+struct PracticeChoice {
+  const char* kind;
+  const char* every;  // --punch-every (punch only)
+  const char* label;
+};
+constexpr PracticeChoice kPractices[] = {{"guard", "", "partner guards"},
+                                         {"block", "", "partner blocks"},
+                                         {"punch", "1", "partner punches every 1 s"},
+                                         {"punch", "2", "partner punches every 2 s"},
+                                         {"punch", "4", "partner punches every 4 s"}};
+constexpr int kPracticeCount = static_cast<int>(std::size(kPractices));
 
 }  // namespace
 
-Menu::Menu(const ClientOptions& o, std::vector<MenuMode> extra)
+Menu::Menu(const ClientOptions& o, std::vector<MenuMode> extra, std::vector<std::filesystem::path> replays)
     : extra_(std::move(extra)),
+      replays_(std::move(replays)),
       ai_level_(o.ai_level),
       port_(kDefaultPort),
       port_text_(std::to_string(kDefaultPort)),
@@ -43,6 +58,8 @@ std::string Menu::title() const {
   switch (page_) {
     case Page::Main: return "KUMITE";
     case Page::Join: return "JOIN A MATCH";
+    case Page::Spectate: return "WATCH A MATCH";
+    case Page::Replays: return "REPLAYS";
     case Page::Settings: return "SETTINGS";
   }
   return "";
@@ -53,15 +70,28 @@ std::vector<Menu::Entry> Menu::entries() const {
   switch (page_) {
     case Page::Main:
       e.push_back({"Play against the AI", "level " + std::to_string(ai_level_)});
+      e.push_back({"Practice", kPractices[practice_].label});
+      e.push_back({"Tutorial", ""});
       e.push_back({"Host a match", "port " + port_text_});
       e.push_back({"Join a match", ""});
+      e.push_back({"Watch a match", ""});
+      e.push_back({"Replays", std::to_string(replays_.size()) + (replays_.size() == 1 ? " record" : " records")});
       for (const auto& m : extra_) e.push_back({m.label, ""});
       e.push_back({"Settings", ""});
       e.push_back({"Quit", ""});
       break;
     case Page::Join:
-      e.push_back({"Address", address_.empty() ? "type HOST[:PORT]" : address_});
+    case Page::Spectate:
+      e.push_back({"Address", address_.empty() ? (page_ == Page::Join ? "type HOST[:PORT]" : "type HOST[:PORT] or redis://...") : address_});
       for (const auto& h : recent_) e.push_back({h, "used before"});
+      e.push_back({"Back", ""});
+      break;
+    case Page::Replays:
+      for (const auto& r : replays_) {
+        std::string name = r.stem().string();
+        if (name.size() > 44) name = name.substr(0, 43) + "\xE2\x80\xA6";
+        e.push_back({name, r.parent_path().filename() == "saved" ? "saved" : ""});
+      }
       e.push_back({"Back", ""});
       break;
     case Page::Settings:
@@ -104,7 +134,7 @@ void Menu::key(sf::Keyboard::Key k) {
       }
       break;
     case sf::Keyboard::Backspace:
-      if (page_ == Page::Join && !address_.empty()) address_.pop_back();
+      if (addressPage() && !address_.empty()) address_.pop_back();
       if (page_ == Page::Main && selected_ == kHost && !port_text_.empty()) {
         port_text_.pop_back();
         port_ = port_text_.empty() ? 0 : std::stoi(port_text_);
@@ -117,9 +147,10 @@ void Menu::key(sf::Keyboard::Key k) {
 void Menu::type(const std::string& text) {
   for (const char c : text) {
     const auto u = static_cast<unsigned char>(c);
-    if (page_ == Page::Join) {
-      // Host names, IPv4 and [IPv6]:port: letters, digits and . - : [ ]
-      if ((std::isalnum(u) || c == '.' || c == '-' || c == ':' || c == '[' || c == ']') && address_.size() < kMaxAddress) {
+    if (addressPage()) {
+      // Host names, IPv4 and [IPv6]:port: letters, digits and . - : [ ]; a spectator's redis:// URL also '/'
+      if ((std::isalnum(u) || c == '.' || c == '-' || c == ':' || c == '[' || c == ']' || (c == '/' && page_ == Page::Spectate)) &&
+          address_.size() < kMaxAddress) {
         address_ += c;
         selected_ = 0;
       }
@@ -133,6 +164,7 @@ void Menu::type(const std::string& text) {
 void Menu::change(int direction) {
   if (page_ == Page::Main) {
     if (selected_ == kPlay) ai_level_ = std::clamp(ai_level_ + direction, 1, 3);
+    if (selected_ == kPractice) practice_ = (practice_ + direction + kPracticeCount) % kPracticeCount;
     if (selected_ == kHost) {
       port_ = std::clamp(port_ + direction, 1, 65535);
       port_text_ = std::to_string(port_);
@@ -152,21 +184,35 @@ void Menu::change(int direction) {
   if (selected_ == 1) ai_level_ = setting_ai_;
 }
 
-void Menu::join(const std::string& address) {
-  if (address.empty()) return;
-  choice_ = std::vector<std::string>{"join", address};
+void Menu::remember(const std::string& address) {
   std::erase(recent_, address);
   recent_.insert(recent_.begin(), address);
   if (recent_.size() > kRecentHosts) recent_.resize(kRecentHosts);
+}
+
+void Menu::join(const std::string& address) {
+  if (address.empty()) return;
+  choice_ = std::vector<std::string>{page_ == Page::Spectate ? "spectate" : "join", address};
+  remember(address);
   done_ = true;
 }
 
 void Menu::choose() {
   const int n = static_cast<int>(entries().size());
-  if (page_ == Page::Join) {
+  if (page_ == Page::Replays) {
     if (selected_ == n - 1) {
       page_ = Page::Main;
-      selected_ = kJoin;
+      selected_ = kReplays;
+    } else {
+      choice_ = std::vector<std::string>{"replay", replays_[static_cast<std::size_t>(selected_)].string()};
+      done_ = true;
+    }
+    return;
+  }
+  if (addressPage()) {
+    if (selected_ == n - 1) {
+      selected_ = page_ == Page::Join ? kJoin : kSpectate;
+      page_ = Page::Main;
     } else if (selected_ == 0) {
       join(address_);
     } else {
@@ -183,10 +229,24 @@ void Menu::choose() {
     }
     return;
   }
-  const int extra_first = kJoin + 1, settings = extra_first + static_cast<int>(extra_.size());
+  const int extra_first = kExtraFirst, settings = extra_first + static_cast<int>(extra_.size());
   if (selected_ == kPlay) {
     choice_ = std::vector<std::string>{"--ai", std::to_string(ai_level_)};
     done_ = true;
+  } else if (selected_ == kPractice) {
+    const PracticeChoice& p = kPractices[practice_];
+    choice_ = std::vector<std::string>{"--practice", p.kind};
+    if (*p.every) choice_->insert(choice_->end(), {"--punch-every", p.every});
+    done_ = true;
+  } else if (selected_ == kTutorial) {
+    choice_ = std::vector<std::string>{"--tutorial"};
+    done_ = true;
+  } else if (selected_ == kSpectate) {
+    page_ = Page::Spectate;
+    selected_ = 0;
+  } else if (selected_ == kReplays) {
+    page_ = Page::Replays;
+    selected_ = 0;
   } else if (selected_ == kHost) {
     if (port_ < 1 || port_ > 65535) return;  // an empty port field chooses nothing
     choice_ = std::vector<std::string>{"host", "--port", std::to_string(port_)};
@@ -227,9 +287,28 @@ std::vector<std::pair<std::string, std::string>> Menu::settingChanges() const {
 
 std::vector<std::string> Menu::recentHosts() const { return recent_; }
 
+std::vector<std::filesystem::path> replayList(const std::filesystem::path& folder, std::size_t limit) {
+  std::vector<std::filesystem::path> all;
+  for (const auto& dir : {folder, folder / "saved"}) {
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+      if (e.is_regular_file(ec) && e.path().extension() == ".kmr") all.push_back(e.path());
+  }
+  // Newest first by the file's time: the kept matches' names start with the time, the saved ones' need not.
+  std::vector<std::pair<std::filesystem::file_time_type, std::filesystem::path>> dated;
+  for (const auto& p : all) {
+    std::error_code ec;
+    dated.emplace_back(std::filesystem::last_write_time(p, ec), p);
+  }
+  std::sort(dated.begin(), dated.end(), [](const auto& a, const auto& b) { return a.first != b.first ? a.first > b.first : a.second > b.second; });
+  std::vector<std::filesystem::path> out;
+  for (std::size_t i = 0; i < dated.size() && i < limit; ++i) out.push_back(dated[i].second);
+  return out;
+}
+
 bool menuFirst(const std::vector<std::string>& args) {
   static const char* const kModeOptions[] = {"--headless", "--help", "-h", "--ai", "--seed", "--distance", "--speed", "--frames",
-                                             "--screenshot"};
+                                             "--screenshot", "--practice", "--tutorial"};
   for (const auto& a : args) {
     const std::string name = a.substr(0, a.find('='));
     for (const char* m : kModeOptions)

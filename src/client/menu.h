@@ -6,6 +6,7 @@
 // every path without X.
 
 #include <SFML/Window/Keyboard.hpp>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <utility>
@@ -26,7 +27,7 @@ struct MenuMode {
 class Menu {
  public:
   /// Which page shows.
-  enum class Page { Main, Join, Settings };
+  enum class Page { Main, Join, Spectate, Replays, Settings };
   /// One line of a page: a label and, for entries with a value, the value ("level 2").
   struct Entry {
     std::string label;
@@ -34,13 +35,14 @@ class Menu {
   };
 
   /// Starts on the main page with the values of `o` (the settings file's and the command
-  /// line's); `extra` modes are listed after Join.
-  Menu(const ClientOptions& o, std::vector<MenuMode> extra = {});
+  /// line's); `extra` modes are listed after Replays; `replays` are the records the Replays
+  /// page lists (newest first; replayList()).
+  Menu(const ClientOptions& o, std::vector<MenuMode> extra = {}, std::vector<std::filesystem::path> replays = {});
 
   /// A key: Up/Down select, Left/Right change the selected value, Enter chooses, Esc goes
   /// back (quits from the main page), Backspace deletes from the field being typed.
   void key(sf::Keyboard::Key k);
-  /// Typed text: the join page's address field, or the port while Host is selected.
+  /// Typed text: the join or spectate page's address field, or the port while Host is selected.
   void type(const std::string& text);
   /// Selects entry `index` of the page (mouse hover); out of range: nothing.
   void select(int index);
@@ -71,11 +73,15 @@ class Menu {
   void change(int direction);
   void choose();
   void join(const std::string& address);
+  void remember(const std::string& address);
+  bool addressPage() const { return page_ == Page::Join || page_ == Page::Spectate; }
 
   Page page_ = Page::Main;
   int selected_ = 0;
   std::vector<MenuMode> extra_;
+  std::vector<std::filesystem::path> replays_;
   int ai_level_;
+  int practice_ = 0;  // which sparring partner (kPractice in menu.cpp)
   int port_;
   std::string port_text_;
   std::string address_;
@@ -92,8 +98,12 @@ class Menu {
   std::optional<std::vector<std::string>> choice_;
 };
 
+/// The records the Replays page lists: the newest `limit` of `folder` (the kept matches) and
+/// of its saved/ folder (the match summary's Save), newest first.
+std::vector<std::filesystem::path> replayList(const std::filesystem::path& folder, std::size_t limit = 8);
+
 /// True when `args` (no subcommand) name no mode: no --headless, --help, --ai, --seed,
-/// --distance, --speed, --frames or --screenshot. Then `kumite` opens the main menu.
+/// --distance, --speed, --frames, --screenshot, --practice or --tutorial. Then `kumite` opens the main menu.
 bool menuFirst(const std::vector<std::string>& args);
 
 }  // namespace kumite::client

@@ -15,6 +15,7 @@
 #include "client/palette.h"
 #include "client/screenshot.h"
 #include "client/settings_file.h"
+#include "game/replay_folder.h"
 
 namespace kumite::client {
 namespace {
@@ -28,6 +29,8 @@ const char* pageName(Menu::Page p) {
   switch (p) {
     case Menu::Page::Main: return "main";
     case Menu::Page::Join: return "join";
+    case Menu::Page::Spectate: return "spectate";
+    case Menu::Page::Replays: return "replays";
     case Menu::Page::Settings: return "settings";
   }
   return "?";
@@ -35,7 +38,9 @@ const char* pageName(Menu::Page p) {
 
 class MenuWindow {
  public:
-  MenuWindow(const ClientOptions& o, std::vector<MenuMode> extra) : menu_(o, std::move(extra)), palette_(palette(o.palette)) {
+  MenuWindow(const ClientOptions& o, std::vector<MenuMode> extra)
+      : menu_(o, std::move(extra), replayFolder() ? replayList(*replayFolder()) : std::vector<std::filesystem::path>{}),
+        palette_(palette(o.palette)) {
     const auto file = findFont(FontRole::Regular);
     const auto bold = findFont(FontRole::Bold);
     if (!file || !font_.loadFromFile(file->string()))

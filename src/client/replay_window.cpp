@@ -16,7 +16,7 @@ int runReplayWindow(const std::vector<std::string>& window_args, const Model& mo
   std::vector<ScriptCommand> script;
   if (!o.script.empty()) {
     try {
-      script = loadScript(o.script);
+      script = scriptFrom(loadScript(o.script), o.script_start);  // from the main menu: the rest of its script
     } catch (const ScriptError& e) {
       throw UsageError(std::string("--script ") + e.what());
     }

@@ -65,7 +65,7 @@ ScriptCommand parseLine(LineParser& p) {
   if (const std::string first = p.word("'frame N'"); first != "frame")
     p.fail("a line starts with 'frame N', got '" + first + "'");
   c.frame = static_cast<std::uint32_t>(p.integer("the frame", 0, 100'000'000));
-  const std::string verb = p.oneOf("a command", {"click", "drag", "key", "press", "wheel", "report", "screenshot", "quit"});
+  const std::string verb = p.oneOf("a command", {"click", "drag", "key", "press", "wheel", "report", "screenshot", "wait", "quit"});
   if (verb == "click") {
     c.kind = ScriptCommand::Kind::Click;
     c.button = p.oneOf("the mouse button", {"left", "right"}) == "left" ? sf::Mouse::Left : sf::Mouse::Right;
@@ -102,6 +102,9 @@ ScriptCommand parseLine(LineParser& p) {
     c.wheel = static_cast<float>(p.number("the wheel steps"));
   } else if (verb == "report") {
     c.kind = ScriptCommand::Kind::Report;
+  } else if (verb == "wait") {
+    c.kind = ScriptCommand::Kind::Wait;
+    c.path = p.oneOf("what to wait for", {"invite"});
   } else if (verb == "screenshot") {
     c.kind = ScriptCommand::Kind::Screenshot;
     c.path = p.word("a file name");
@@ -139,6 +142,16 @@ std::vector<ScriptCommand> loadScript(const std::filesystem::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return parseScript(s.str(), path.string());
+}
+
+std::vector<ScriptCommand> scriptFrom(const std::vector<ScriptCommand>& all, std::uint32_t start) {
+  std::vector<ScriptCommand> rest;
+  for (ScriptCommand c : all)
+    if (c.frame >= start) {
+      c.frame -= start;
+      rest.push_back(c);
+    }
+  return rest;
 }
 
 }  // namespace kumite::client

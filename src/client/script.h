@@ -25,10 +25,13 @@
 //                                                  punch:head, punch:chest or move:X,Y,Z (the
 //                                                  opponent's as its HUD shows them; N spectators)
 //   frame N screenshot FILE                        write the window to FILE (PNG)
+//   frame N wait invite                            hold the rest of the script until the host's window
+//                                                  shows a match code to tell the friend (the script
+//                                                  clock stands still before a network match starts)
 //   frame N quit                                   end the run
 //
 // Blank lines and '#' comments are ignored. Key names: A-Z, 0-9, F1-F15, Esc, Space, Enter,
-// Up, Down, Left, Right, Tab, Shift, Home, End, ',', '.', + (or Plus), - (or Minus).
+// Up, Down, Left, Right, Tab, Shift, Home, End, Backspace, ',', '.', + (or Plus), - (or Minus).
 
 #include <SFML/Window/Keyboard.hpp>
 #include <SFML/Window/Mouse.hpp>
@@ -53,7 +56,7 @@ enum class ClickTarget { Head, Chest, OpponentHand, OwnHand, Pixel };
 /// One script line.
 struct ScriptCommand {
   /// The kind of command.
-  enum class Kind { Click, Drag, Key, Wheel, Report, Screenshot, Quit };
+  enum class Kind { Click, Drag, Key, Wheel, Report, Screenshot, Wait, Quit };
   Kind kind = Kind::Report;
   std::uint32_t frame = 0;
   int line = 0;                                      ///< line number in the file, for messages
@@ -67,7 +70,7 @@ struct ScriptCommand {
   bool down = true;                                  ///< Key: down or up
   bool press = false;                                ///< Key: down and up ("press")
   float wheel = 0;                                   ///< Wheel
-  std::string path;                                  ///< Screenshot
+  std::string path;                                  ///< Screenshot; Wait: what for ("invite")
 };
 
 /// Parses script text; `name` prefixes error messages. Commands come back sorted by frame,
@@ -75,5 +78,8 @@ struct ScriptCommand {
 std::vector<ScriptCommand> parseScript(const std::string& text, const std::string& name);
 /// Reads and parses a script file.
 std::vector<ScriptCommand> loadScript(const std::filesystem::path& path);
+/// The commands of `all` from frame `start` on, renumbered so that `start` is frame 0
+/// (--script-start: the main menu ran the frames before, and hands the rest to the mode).
+std::vector<ScriptCommand> scriptFrom(const std::vector<ScriptCommand>& all, std::uint32_t start);
 
 }  // namespace kumite::client

@@ -108,6 +108,7 @@ std::vector<InputEvent> scriptInput(const ScriptCommand& c, const Camera& camera
     }
     case ScriptCommand::Kind::Report:
     case ScriptCommand::Kind::Screenshot:
+    case ScriptCommand::Kind::Wait:
     case ScriptCommand::Kind::Quit: break;
   }
   return out;

@@ -1,5 +1,6 @@
 add_library(kumite_control STATIC
   ai.cpp
+  sparring.cpp
   aim.cpp
   cmaes.cpp
   costs.cpp

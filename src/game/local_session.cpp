@@ -42,6 +42,7 @@ struct LocalSession::Impl {
   ThreadPool pool;
   std::array<std::unique_ptr<Planner>, 2> planners;
   std::array<std::unique_ptr<AiCommander>, 2> ai;
+  std::unique_ptr<SparringCommander> sparring;  // practice: commands the opponent instead of ai[]
   std::array<FighterTasks, 2> tasks;
   std::array<double, 2> rail{};
   std::array<std::vector<Action>, 2> shared;  // each fighter's last shared prediction
@@ -64,6 +65,7 @@ struct LocalSession::Impl {
     task_frames = static_cast<int>(std::lround(m.paper.tau_max_task / m.paper.dt));
     for (int f = 0; f < 2; ++f) {
       planners[static_cast<std::size_t>(f)] = std::make_unique<Planner>(m, f, pool, mix(c.seed, f));
+      if (c.sparring && f != c.local_fighter) continue;  // start() makes the sparring partner
       if (f != c.local_fighter || c.player_is_ai)
         ai[static_cast<std::size_t>(f)] =
             std::make_unique<AiCommander>(m, f, f != c.local_fighter && c.ai_level_second > 0 ? c.ai_level_second : c.ai_level, mix(c.seed, 10 + f));
@@ -91,6 +93,8 @@ struct LocalSession::Impl {
     tasks = {};
     rail = {};
     shared = {};
+    // A new partner for each match: its punch rate counts from the match's start.
+    if (config.sparring) sparring = std::make_unique<SparringCommander>(model, 1 - config.local_fighter, *config.sparring, mix(config.seed, 20));
     accum = 0;
     if (observer) observer->started(cur, speed, is_paused);
     launch();
@@ -127,6 +131,7 @@ struct LocalSession::Impl {
   PlanBudget budgetFor(int f) const {
     PlanBudget b;
     b.generations = ai[static_cast<std::size_t>(f)] ? ai[static_cast<std::size_t>(f)]->generations() : model.paper.n_cmaes_updates;
+    if (sparring && f != config.local_fighter) b.generations = sparring->generations();
     // Live play: both planners share the frame's wall time; headless runs count generations only.
     if (config.wall_clock_cap) b.wall_cap_ms = 0.45 * 1000.0 * model.paper.dt / speed;
     return b;
@@ -137,6 +142,7 @@ struct LocalSession::Impl {
     for (int f = 0; f < 2; ++f) {
       const auto fi = static_cast<std::size_t>(f);
       if (ai[fi]) ai[fi]->decide(world, tasks[1 - fi], tasks[fi], rail[fi]);
+      if (sparring && f != config.local_fighter) sparring->decide(world, tasks[1 - fi], tasks[fi], rail[fi]);
     }
     Job j;
     j.state = cur;

@@ -9,12 +9,15 @@ add_executable(client_tests
   controls_test.cpp
   drawing_test.cpp
   interpolate_test.cpp
+  invite_test.cpp
   menu_test.cpp
   options_test.cpp
   palette_test.cpp
   picking_test.cpp
   script_test.cpp
   settings_test.cpp
+  summary_test.cpp
+  tutorial_test.cpp
   recording_session.cpp)
 target_link_libraries(client_tests PRIVATE kumite_test_support kumite_client kumite_internal)
 target_include_directories(client_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
@@ -48,3 +51,24 @@ if(KUMITE_SANITIZE)
                APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
   set_property(TEST "client: the main menu reaches the modes and saves settings" APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
+add_test(NAME "client: the match summary appears at the end, replays a hit, saves the record, Rematch starts anew"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/summary_window_test.sh ${KUMITE_CLIENT_BINARY} $<TARGET_FILE:png_probe>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/../../data)
+set_tests_properties("client: the match summary appears at the end, replays a hit, saves the record, Rematch starts anew"
+                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+if(KUMITE_SANITIZE)
+  set_property(TEST "client: the match summary appears at the end, replays a hit, saves the record, Rematch starts anew"
+               APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()
+add_test(NAME "client: practice partners only guard, block or punch and nothing ends the round; a script completes the tutorial, a skipped step holds it"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/practice_window_test.sh ${KUMITE_CLIENT_BINARY} ${CMAKE_CURRENT_SOURCE_DIR}/../../data)
+set_tests_properties("client: practice partners only guard, block or punch and nothing ends the round; a script completes the tutorial, a skipped step holds it"
+                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+if(KUMITE_SANITIZE)
+  set_property(TEST "client: practice partners only guard, block or punch and nothing ends the round; a script completes the tutorial, a skipped step holds it"
+               APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()
+add_test(NAME "client: the host's window shows the match code to tell the friend and Copy puts it on the clipboard"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/invite_window_test.sh ${KUMITE_CLIENT_BINARY} ${CMAKE_CURRENT_SOURCE_DIR}/../../data)
+set_tests_properties("client: the host's window shows the match code to tell the friend and Copy puts it on the clipboard"
+                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -3,6 +3,11 @@
 
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <chrono>
+#include <fstream>
+#include <unistd.h>
+
 #include "client/menu.h"
 
 using namespace kumite::client;
@@ -35,8 +40,9 @@ TEST_CASE("the menu plays against the AI at the level set with Left and Right", 
 
 TEST_CASE("the menu hosts on the port typed, and refuses an empty port", "[menu]") {
   Menu m{ClientOptions{}};
-  m.key(Key::Down);
-  CHECK(m.entries()[1].value == "port 7777");
+  const int host = indexOf(m, "Host a match");
+  m.select(host);
+  CHECK(m.entries()[static_cast<std::size_t>(host)].value == "port 7777");
   for (int i = 0; i < 4; ++i) m.key(Key::Backspace);
   m.key(Key::Enter);
   CHECK_FALSE(m.done());
@@ -109,11 +115,11 @@ TEST_CASE("the settings page changes every setting and reports only the changes"
 }
 
 TEST_CASE("modes other parts add are listed and chosen; Quit quits", "[menu]") {
-  Menu m(ClientOptions{}, {{"Watch a match", {"spectate", "host:1"}}});
-  const int watch = indexOf(m, "Watch a match");
-  CHECK(watch == indexOf(m, "Join a match") + 1);
-  m.activate(watch);
-  CHECK(m.choice() == Args{"spectate", "host:1"});
+  Menu m(ClientOptions{}, {{"Tournament", {"tournament", "host:1"}}});
+  const int extra = indexOf(m, "Tournament");
+  CHECK(extra == indexOf(m, "Replays") + 1);
+  m.activate(extra);
+  CHECK(m.choice() == Args{"tournament", "host:1"});
   Menu q{ClientOptions{}};
   q.key(Key::Up);  // wraps to the last entry
   CHECK(q.entries()[static_cast<std::size_t>(q.selected())].label == "Quit");
@@ -131,4 +137,102 @@ TEST_CASE("kumite opens the menu only when no mode is named", "[menu]") {
   CHECK_FALSE(menuFirst({"--frames=3"}));
   CHECK_FALSE(menuFirst({"--headless"}));
   CHECK_FALSE(menuFirst({"--speed", "1"}));
+}
+
+TEST_CASE("the main page lists every mode", "[menu]") {
+  Menu m{ClientOptions{}};
+  for (const char* label : {"Play against the AI", "Practice", "Tutorial", "Host a match", "Join a match", "Watch a match", "Replays", "Settings", "Quit"})
+    CHECK(indexOf(m, label) >= 0);
+}
+
+TEST_CASE("Practice chooses the sparring partner with Left and Right", "[menu]") {
+  Menu m{ClientOptions{}};
+  const int practice = indexOf(m, "Practice");
+  m.select(practice);
+  CHECK(m.entries()[static_cast<std::size_t>(practice)].value == "partner guards");
+  m.key(Key::Right);
+  CHECK(m.entries()[static_cast<std::size_t>(practice)].value == "partner blocks");
+  m.key(Key::Right);
+  m.key(Key::Right);
+  CHECK(m.entries()[static_cast<std::size_t>(practice)].value == "partner punches every 2 s");
+  m.key(Key::Enter);
+  REQUIRE(m.done());
+  CHECK(m.choice() == Args{"--practice", "punch", "--punch-every", "2"});
+  Menu g{ClientOptions{}};
+  g.select(indexOf(g, "Practice"));
+  g.key(Key::Left);  // wraps to the last partner
+  g.key(Key::Left);
+  g.key(Key::Left);
+  g.key(Key::Left);
+  g.activate(indexOf(g, "Practice"));
+  CHECK(g.choice() == Args{"--practice", "block"});
+  Menu t{ClientOptions{}};
+  t.activate(indexOf(t, "Tutorial"));
+  CHECK(t.choice() == Args{"--tutorial"});
+}
+
+TEST_CASE("Watch a match spectates a typed address or URL, or a recent host", "[menu]") {
+  ClientOptions o;
+  o.recent_hosts = {"alpha:7000"};
+  Menu m(o);
+  m.activate(indexOf(m, "Watch a match"));
+  REQUIRE(m.page() == Menu::Page::Spectate);
+  CHECK(m.title() == "WATCH A MATCH");
+  m.type("redis://127.0.0.1:6379/kumite");
+  CHECK(m.address() == "redis://127.0.0.1:6379/kumite");
+  m.key(Key::Enter);
+  REQUIRE(m.done());
+  CHECK(m.choice() == Args{"spectate", "redis://127.0.0.1:6379/kumite"});
+  Menu r(o);
+  r.activate(indexOf(r, "Watch a match"));
+  r.activate(1);
+  CHECK(r.choice() == Args{"spectate", "alpha:7000"});
+  Menu back(o);
+  back.activate(indexOf(back, "Watch a match"));
+  back.key(Key::Escape);
+  CHECK(back.page() == Menu::Page::Main);
+  CHECK_FALSE(back.done());
+}
+
+TEST_CASE("Replays lists the records and plays the one chosen", "[menu]") {
+  const std::vector<std::filesystem::path> records{"/r/20261215-120000-a-vs-b.kmr", "/r/saved/final.kmr"};
+  Menu m(ClientOptions{}, {}, records);
+  const int replays = indexOf(m, "Replays");
+  CHECK(m.entries()[static_cast<std::size_t>(replays)].value == "2 records");
+  m.activate(replays);
+  REQUIRE(m.page() == Menu::Page::Replays);
+  REQUIRE(m.entries().size() == 3);
+  CHECK(m.entries()[0].label == "20261215-120000-a-vs-b");
+  CHECK(m.entries()[1].label == "final");
+  CHECK(m.entries()[1].value == "saved");
+  m.key(Key::Down);
+  m.key(Key::Enter);
+  REQUIRE(m.done());
+  CHECK(m.choice() == Args{"replay", "/r/saved/final.kmr"});
+  Menu back(ClientOptions{}, {}, records);
+  back.activate(indexOf(back, "Replays"));
+  back.activate(2);  // Back
+  CHECK(back.page() == Menu::Page::Main);
+  CHECK(back.selected() == indexOf(back, "Replays"));
+}
+
+TEST_CASE("the replay list takes the kept and the saved records, newest first", "[menu]") {
+  const auto dir = std::filesystem::temp_directory_path() / ("kumite-menu-test-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "saved");
+  const auto touch = [](const std::filesystem::path& p, int age_s) {
+    std::ofstream(p) << "x";
+    std::filesystem::last_write_time(p, std::filesystem::file_time_type::clock::now() - std::chrono::seconds(age_s));
+  };
+  touch(dir / "20261215-100000-a-vs-b.kmr", 300);
+  touch(dir / "20261215-110000-a-vs-b.kmr", 200);
+  touch(dir / "saved" / "best.kmr", 100);
+  touch(dir / "notes.txt", 0);  // not a record
+  const auto list = replayList(dir);
+  REQUIRE(list.size() == 3);
+  CHECK(list[0].filename() == "best.kmr");
+  CHECK(list[1].filename() == "20261215-110000-a-vs-b.kmr");
+  CHECK(replayList(dir, 1).size() == 1);
+  CHECK(replayList(dir / "none").empty());
+  std::filesystem::remove_all(dir);
 }

@@ -82,7 +82,8 @@ TEST_CASE("bad script lines are refused with the file, the line and the problem"
   CHECK(errorOf("click left head") == "s.txt:1: a line starts with 'frame N', got 'click'");
   CHECK(errorOf("frame 3") == "s.txt:1: missing a command");
   CHECK(errorOf("frame 3 punch left head") ==
-        "s.txt:1: expected a command (click, drag, key, press, wheel, report, screenshot, quit), got 'punch'");
+        "s.txt:1: expected a command (click, drag, key, press, wheel, report, screenshot, wait, quit), got 'punch'");
+  CHECK(errorOf("frame 3 wait joiner") == "s.txt:1: expected what to wait for (invite), got 'joiner'");
   CHECK(errorOf("frame 3 click middle head") == "s.txt:1: expected the mouse button (left, right), got 'middle'");
   CHECK(errorOf("frame 3 click left knee") == "s.txt:1: expected what to click (head, chest, hand, own), got 'knee'");
   CHECK(errorOf("frame 3 click left 10") == "s.txt:1: missing Y");
@@ -99,4 +100,16 @@ TEST_CASE("bad script lines are refused with the file, the line and the problem"
 
 TEST_CASE("a missing script file is an error naming it", "[script]") {
   CHECK_THROWS_WITH(loadScript("/nonexistent/kumite.script"), "/nonexistent/kumite.script: cannot read the script");
+}
+
+TEST_CASE("wait parses, and a script handed on from the menu starts at its frame", "[script]") {
+  const auto all = parseScript("frame 0 wait invite\nframe 2 report\nframe 5 quit\nframe 1 press W\n", "s.txt");
+  REQUIRE(all.size() == 4);
+  CHECK(all[0].kind == ScriptCommand::Kind::Wait);
+  CHECK(all[0].path == "invite");
+  const auto rest = scriptFrom(all, 2);
+  REQUIRE(rest.size() == 2);
+  CHECK((rest[0].kind == ScriptCommand::Kind::Report && rest[0].frame == 0));
+  CHECK((rest[1].kind == ScriptCommand::Kind::Quit && rest[1].frame == 3));
+  CHECK(scriptFrom(all, 0).size() == 4);
 }

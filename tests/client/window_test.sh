@@ -176,7 +176,7 @@ else
 fi
 
 # --- The end of a match (first to 3 in a copied data folder, so that any scoring hit of
-# either side ends it): the result screen; R restarts.
+# either side ends it): the match summary; R restarts.
 cp -r "$data" "$scratch/data"
 sed -i 's/^points_to_win = [0-9]*/points_to_win = 3/' "$scratch/data/params.kv"
 printf 'frame 1 click left head\nframe 12 report\nframe 12 screenshot %s\nframe 12 press R\nframe 12 report\n' \
@@ -185,8 +185,8 @@ run over --data "$scratch/data" --distance 0.7 --frames 12 --script "$scratch/ov
   fail "match-over run failed: $(cat "$scratch/over.err")"
 l=$(line over 1)
 [[ $(field "$l" result) == *_wins || $(field "$l" result) == draw ]] || fail "no winner after 12 frames at first to 3: $l"
-at_least "white result text on the match-over screen" "$(count "$scratch/over.png" near 255 255 255 40 330 220 630 320)" 100
-at_most "white pixels there during the match" "$(count "$scratch/base.png" near 255 255 255 40 330 220 630 320)" 10
+at_least "white points line on the match summary" "$(count "$scratch/over.png" near 255 255 255 40 300 115 660 150)" 100
+at_most "white pixels there during the match" "$(count "$scratch/base.png" near 255 255 255 40 300 115 660 150)" 10
 l=$(line over 2)
 expect_field "R after the match" "$l" frame 0
 expect_field "R after the match" "$l" score 0:0

@@ -6,6 +6,8 @@
 #include <memory>
 #include <optional>
 
+#include "kumite/control/sparring.h"
+
 #include "kumite/game/frame_observer.h"
 #include "kumite/game/session.h"
 
@@ -22,6 +24,7 @@ struct LocalSessionConfig {
   int threads = 0;                ///< planner worker threads (0: hardware concurrency)
   bool player_is_ai = false;      ///< the local fighter is also driven by an AI commander (demos, tests)
   bool wall_clock_cap = true;     ///< cap planning by wall time (live play); off: generations only (reproducible)
+  std::optional<SparringOptions> sparring;  ///< practice: the opponent is this sparring partner, not the AI commander
 };
 
 /// A match against the AI in this process.

@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# The match summary in a real window under Xvfb, driven by --script: it appears when a match
+# ends (first to 3 in a copied data folder), counts the hits the score has, draws its chart,
+# plays one of the hardest hits again at 1.0x without touching the match, saves the record
+# under a typed name (a record `kumite replay --headless` verifies), and Rematch starts a new
+# match; Menu closes the window.
+# Usage: summary_window_test.sh KUMITE_BINARY PNG_PROBE_BINARY DATA_DIR
+set -u
+kumite=$1
+probe=$2
+data=$3
+scratch=$(mktemp -d)
+xvfb_pid=""
+trap '[[ -n $xvfb_pid ]] && kill "$xvfb_pid" 2>/dev/null; [[ -n ${KEEP:-} ]] && cp "$scratch"/*.png "$KEEP"/; rm -rf "$scratch"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+# shellcheck source=xvfb.sh
+source "$(dirname "$0")/xvfb.sh"
+start_xvfb "$scratch" || exit $?
+export XDG_CONFIG_HOME=$scratch/config XDG_DATA_HOME=$scratch/xdg
+field() { grep -o " $2=[^ ]*" <<<"$1" | head -1 | cut -d= -f2; }  # field LINE NAME
+cp -r "$data" "$scratch/data"
+sed -i 's/^points_to_win = [0-9]*/points_to_win = 3/' "$scratch/data/params.kv"
+run() {
+  local name=$1
+  shift
+  timeout 300 "$kumite" --mute --size 960x540 --data "$scratch/data" --distance 0.7 "$@" >"$scratch/$name.out" 2>"$scratch/$name.err"
+}
+# The summary's buttons in the 960x540 window (s = 0.75; match_summary.cpp's layout); the
+# report line says where they are, and the test checks that they are there.
+rematch="285 433"; save="480 433"; menu="675 433"; hit1="645 292"
+
+cat >"$scratch/s.txt" <<EOS
+frame 1 click left head
+frame 1 report
+frame 40 report
+frame 40 screenshot $scratch/summary.png
+frame 41 click left $hit1
+frame 43 report
+frame 100 report
+frame 101 click left $save
+frame 102 press X
+frame 102 press Y
+frame 103 report
+frame 103 press Enter
+frame 104 click left $rematch
+frame 106 report
+frame 107 quit
+EOS
+run s --frames 400 --script "$scratch/s.txt" || fail "summary run failed: $(cat "$scratch/s.err")"
+mapfile -t scripts < <(grep '^script ' "$scratch/s.out")
+sums=("${scripts[@]}")
+[[ ${#scripts[@]} -eq 6 ]] || fail "wanted 6 report lines: $(cat "$scratch/s.out")"
+# During the match: no summary.
+[[ $(field "${sums[0]}" summary) == 0 ]] || fail "the summary showed during the match: ${sums[0]}"
+# At the end: the summary, its counts equal to the score, its buttons where the test clicks.
+over=${scripts[1]}
+[[ $(field "$over" result) == *_wins || $(field "$over" result) == draw ]] || fail "the match did not end by frame 40: $over"
+s=${sums[1]}
+[[ $(field "$s" summary) == 1 ]] || fail "no summary at the end of the match: $s"
+[[ $(field "$s" summary_points) == "$(field "$over" score)" ]] || fail "the summary counted $(field "$s" summary_points), the score is $(field "$over" score)"
+[[ $(field "$s" summary_hits) -ge 1 && $(field "$s" summary_strongest) -ge 1 ]] || fail "no hit counted: $s"
+buttons=$(field "$s" summary_buttons)
+for b in "rematch@${rematch/ /,}" "save@${save/ /,}" "menu@${menu/ /,}" "hit1@${hit1/ /,}"; do
+  [[ ";$buttons;" == *";$b;"* ]] || fail "button $b not where the test clicks: $buttons"
+done
+# The picture: the panel's text and both fighters' lines in the chart (chart area x 210-495, y 255-383).
+white=$("$probe" "$scratch/summary.png" near 255 255 255 40 172 75 788 465)
+[[ $white -ge 1500 ]] || fail "the summary shows little text ($white white pixels)"
+player=$("$probe" "$scratch/summary.png" shade 232 206 150 30 210 250 496 384)
+[[ $player -ge 40 ]] || fail "the chart has no player-coloured line ($player pixels)"
+# Watching the hardest hit again: an instant replay, then the summary again with the match untouched.
+r=${scripts[2]}
+[[ $(field "$r" instant_replay) == 1 && $(field "${sums[2]}" summary) == 0 ]] || fail "the hit button did not replay the hit: $r / ${sums[2]}"
+after=${scripts[3]}
+[[ $(field "$after" instant_replay) == 0 && $(field "${sums[3]}" summary) == 1 ]] || fail "the summary did not come back after the replay: $after"
+[[ $(field "$after" live_frame) == "$(field "$over" live_frame)" && $(field "$after" score) == "$(field "$over" score)" ]] ||
+  fail "the replay changed the match: before $over, after $after"
+[[ $(field "${sums[3]}" summary_hits) == $(field "$s" summary_hits) ]] || fail "the replay's hits were counted again: ${sums[3]}"
+# Save: the name field, typed, Enter: a record in the replays folder's saved folder, which verifies.
+[[ $(field "${sums[4]}" summary_naming) == 1 ]] || fail "Save did not open the name field: ${sums[4]}"
+saved=$(sed -n 's/^summary: saved to //p' "$scratch/s.out")
+[[ $saved == "$XDG_DATA_HOME/kumite/replays/saved/match-"*"xy.kmr" && -s $saved ]] || fail "no saved record: $(grep '^summary:' "$scratch/s.out")"
+if [[ -s $saved ]]; then
+  "$kumite" replay "$saved" --headless --quiet --data "$scratch/data" >"$scratch/verify.out" 2>&1 || fail "the saved record does not verify: $(cat "$scratch/verify.out")"
+fi
+# Rematch: a new match, nothing counted, no summary.
+re=${scripts[5]}
+[[ $(field "$re" frame) -le 10 && $(field "$re" score) == 0:0 && $(field "$re" result) == running ]] || fail "Rematch did not start a new match: $re"
+[[ $(field "${sums[5]}" summary) == 0 && $(field "${sums[5]}" summary_hits) == 0 ]] || fail "the summary stayed after Rematch: ${sums[5]}"
+
+# Menu closes the window (from the main menu, the menu shows again).
+printf 'frame 1 click left head\nframe 40 click left %s\nframe 41 report\n' "$menu" >"$scratch/m.txt"
+run m --frames 400 --script "$scratch/m.txt" || fail "menu-button run failed: $(cat "$scratch/m.err")"
+grep -q '^script ' "$scratch/m.out" && fail "the window stayed open after Menu: $(cat "$scratch/m.out")"
+
+echo "$failures failure(s)"
+[[ $failures -eq 0 ]]
