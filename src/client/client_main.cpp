@@ -63,17 +63,19 @@ std::filesystem::path copyRecord(const std::filesystem::path& from, const std::f
   return to;
 }
 
-std::string practicePartnerName(const SparringOptions& p, double punch_every) {
+// The partner's name on its score panel (short), and what the round is, over the scores.
+std::string practicePartnerName(const SparringOptions& p) { return std::string("partner (") + sparringName(p.kind) + ")"; }
+
+std::string practiceLabel(const SparringOptions& p, double punch_every) {
+  char buf[96];
   switch (p.kind) {
-    case SparringKind::Guard: return "a partner who guards";
-    case SparringKind::Block: return "a partner who blocks";
-    case SparringKind::Punch: {
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "a partner who punches every %g s", punch_every);
+    case SparringKind::Guard: return "practice: your partner only guards; nothing ends the round";
+    case SparringKind::Block: return "practice: your partner only blocks; nothing ends the round";
+    case SparringKind::Punch:
+      std::snprintf(buf, sizeof buf, "practice: your partner punches every %g s; nothing ends the round", punch_every);
       return buf;
-    }
   }
-  return "a partner";
+  return "practice";
 }
 
 }  // namespace
@@ -131,8 +133,8 @@ int runClient(const std::vector<std::string>& args) {
   }
   // Every match is recorded: kept in the replays folder (and --record FILE), and read back
   // by the instant replay.
-  const std::string opponent = o.tutorial   ? "your tutorial partner"
-                               : o.practice ? practicePartnerName(*o.practice, o.punch_every)
+  const std::string opponent = o.tutorial   ? "your partner"
+                               : o.practice ? practicePartnerName(*o.practice)
                                             : "AI level " + std::to_string(o.ai_level);
   RecorderSetup rs;
   const char* user = std::getenv("USER");
@@ -148,7 +150,7 @@ int runClient(const std::vector<std::string>& args) {
   InstantReplayMode mode(shown, palette(o.palette));
   ClientApp app(shown, &session, sounds, o, std::move(script), opponent);
   app.setMode(&mode);
-  if (o.practice) app.setRoundLabel("practice: " + opponent + ", nothing ends the round");
+  if (o.practice) app.setRoundLabel(practiceLabel(*o.practice, o.punch_every));
   Tutorial tutorial(session.localFighter());
   if (o.tutorial) {
     app.setRoundLabel("tutorial: nothing ends the round");

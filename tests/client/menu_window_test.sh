@@ -100,12 +100,14 @@ $(for i in 1 2 3 4; do echo "frame 1 press Backspace"; done)
 $(for k in 4 7 3 2 1; do echo "frame 1 press $k"; done)
 frame 2 report
 frame 2 press Enter
-frame 2 quit
+frame 3 report
+frame 3 quit
 EOS
 run host --script "$scratch/host.txt"
 grep -q '^menu page=main selected=3 entry=Host_a_match value=port_47321$' "$scratch/host.out" || fail "the port was not typed: $(cat "$scratch/host.out")"
 grep -q '^menu: kumite host --port 47321$' "$scratch/host.out" || fail "Enter did not host on the port: $(cat "$scratch/host.out" "$scratch/host.err")"
-# (Its script clock stands still until the match starts, so the rest is what the menu's last frame had.)
+# (Its script clock stands still until the match starts: the rest of the script is frame 3, the
+# first after the menu's, which is the host window's frame 0.)
 grep -q '^script frame=0 ' "$scratch/host.out" && grep -q 'waiting for a joiner on UDP port 47321' "$scratch/host.err" ||
   fail "the host's window did not open on the port: $(cat "$scratch/host.out" "$scratch/host.err")"
 
