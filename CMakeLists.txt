@@ -14,6 +14,7 @@ option(KUMITE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(KUMITE_WERROR "Treat warnings as errors" OFF)
 option(KUMITE_BUILD_CLIENT "Build the SFML client" ON)
 option(KUMITE_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(KUMITE_DRIFT "TEST BUILD, never shipped: FMA contraction and -march=native, so peers drift (kumite-desync cross-build)" OFF)
 
 find_package(PkgConfig REQUIRED)
 # Bullet's float64 build: the simulation is double precision end to end.
@@ -38,6 +39,15 @@ endif()
 if(KUMITE_SANITIZE)
   target_compile_options(kumite_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(kumite_options INTERFACE -fsanitize=address,undefined)
+endif()
+# The drifting build breaks the determinism contract on purpose: fused multiply-adds and
+# this CPU's instruction set change the last bits of the physics, so its peers drift from a
+# normal build's and kumite-desync can prove that hash checks and snapshots repair real
+# floating-point drift on one machine. A test build only: never install or ship it.
+if(KUMITE_DRIFT)
+  message(WARNING "KUMITE_DRIFT: a drifting TEST build (-ffp-contract=fast -march=native); never ship it")
+  target_compile_options(kumite_options INTERFACE -ffp-contract=fast -march=native)
+  target_compile_definitions(kumite_options INTERFACE KUMITE_DRIFTING_BUILD=1)
 endif()
 target_include_directories(kumite_options INTERFACE ${PROJECT_SOURCE_DIR}/include)
 target_compile_definitions(kumite_options INTERFACE KUMITE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -30,13 +30,15 @@ add_test(NAME "app: kumite command line" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR
 
 add_subdirectory(net)
 add_subdirectory(game)
+add_subdirectory(desync)
 add_test(NAME "netcond: command line" COMMAND bash ${PROJECT_SOURCE_DIR}/tools/netcond/cli_test.sh $<TARGET_FILE:kumite-netcond>)
 add_test(NAME "bench: kumite-bench command line" COMMAND bash ${PROJECT_SOURCE_DIR}/tools/bench/cli_test.sh $<TARGET_FILE:kumite-bench>)
-# The wire decoder's libFuzzer target needs clang: the script builds it in its own folder
-# with clang++-14 and runs a fixed number of inputs over the seed corpus.
-add_test(NAME "fuzz: wire decoder, 20000 inputs"
+# The decoders' libFuzzer targets need clang: the script builds them in their own folder
+# with clang++-14 and runs a fixed number of inputs of each over its seed corpus (the wire
+# format, the snapshot state bytes, match records, the data files' parser).
+add_test(NAME "fuzz: every decoder, 20000 inputs each"
          COMMAND bash ${PROJECT_SOURCE_DIR}/tools/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/fuzz-build 20000)
-set_tests_properties("fuzz: wire decoder, 20000 inputs" PROPERTIES TIMEOUT 600)
+set_tests_properties("fuzz: every decoder, 20000 inputs each" PROPERTIES TIMEOUT 900)
 if(KUMITE_BUILD_CLIENT)
   add_subdirectory(client)
 endif()

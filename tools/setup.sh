@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 
 packages=(
   build-essential cmake pkg-config git
-  libbullet-dev libeigen3-dev libenet-dev libsfml-dev libboost-program-options-dev catch2
+  libbullet-dev libeigen3-dev libenet-dev libsfml-dev libboost-program-options-dev catch2 nlohmann-json3-dev
   xvfb xauth libx11-dev libgl1-mesa-dri fonts-dejavu-core
   clang-14 libclang-rt-14-dev
 )

@@ -57,6 +57,31 @@ std::optional<Actions> OutQueue::packet(std::size_t max_bytes) const {
   return a;
 }
 
+void RttEstimator::add(double sample_ms, double arrival_ms) {
+  if (!std::isfinite(sample_ms) || sample_ms < 0 || !std::isfinite(arrival_ms)) return;
+  const double sent_ms = arrival_ms - sample_ms;
+  const bool echo = last_arrival_ms_ && sent_ms > *last_sent_ms_ && arrival_ms - *last_arrival_ms_ < 0.5 * (sent_ms - *last_sent_ms_);
+  last_arrival_ms_ = arrival_ms;
+  last_sent_ms_ = sent_ms;
+  max_ = std::max(max_, sample_ms);
+  if (echo && count_ > 0) {
+    ++stale_;
+    return;
+  }
+  // A sample far above the estimate waits for the next one: a lasting change of the path
+  // confirms it (both are taken), the first sample after a stall does not (it is left out).
+  if (pending_ms_) {
+    const double held = *pending_ms_;
+    pending_ms_.reset();
+    if (sample_ms >= 0.5 * held) add(held);
+    else ++stale_;
+  } else if (count_ >= 4 && sample_ms > smoothed_ + 4 * std::max(deviation_, 1.0) && sample_ms > 2 * smoothed_) {
+    pending_ms_ = sample_ms;
+    return;
+  }
+  add(sample_ms);
+}
+
 void RttEstimator::add(double sample_ms) {
   if (!std::isfinite(sample_ms) || sample_ms < 0) return;
   if (count_ == 0) {
@@ -91,10 +116,14 @@ void InputDelay::update(int needed, double now_s) {
     ++frames_;
     lower_since_.reset();
   } else if (needed < frames_) {
-    if (!lower_since_) lower_since_ = now_s;
+    if (!lower_since_) {
+      lower_since_ = now_s;
+      lower_peak_ = needed;
+    }
+    lower_peak_ = std::max(lower_peak_, needed);
     if (now_s - *lower_since_ >= fall_after_s_) {
-      --frames_;
-      lower_since_ = now_s;  // the next step down needs another full period
+      frames_ = lower_peak_;  // what the whole period needed, at most
+      lower_since_.reset();   // the next step down needs another full period
     }
   } else {
     lower_since_.reset();

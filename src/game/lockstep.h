@@ -98,10 +98,25 @@ std::size_t actionsBytes(std::size_t frames, std::size_t predicted);
 
 /// Smoothed round-trip time from Ping/Pong samples (TCP's estimator: gain 1/8 for the mean,
 /// 1/4 for the mean deviation).
+///
+/// Samples that measured a stall, not the path, are left out of the estimate: after a peer
+/// was stopped (a frozen process, a debugger) it answers every Ping that queued up at once,
+/// and those Pongs arrive together although their Pings left a Ping interval apart. Their
+/// round trips (3 s, 2.75 s, ... after a 3 s stop) said nothing about the path, yet they
+/// held the input delay at its maximum for the rest of a match. A sample is such an echo
+/// when it arrives less than half its send spacing after the previous one (send time =
+/// arrival − round trip). The first Pong after a stall is not an echo, but it is far above
+/// the estimate: such a sample waits for the next one, and is taken only if that one
+/// confirms it (a lasting change of the path; at least half as long). Values left out still
+/// count for max().
 class RttEstimator {
  public:
-  /// Adds one measured round trip, ms.
+  /// Adds one measured round trip, ms (no arrival time: every sample is taken).
   void add(double sample_ms);
+  /// Adds one measured round trip, ms, that arrived at `arrival_ms` (any steady clock, ms).
+  void add(double sample_ms, double arrival_ms);
+  /// Samples left out as echoes of a stall.
+  int stale() const { return stale_; }
   /// Samples so far.
   int count() const { return count_; }
   /// Smoothed round trip, ms (0 before the first sample).
@@ -116,8 +131,9 @@ class RttEstimator {
   double max() const { return max_; }
 
  private:
-  int count_ = 0;
+  int count_ = 0, stale_ = 0;
   double smoothed_ = 0, deviation_ = 0, sum_ = 0, min_ = 0, max_ = 0;
+  std::optional<double> last_arrival_ms_, last_sent_ms_, pending_ms_;
 };
 
 /// The figures the input delay has to cover.
@@ -135,12 +151,14 @@ struct DelayNeeds {
 int neededDelay(const DelayNeeds& needs);
 
 /// The input delay in use: rises one frame per stepped frame towards what is needed (so the
-/// planner is never asked for several frames at once), falls one frame only after a lower
-/// figure held for `fall_after_s` (jitter must not make it oscillate). Fixed when set by hand.
+/// planner is never asked for several frames at once); falls once a lower figure held for
+/// `fall_after_s` (jitter must not make it oscillate), then straight to the highest figure
+/// needed in that period, not one frame per period (after a 3 s stall it was at 30 frames,
+/// and one frame per 3 s took the rest of the match to come back). Fixed when set by hand.
 class InputDelay {
  public:
   /// Starts at `initial` frames; `fixed` keeps it there whatever is measured.
-  InputDelay(int initial, bool fixed, double fall_after_s = 3.0);
+  InputDelay(int initial, bool fixed, double fall_after_s = 1.0);
   /// Called once per stepped frame with the delay now needed and the wall time, s.
   void update(int needed, double now_s);
   /// Frames of delay.
@@ -154,6 +172,7 @@ class InputDelay {
   bool fixed_;
   double fall_after_s_;
   std::optional<double> lower_since_;
+  int lower_peak_ = 0;  // the highest figure needed since lower_since_
 };
 
 /// Game speed and pause, as the host announced them frame by frame (Control messages):

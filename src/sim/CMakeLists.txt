@@ -10,6 +10,10 @@ add_library(kumite_sim STATIC
   model.cpp
   scenario.cpp
   scoring.cpp
+  state_diff.cpp
+  state_fields.cpp
+  state_text.cpp
+  state_validation.cpp
   world.cpp)
 target_link_libraries(kumite_sim PUBLIC kumite_options Eigen3::Eigen PRIVATE PkgConfig::BULLET)
 target_include_directories(kumite_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -9,6 +9,7 @@
 
 #include "kumite/sim/bytes.h"
 #include "kumite/sim/hash.h"
+#include "kumite/sim/state_validation.h"
 
 namespace kumite {
 namespace {
@@ -112,6 +113,7 @@ MatchState MatchState::fromBytes(std::span<const std::uint8_t> bytes, const Mode
     f.hits = r.u16();
   }
   r.expectEnd();
+  validateState(s, model, "match state");  // every field's range (state_validation.h)
   return s;
 }
 
@@ -142,51 +144,6 @@ MatchState initialState(const Model& model, double distance) {
   return s;
 }
 
-std::vector<std::string> describeDifferences(const MatchState& a, const MatchState& b) {
-  std::vector<std::string> out;
-  auto scalar = [&](const std::string& name, double x, double y) {
-    if (x != y) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "%s: %.17g vs %.17g (diff %.3g)", name.c_str(), x, y, y - x);
-      out.emplace_back(buf);
-    }
-  };
-  auto vec = [&](const std::string& name, const std::vector<double>& x, const std::vector<double>& y) {
-    if (x.size() != y.size()) {
-      out.push_back(name + ": sizes " + std::to_string(x.size()) + " vs " + std::to_string(y.size()));
-      return;
-    }
-    int n = 0;
-    double worst = 0;
-    for (std::size_t i = 0; i < x.size(); ++i)
-      if (x[i] != y[i]) {
-        ++n;
-        worst = std::max(worst, std::abs(x[i] - y[i]));
-      }
-    if (n > 0) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "%s: %d value%s, max |diff| %.3g", name.c_str(), n, n == 1 ? "" : "s", worst);
-      out.emplace_back(buf);
-    }
-  };
-  scalar("frame", a.frame, b.frame);
-  scalar("start_distance", a.start_distance, b.start_distance);
-  scalar("result", double(static_cast<int>(a.result)), double(static_cast<int>(b.result)));
-  for (std::size_t i = 0; i < 2; ++i) {
-    const auto& x = a.fighters[i];
-    const auto& y = b.fighters[i];
-    const std::string p = "fighters[" + std::to_string(i) + "].";
-    scalar(p + "rail_pos", x.rail_pos, y.rail_pos);
-    scalar(p + "rail_vel", x.rail_vel, y.rail_vel);
-    vec(p + "joint_pos", x.joint_pos, y.joint_pos);
-    vec(p + "joint_vel", x.joint_vel, y.joint_vel);
-    if (!(x.action == y.action)) out.push_back(p + "action differs");
-    for (std::size_t h = 0; h < 2; ++h)
-      if (!(x.hands[h] == y.hands[h])) out.push_back(p + "hands[" + std::to_string(h) + "] differ");
-    scalar(p + "score", x.score, y.score);
-    scalar(p + "hits", x.hits, y.hits);
-  }
-  return out;
-}
+// describeDifferences is in state_diff.cpp, with the other field-by-field reports.
 
 }  // namespace kumite

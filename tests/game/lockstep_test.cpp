@@ -131,22 +131,60 @@ TEST_CASE("the input delay rises a frame at a time and falls only after a steady
   CHECK(d.frames() == 5);
   d.update(2, 1.0);
   CHECK(d.frames() == 5);  // jitter must not make it drop at once
+  d.update(3, 2.0);
   d.update(2, 3.9);
   CHECK(d.frames() == 5);
   d.update(2, 4.0);
-  CHECK(d.frames() == 4);
-  d.update(4, 4.1);         // back in line: the timer restarts
+  CHECK(d.frames() == 3);  // down to the most the period needed, in one go
+  d.update(3, 4.1);         // back in line: the timer restarts
   d.update(2, 4.5);
   d.update(2, 7.4);
-  CHECK(d.frames() == 4);
-  d.update(2, 7.5);
   CHECK(d.frames() == 3);
+  d.update(2, 7.5);
+  CHECK(d.frames() == 2);
   CHECK(d.min() == 2);
   CHECK(d.max() == 5);
   InputDelay fixed(6, true);
   fixed.update(1, 100);
   fixed.update(20, 200);
   CHECK(fixed.frames() == 6);
+}
+
+TEST_CASE("after a long stall the input delay is back within a second of the path recovering", "[lockstep]") {
+  // 30 frames needed during a stall, 2 again once it is over: the delay follows in one step
+  // after the default period (it used to fall a frame per 3 s: 84 s from 30 to 2).
+  InputDelay d(2, false);
+  double t = 0;
+  for (int i = 0; i < 40; ++i, t += 1.0 / 30) d.update(30, t);
+  CHECK(d.frames() == 30);
+  const double over = t;
+  while (d.frames() > 3 && t < over + 10) {
+    d.update(2, t);
+    t += 1.0 / 30;
+  }
+  CHECK(d.frames() == 2);
+  CHECK(t - over <= 1.1);
+}
+
+TEST_CASE("round trips that only echo a stall are left out of the estimate", "[lockstep]") {
+  // Pings every 250 ms; the opponent stops for 3 s, then answers the 12 queued Pings at once.
+  RttEstimator r;
+  double now = 0;
+  for (int i = 0; i < 20; ++i, now += 250) r.add(1.0, now);
+  now += 3000;
+  for (int k = 0; k < 12; ++k) r.add(3000.0 - 250 * k, now + 0.01 * k);
+  CHECK(r.stale() == 11);    // the first one arrives 3 s after the previous: it waits
+  CHECK(r.max() == 3000.0);  // the range still shows the stall
+  for (int i = 0; i < 12; ++i, now += 250) r.add(1.0, now + 250);
+  CHECK(r.stale() == 12);    // and the next sample does not confirm it
+  CHECK(r.smoothed() + 2 * r.deviation() < 60);  // 3 s later: a LAN's delay again
+  // A real change of the path is followed: samples that keep their spacing are taken.
+  RttEstimator s;
+  now = 0;
+  for (int i = 0; i < 10; ++i, now += 250) s.add(10.0, now);
+  for (int i = 0; i < 20; ++i, now += 250) s.add(400.0, now);
+  CHECK(s.stale() == 0);
+  CHECK(s.smoothed() > 350);
 }
 
 TEST_CASE("the control schedule applies the host's changes from their frames on", "[lockstep]") {

@@ -17,6 +17,28 @@ target_link_libraries(kumite-wire-fuzz PRIVATE kumite_options Eigen3::Eigen)
 target_compile_options(kumite-wire-fuzz PRIVATE ${KUMITE_FUZZ_FLAGS})
 target_link_options(kumite-wire-fuzz PRIVATE ${KUMITE_FUZZ_FLAGS})
 
+# The snapshot state bytes, match records and the data files' parser (issue 12). Each target
+# compiles the decoder's sources itself, for the coverage instrumentation.
+set(KUMITE_FUZZ_SRC ${CMAKE_CURRENT_SOURCE_DIR}/../..)
+set(KUMITE_FUZZ_SIM_SOURCES
+  ${KUMITE_FUZZ_SRC}/src/sim/action.cpp
+  ${KUMITE_FUZZ_SRC}/src/sim/action_bytes.cpp
+  ${KUMITE_FUZZ_SRC}/src/sim/bytes.cpp
+  ${KUMITE_FUZZ_SRC}/src/sim/kv_file.cpp
+  ${KUMITE_FUZZ_SRC}/src/sim/match_state.cpp
+  ${KUMITE_FUZZ_SRC}/src/sim/model.cpp
+  ${KUMITE_FUZZ_SRC}/src/sim/state_fields.cpp
+  ${KUMITE_FUZZ_SRC}/src/sim/state_validation.cpp)
+foreach(target state record kv)
+  add_executable(kumite-${target}-fuzz ${target}_fuzz.cpp ${KUMITE_FUZZ_SIM_SOURCES})
+  target_include_directories(kumite-${target}-fuzz PRIVATE ${KUMITE_FUZZ_SRC}/src ${KUMITE_FUZZ_SRC}/src/sim)
+  target_link_libraries(kumite-${target}-fuzz PRIVATE kumite_options Eigen3::Eigen)
+  target_compile_options(kumite-${target}-fuzz PRIVATE ${KUMITE_FUZZ_FLAGS})
+  target_link_options(kumite-${target}-fuzz PRIVATE ${KUMITE_FUZZ_FLAGS})
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${target}-corpus-work)
+endforeach()
+target_sources(kumite-record-fuzz PRIVATE ${KUMITE_FUZZ_SRC}/src/game/match_record.cpp)
+
 # libFuzzer writes new inputs into its first corpus folder: give it a scratch one first, so
 # the committed seed corpus stays as generated. For the lead to register:
 #   add_test(NAME "fuzz: wire format" COMMAND kumite-wire-fuzz -runs=20000

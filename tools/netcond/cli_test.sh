@@ -42,4 +42,35 @@ listen_port "$DIR/out2" >/dev/null || fail "no listening line"
 kill -TERM $PID
 wait $PID || fail "SIGTERM run exited $?"
 grep -q "mean added delay" "$DIR/out2" || fail "no summary after SIGTERM"
+# Blackouts: --blackout-at needs --blackout-for; a timed one and a signalled one both drop
+# every datagram while they last and are counted.
+"$NETCOND" --listen 0 --forward 127.0.0.1 --blackout-at 1 >/dev/null 2>"$DIR/err"
+[ $? -eq 2 ] || fail "--blackout-at without --blackout-for was accepted"
+"$NETCOND" --listen 0 --forward 127.0.0.1:9 --blackout-at 0 --blackout-for 0.8 --duration 1.6 --json "$DIR/b.json" >"$DIR/out3" 2>&1 &
+PID=$!
+PORT=$(listen_port "$DIR/out3") || fail "no listening line: $(cat "$DIR/out3")"
+sleep 0.3
+for i in 1 2 3; do echo "dark $i" >"/dev/udp/127.0.0.1/$PORT"; done
+sleep 0.9
+for i in 1 2; do echo "light $i" >"/dev/udp/127.0.0.1/$PORT"; done
+wait $PID || fail "blackout run exited $?"
+grep -q "blackout starts at" "$DIR/out3" || fail "no blackout start line: $(cat "$DIR/out3")"
+grep -q "blackout ends at" "$DIR/out3" || fail "no blackout end line: $(cat "$DIR/out3")"
+grep -q "to server: in 5 out 2 dropped 0 duplicated 0 reordered 0 blacked out 3 " "$DIR/out3" || fail "blackout counts: $(cat "$DIR/out3")"
+grep -q '"blackouts": 1' "$DIR/b.json" || fail "JSON blackouts: $(cat "$DIR/b.json")"
+"$NETCOND" --listen 0 --forward 127.0.0.1:9 >"$DIR/out4" 2>&1 &
+PID=$!
+PORT=$(listen_port "$DIR/out4") || fail "no listening line"
+kill -USR1 $PID
+sleep 0.3
+echo "dark" >"/dev/udp/127.0.0.1/$PORT"
+kill -USR2 $PID
+sleep 0.3
+echo "light" >"/dev/udp/127.0.0.1/$PORT"
+sleep 0.2
+kill -TERM $PID
+wait $PID || fail "signalled blackout run exited $?"
+grep -q "blackout starts at .* (SIGUSR1)" "$DIR/out4" || fail "SIGUSR1 did not start a blackout: $(cat "$DIR/out4")"
+grep -q "blackout ends at .* (SIGUSR2)" "$DIR/out4" || fail "SIGUSR2 did not end it: $(cat "$DIR/out4")"
+grep -q "to server: in 2 out 1 .* blacked out 1 " "$DIR/out4" || fail "signalled blackout counts: $(cat "$DIR/out4")"
 echo "kumite-netcond command line: ok"

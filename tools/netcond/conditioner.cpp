@@ -117,7 +117,11 @@ Conditioner::~Conditioner() {
 void Conditioner::schedule(Direction d, std::uint64_t client, std::vector<std::uint8_t> bytes, Clock::time_point now) {
   FlowStats& f = flow(d);
   ++f.in;
-  const Decision decision = faults_.next(d);
+  const Decision decision = faults_.next(d);  // drawn in a blackout too: later decisions stay the same
+  if (blackout_) {
+    ++f.blacked_out;
+    return;
+  }
   if (decision.drop) {
     ++f.dropped;
     return;
@@ -188,6 +192,10 @@ void Conditioner::sendDue(Clock::time_point now) {
     Client& c = it->second;
     --c.pending;
     c.last_active = now;
+    if (blackout_) {  // on its way when the path went dark: lost too
+      ++f.blacked_out;
+      continue;
+    }
     const auto* to = reinterpret_cast<const sockaddr*>(&c.address);
     const ssize_t sent = p.direction == Direction::ToServer
                              ? ::send(c.socket, p.bytes.data(), p.bytes.size(), 0)

@@ -72,6 +72,7 @@ struct FlowStats {
   std::uint64_t duplicated = 0;
   std::uint64_t reordered = 0;
   std::uint64_t failed = 0;      ///< could not be sent (socket error, client forgotten)
+  std::uint64_t blacked_out = 0; ///< dropped by a blackout (arriving or due during one)
   std::uint64_t queued = 0;      ///< still waiting for their time
   double delay_sum_ms = 0;       ///< measured time from arrival to sending, summed over `out`
 
@@ -120,6 +121,11 @@ class Conditioner {
   bool poll(int timeout_ms, int wake_fd = -1);
   /// The counts so far.
   ProxyStats stats() const;
+  /// Starts (true) or ends (false) a blackout: while it lasts every datagram, both ways, is
+  /// dropped, those already queued included (a dead path, not a slow one).
+  void setBlackout(bool on) { blackout_ = on; }
+  /// True during a blackout.
+  bool blackout() const { return blackout_; }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -157,6 +163,7 @@ class Conditioner {
   Clock::time_point last_sweep_;
   ProxyStats stats_;
   std::vector<std::uint8_t> buffer_;
+  bool blackout_ = false;
 };
 
 }  // namespace kumite::netcond

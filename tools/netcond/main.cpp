@@ -10,6 +10,7 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -51,6 +52,9 @@ po::options_description options() {
       ("reorder-delay", po::value<double>()->value_name("MS")->default_value(20), "how long a reordered datagram is held back")
       ("seed", po::value<std::string>()->value_name("S")->default_value("1"), "seed of the fault decisions")
       ("duration", po::value<double>()->value_name("S"), "stop after S seconds (default: until SIGINT/SIGTERM)")
+      ("blackout-at", po::value<double>()->value_name("S"), "a blackout starts S seconds after the start: every datagram dropped, both ways")
+      ("blackout-for", po::value<double>()->value_name("T"),
+       "a blackout lasts T seconds (needed with --blackout-at; on SIGUSR1 without it: until SIGUSR2)")
       ("json", po::value<std::string>()->value_name("FILE"), "also write the summary as JSON to FILE");
   return o;
 }
@@ -58,7 +62,7 @@ po::options_description options() {
 std::string flowLine(const char* name, const FlowStats& f) {
   std::ostringstream s;
   s << "  " << name << ": in " << f.in << " out " << f.out << " dropped " << f.dropped << " duplicated " << f.duplicated
-    << " reordered " << f.reordered << " failed " << f.failed << " queued " << f.queued << " mean delay " << f.meanDelayMs()
+    << " reordered " << f.reordered << " blacked out " << f.blacked_out << " failed " << f.failed << " queued " << f.queued << " mean delay " << f.meanDelayMs()
     << " ms\n";
   return s.str();
 }
@@ -66,20 +70,20 @@ std::string flowLine(const char* name, const FlowStats& f) {
 std::string flowJson(const FlowStats& f) {
   std::ostringstream s;
   s << "{\"in\": " << f.in << ", \"out\": " << f.out << ", \"dropped\": " << f.dropped << ", \"duplicated\": " << f.duplicated
-    << ", \"reordered\": " << f.reordered << ", \"failed\": " << f.failed << ", \"queued\": " << f.queued
+    << ", \"reordered\": " << f.reordered << ", \"blacked_out\": " << f.blacked_out << ", \"failed\": " << f.failed << ", \"queued\": " << f.queued
     << ", \"mean_delay_ms\": " << f.meanDelayMs() << "}";
   return s.str();
 }
 
 std::string summaryJson(const ProxyConfig& c, const std::string& forward, const ProxyStats& st, std::uint16_t port,
-                        double seconds) {
+                        double seconds, int blackouts) {
   std::ostringstream s;
   s << "{\n  \"listen\": " << kumite::app::jsonString(c.listen_address + ":" + std::to_string(port))
     << ",\n  \"forward\": " << kumite::app::jsonString(forward) << ",\n  \"seconds\": " << seconds
     << ",\n  \"faults\": {\"latency_ms\": " << c.faults.latency_ms << ", \"jitter_ms\": " << c.faults.jitter_ms
     << ", \"loss\": " << c.faults.loss << ", \"duplicate\": " << c.faults.duplicate << ", \"reorder\": " << c.faults.reorder
     << ", \"reorder_delay_ms\": " << c.faults.reorder_delay_ms << ", \"seed\": " << c.faults.seed << "}"
-    << ",\n  \"clients\": " << st.clients << ",\n  \"refused_clients\": " << st.refused_clients
+    << ",\n  \"blackouts\": " << blackouts << ",\n  \"clients\": " << st.clients << ",\n  \"refused_clients\": " << st.refused_clients
     << ",\n  \"to_server\": " << flowJson(st.to_server) << ",\n  \"to_client\": " << flowJson(st.to_client)
     << ",\n  \"mean_added_delay_ms\": " << st.meanDelayMs() << "\n}\n";
   return s.str();
@@ -92,7 +96,9 @@ int run(const std::vector<std::string>& args) {
       std::cout << "usage: kumite-netcond --listen PORT --forward HOST[:PORT] [faults]\n\n"
                    "A UDP proxy for testing network play: clients send to PORT, datagrams go on to HOST:PORT\n"
                    "and replies come back, each delayed, dropped, duplicated or reordered by seeded decisions.\n\n"
-                << opts << "\n";
+                << opts
+                << "\nBlackouts: --blackout-at S --blackout-for T at a time; SIGUSR1 starts one (lasting --blackout-for T,\n"
+                   "or until SIGUSR2), SIGUSR2 ends one. Each start and end is printed with its time.\n";
       return 0;
     }
   const po::variables_map vm = kumite::app::parseArgs(args, opts);
@@ -116,6 +122,16 @@ int run(const std::vector<std::string>& args) {
   c.faults.reorder_delay_ms = vm["reorder-delay"].as<double>();
   c.faults.seed = parseUnsigned(vm["seed"].as<std::string>(), "seed", UINT64_MAX);
   if (const std::string p = c.faults.problem(); !p.empty()) throw UsageError(p);
+  std::optional<double> blackout_at, blackout_for;
+  if (vm.count("blackout-at")) {
+    blackout_at = vm["blackout-at"].as<double>();
+    if (!(*blackout_at >= 0 && *blackout_at <= 1e7)) throw UsageError("--blackout-at must be a number of seconds from 0 on");
+    if (!vm.count("blackout-for")) throw UsageError("--blackout-at needs --blackout-for T (how long the blackout lasts)");
+  }
+  if (vm.count("blackout-for")) {
+    blackout_for = vm["blackout-for"].as<double>();
+    if (!(*blackout_for > 0 && *blackout_for <= 1e7)) throw UsageError("--blackout-for must be a positive number of seconds");
+  }
   double duration = 0;
   if (vm.count("duration")) {
     duration = vm["duration"].as<double>();
@@ -127,6 +143,8 @@ int run(const std::vector<std::string>& args) {
   sigemptyset(&stop_signals);
   sigaddset(&stop_signals, SIGINT);
   sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGUSR1);
+  sigaddset(&stop_signals, SIGUSR2);
   if (sigprocmask(SIG_BLOCK, &stop_signals, nullptr) != 0) throw std::runtime_error("cannot block SIGINT/SIGTERM");
   const int signal_fd = signalfd(-1, &stop_signals, SFD_CLOEXEC);
   if (signal_fd < 0) throw std::runtime_error("cannot create a signalfd");
@@ -138,24 +156,57 @@ int run(const std::vector<std::string>& args) {
 
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  std::optional<double> blackout_ends;  // when the blackout in force ends (none: at SIGUSR2)
+  int blackouts = 0;
+  auto blackout = [&](bool on, const char* why) {
+    if (on == proxy.blackout()) return;
+    proxy.setBlackout(on);
+    blackouts += on;
+    std::printf("kumite-netcond: blackout %s at %.3f s (%s)\n", on ? "starts" : "ends", elapsed(), why);
+    std::fflush(stdout);
+  };
   for (;;) {
     int timeout_ms = 100;
+    const double now = elapsed();
     if (duration > 0) {
-      const double left = duration - elapsed();
+      const double left = duration - now;
       if (left <= 0) break;
       timeout_ms = std::min(timeout_ms, static_cast<int>(left * 1000) + 1);
     }
-    if (proxy.poll(timeout_ms, signal_fd)) break;
+    if (blackout_at && now >= *blackout_at) {
+      blackout(true, "--blackout-at");
+      blackout_ends = *blackout_at + *blackout_for;
+      blackout_at.reset();
+    }
+    if (blackout_ends && now >= *blackout_ends) {
+      blackout(false, "its time is up");
+      blackout_ends.reset();
+    }
+    for (const std::optional<double>& t : {blackout_at, blackout_ends})
+      if (t) timeout_ms = std::min(timeout_ms, std::max(1, static_cast<int>((*t - now) * 1000) + 1));
+    if (!proxy.poll(timeout_ms, signal_fd)) continue;
+    signalfd_siginfo info{};
+    if (::read(signal_fd, &info, sizeof info) != static_cast<ssize_t>(sizeof info)) continue;
+    if (info.ssi_signo == SIGUSR1) {
+      blackout(true, "SIGUSR1");
+      blackout_ends.reset();
+      if (blackout_for) blackout_ends = elapsed() + *blackout_for;
+    } else if (info.ssi_signo == SIGUSR2) {
+      blackout(false, "SIGUSR2");
+      blackout_ends.reset();
+    } else {
+      break;  // SIGINT or SIGTERM
+    }
   }
   ::close(signal_fd);
 
   const ProxyStats st = proxy.stats();
   const double seconds = elapsed();
-  std::printf("kumite-netcond: %.1f s, %llu clients\n", seconds, static_cast<unsigned long long>(st.clients));
+  std::printf("kumite-netcond: %.1f s, %llu clients, %d blackouts\n", seconds, static_cast<unsigned long long>(st.clients), blackouts);
   std::cout << flowLine("to server", st.to_server) << flowLine("to client", st.to_client)
             << "  mean added delay " << st.meanDelayMs() << " ms\n";
   if (vm.count("json"))
-    kumite::app::writeFile(vm["json"].as<std::string>(), summaryJson(c, forward_text, st, proxy.port(), seconds));
+    kumite::app::writeFile(vm["json"].as<std::string>(), summaryJson(c, forward_text, st, proxy.port(), seconds, blackouts));
   return 0;
 }
 

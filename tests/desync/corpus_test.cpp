@@ -1,0 +1,84 @@
+// The fuzz targets' seed corpora (tools/fuzz/state_corpus, record_corpus): the committed
+// files decode with today's code, so the fuzzers start from valid inputs. The state fuzzer
+// writes the current model's hash into its input (bytes 6-13) before decoding, so a change of
+// parameters does not stale the state seeds; a change of the byte layout does, and then this
+// test fails: regenerate them.
+
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <iterator>
+
+#include "../support.h"
+#include "game/match_record.h"
+#include "kumite/sim/scenario.h"
+#include "kumite/sim/world.h"
+
+using namespace kumite;
+
+namespace {
+
+std::filesystem::path fuzzDir() { return std::filesystem::path(KUMITE_DATA_DIR) / ".." / "tools" / "fuzz"; }
+
+std::vector<std::pair<std::string, std::vector<std::uint8_t>>> samples() {
+  const Model& m = test::builtinModel();
+  std::vector<std::pair<std::string, std::vector<std::uint8_t>>> out;
+  World w(m);
+  w.load(initialState(m));
+  MatchRecord r;
+  r.model_hash = m.hash();
+  r.simulation_hash = m.simulationHash();
+  r.seed = 7;
+  r.start_distance = m.physics.start_distance;
+  r.names = {"host", "joiner"};
+  r.input_delay = 2;
+  r.hash_interval = 30;
+  out.emplace_back("state_corpus/frame0.bin", w.save().toBytes(m));
+  for (std::uint32_t f = 0; f < 150; ++f) {
+    const std::array<Action, 2> a{scenarioAction(m, Scenario::Sparring, 7, 0, f), scenarioAction(m, Scenario::Sparring, 7, 1, f)};
+    r.actions.push_back(a);
+    w.step(a[0], a[1]);
+    if (w.frame() % 30 == 0) r.checks.push_back({w.frame(), w.save().hash(m), w.save().hash(m), 0});
+    if (w.frame() % 50 == 0) out.emplace_back("state_corpus/frame" + std::to_string(w.frame()) + ".bin", w.save().toBytes(m));
+  }
+  r.desyncs.push_back({60, "desync at frame 60: f0.rail.vel (fighter 0, rail, velocity): 0 vs 1e-06"});
+  r.final_frame = w.frame();
+  r.final_hash = w.save().hash(m);
+  r.end = RecordEnd::FrameLimit;
+  r.agreed = true;
+  r.reason = "stopped after frame 150";
+  out.emplace_back("record_corpus/sparring150.bin", r.toBytes());
+  MatchRecord empty = r;
+  empty.actions.clear();
+  empty.checks.clear();
+  empty.desyncs.clear();
+  out.emplace_back("record_corpus/empty.bin", empty.toBytes());
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("the committed state and record fuzz seeds decode with today's code", "[corpus]") {
+  const Model& m = test::builtinModel();
+  for (const auto& [name, bytes] : samples()) {
+    const auto path = fuzzDir() / name;
+    INFO(path.string() << " (regenerate: desync_tests \"[.corpus]\")");
+    std::ifstream in(path, std::ios::binary);
+    REQUIRE(in);
+    std::vector<std::uint8_t> file{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    if (name.rfind("state_", 0) == 0) {
+      REQUIRE(file.size() > 14);
+      const std::uint64_t h = m.simulationHash();
+      for (int i = 0; i < 8; ++i) file[6 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(h >> (8 * i));
+      CHECK_NOTHROW(MatchState::fromBytes(file, m));
+    } else {
+      CHECK_NOTHROW(MatchRecord::fromBytes(file));
+    }
+  }
+}
+
+TEST_CASE("regenerate the state and record fuzz corpora", "[.corpus]") {
+  for (const auto& [name, bytes] : samples()) {
+    std::filesystem::create_directories((fuzzDir() / name).parent_path());
+    std::ofstream(fuzzDir() / name, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  }
+}

@@ -1,0 +1,18 @@
+# kumite-desync: the desync testing harness (issue 12). One file per subcommand; the shared
+# pieces (options, JSON, the fault script, the peers' processes) in files of their own.
+find_package(nlohmann_json 3 REQUIRED)
+
+add_executable(kumite-desync
+  main.cpp
+  common.cpp
+  synctest.cpp
+  dump.cpp
+  diff.cpp
+  verify.cpp
+  faults.cpp
+  process.cpp
+  match.cpp
+  match_checks.cpp
+  timeline_svg.cpp)
+target_include_directories(kumite-desync PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
+target_link_libraries(kumite-desync PRIVATE kumite_cli kumite_peer nlohmann_json::nlohmann_json)

@@ -1,0 +1,277 @@
+// The checks of a `kumite-desync match` run, each with the figure that decides it:
+//  - every injected drift is detected at the next hash check and corrected;
+//  - no desync happens that the script did not cause (unless it expects them: cross-build);
+//  - no stall is longer than the bound (plus the duration of a fault it overlaps);
+//  - after each freeze or blackout the input delay is back within one frame of its value
+//    before the fault within 3 s;
+//  - both peers end with the same final state (same frame and hash), exit 0;
+//  - both match records verify (verify.h);
+//  - a killed peer: the survivor notices within its timeout, ends with "peer lost" and keeps
+//    a record that verifies.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include "kumite/sim/state_diff.h"
+#include "kumite/sim/state_text.h"
+#include "match_run.h"
+#include "verify.h"
+
+namespace fs = std::filesystem;
+
+namespace kumite::desync {
+namespace {
+
+std::string fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+constexpr double kDelayRecoveryS = 3.0;
+
+// Injected drifts: each must be found at the next hash check (frame ceil(P/H)·H) and repaired.
+CheckResult driftsCorrected(const MatchRun& run) {
+  CheckResult c{"every injected drift is detected at the next hash check and corrected", true, ""};
+  const std::uint32_t h = run.hash_interval;
+  int n = 0, found = 0, fixed_n = 0;
+  std::vector<double> ms;
+  std::string first_problem;
+  for (PeerRole r : {PeerRole::Host, PeerRole::Join})
+    for (std::uint32_t p : run.script.perturbFrames(r, run.frames)) {
+      const std::uint32_t due = (p + h - 1) / h * h;
+      if (due > run.frames) continue;  // the match ends before the check
+      ++n;
+      bool detected = false, corrected = false;
+      for (const DesyncEvent& d : run.desyncs)
+        if (d.frame == due) {
+          detected = true;
+          corrected |= d.corrected_t.has_value();
+          if (d.correction_ms) ms.push_back(*d.correction_ms);
+        }
+      found += detected;
+      fixed_n += corrected;
+      if (first_problem.empty() && (!detected || !corrected))
+        first_problem = std::string("the drift on the ") + roleName(r) + " after frame " + std::to_string(p) + " was " +
+                        (!detected ? "not detected at frame " + std::to_string(due) : "detected at frame " + std::to_string(due) + " but never corrected");
+    }
+  if (n == 0) {
+    c.figure = "no drift injected";
+    return c;
+  }
+  c.passed = found == n && fixed_n == n;
+  c.figure = std::to_string(n) + " injected, " + std::to_string(found) + " detected at the next check, " + std::to_string(fixed_n) +
+             " corrected";
+  if (!ms.empty()) c.figure += " (correction " + fixed(percentile(ms, 50), 0) + " ms median, " + fixed(percentile(ms, 100), 0) + " ms max)";
+  if (!first_problem.empty()) c.figure += "; " + first_problem;
+  return c;
+}
+
+CheckResult noUnexpectedDesync(const MatchRun& run) {
+  CheckResult c{"no desync the script did not cause", true, ""};
+  std::vector<std::uint32_t> due;
+  for (PeerRole r : {PeerRole::Host, PeerRole::Join})
+    for (std::uint32_t p : run.script.perturbFrames(r, run.frames)) due.push_back((p + run.hash_interval - 1) / run.hash_interval * run.hash_interval);
+  std::vector<std::uint32_t> extra;
+  for (const DesyncEvent& d : run.desyncs)
+    if (std::find(due.begin(), due.end(), d.frame) == due.end() && std::find(extra.begin(), extra.end(), d.frame) == extra.end())
+      extra.push_back(d.frame);
+  if (run.script.expect_desyncs) {
+    c.name = "desyncs are expected (drifting builds): every one is corrected";
+    int open = 0;
+    for (const DesyncEvent& d : run.desyncs) open += !d.corrected_t;
+    c.passed = open == 0;
+    c.figure = std::to_string(extra.size()) + " desynced frames, " + std::to_string(open) + " reports left uncorrected";
+    return c;
+  }
+  c.passed = extra.empty();
+  c.figure = extra.empty() ? "none" : std::to_string(extra.size()) + " unexplained, first at frame " + std::to_string(extra.front());
+  return c;
+}
+
+CheckResult stallsBounded(const MatchRun& run) {
+  CheckResult c{"no stall longer than the bound", true, ""};
+  double worst = 0, worst_allowed = run.stall_bound_ms;
+  std::string worst_who = "";
+  bool any = false;
+  for (PeerRole r : {PeerRole::Host, PeerRole::Join}) {
+    const auto& st = run.status[static_cast<std::size_t>(r)];
+    for (std::size_t i = 0; i < st.size();) {
+      if (!st[i].waiting) {
+        ++i;
+        continue;
+      }
+      std::size_t j = i;
+      while (j + 1 < st.size() && st[j + 1].waiting) ++j;
+      // The stall lasted from its first waiting sample until the next sample that was not.
+      const double start = i > 0 ? st[i - 1].t : st[i].t;
+      const double end = j + 1 < st.size() ? st[j + 1].t : st[j].t;
+      const double ms = (end - start) * 1000;
+      double allowed = run.stall_bound_ms;
+      for (const FaultEvent& f : run.faults)
+        if (f.done && f.start_t < end + 1 && f.end_t + run.stall_bound_ms / 1000 > start) allowed += (f.end_t - f.start_t) * 1000;
+      any = true;
+      if (ms - allowed > worst - worst_allowed || worst_who.empty()) {
+        worst = ms;
+        worst_allowed = allowed;
+        worst_who = roleName(r) + std::string(" at ") + fixed(start, 1) + " s";
+      }
+      i = j + 1;
+    }
+  }
+  if (!any) {
+    c.figure = "no stall seen";
+    return c;
+  }
+  c.passed = worst <= worst_allowed;
+  c.figure = "longest " + fixed(worst, 0) + " ms (" + worst_who + "), allowed " + fixed(worst_allowed, 0) + " ms";
+  return c;
+}
+
+CheckResult delayRecovers(const MatchRun& run) {
+  CheckResult c{"after each freeze or blackout the input delay is back within 1 frame within 3 s", true, ""};
+  int faults = 0;
+  std::string parts;
+  for (const FaultEvent& f : run.faults) {
+    if (!f.done || f.what.rfind("kill", 0) == 0) continue;
+    ++faults;
+    for (PeerRole r : {PeerRole::Host, PeerRole::Join}) {
+      const auto& st = run.status[static_cast<std::size_t>(r)];
+      // Before: the largest delay in the second before the fault began.
+      std::optional<int> before;
+      for (const StatusSample& s : st)
+        if (s.t <= f.start_t && s.t >= f.start_t - 1.0) before = std::max(before.value_or(0), s.delay);
+      if (!before) continue;
+      std::optional<double> back;
+      double last_t = 0;
+      for (const StatusSample& s : st) {
+        last_t = std::max(last_t, s.t);
+        if (s.t >= f.end_t && !back && s.delay <= *before + 1) back = s.t - f.end_t;
+      }
+      int peak = 0;
+      for (const StatusSample& s : st)
+        if (s.t >= f.start_t && s.t <= f.end_t + kDelayRecoveryS) peak = std::max(peak, s.delay);
+      const bool ok = back && *back <= kDelayRecoveryS;
+      c.passed &= ok;
+      parts += (parts.empty() ? "" : "; ") + f.what + ", " + roleName(r) + ": " + std::to_string(*before) + " frames before, peak " +
+               std::to_string(peak) + ", " + (back ? "back after " + fixed(*back, 2) + " s" : "never back (match ended " + fixed(last_t - f.end_t, 1) + " s after the fault)");
+    }
+  }
+  c.figure = faults == 0 ? "no freeze or blackout" : parts;
+  return c;
+}
+
+CheckResult finalStatesAgree(const MatchRun& run) {
+  CheckResult c{"both peers end with the same final state and exit 0", false, ""};
+  const PeerEnd& h = run.ends[0];
+  const PeerEnd& j = run.ends[1];
+  const auto code = [](const PeerEnd& e) { return e.exit_code ? std::to_string(*e.exit_code) : std::string("none"); };
+  if (h.final_hash.empty() || j.final_hash.empty()) {
+    c.figure = "a peer printed no final line (host exit " + code(h) + ", join exit " + code(j) + ")";
+    return c;
+  }
+  c.passed = h.final_frame == j.final_frame && h.final_hash == j.final_hash && h.exit_code == 0 && j.exit_code == 0;
+  c.figure = "host frame " + std::to_string(*h.final_frame) + " hash " + h.final_hash + ", join frame " + std::to_string(*j.final_frame) +
+             " hash " + j.final_hash + "; exit codes " + code(h) + ", " + code(j);
+  return c;
+}
+
+CheckResult recordsVerify(const MatchRun& run, const Model& model, const std::vector<PeerRole>& peers) {
+  CheckResult c{peers.size() == 2 ? "both match records verify" : std::string("the ") + roleName(peers[0]) + "'s match record verifies", true, ""};
+  for (PeerRole r : peers) {
+    const PeerEnd& e = run.ends[static_cast<std::size_t>(r)];
+    std::string verdict;
+    try {
+      const RecordVerdict v = verifyRecord(MatchRecord::load(e.record_path), model);
+      c.passed &= v.passed;
+      verdict = (v.passed ? "" : "FAILED: ") + v.summary;
+    } catch (const std::exception& ex) {
+      c.passed = false;
+      verdict = std::string("unreadable: ") + ex.what();
+    }
+    c.figure += (c.figure.empty() ? "" : "; ") + std::string(roleName(r)) + ": " + verdict;
+  }
+  return c;
+}
+
+CheckResult survivorNotices(const MatchRun& run, PeerRole killed) {
+  const PeerRole other = killed == PeerRole::Host ? PeerRole::Join : PeerRole::Host;
+  CheckResult c{std::string("the ") + roleName(other) + " notices the lost " + roleName(killed) + " within its timeout and ends cleanly", false, ""};
+  double kill_t = 0;
+  for (const FaultEvent& f : run.faults)
+    if (f.what == std::string("kill ") + roleName(killed)) kill_t = f.start_t;
+  const PeerEnd& e = run.ends[static_cast<std::size_t>(other)];
+  if (!e.exit_code || !e.ended_t) {
+    c.figure = "it did not end";
+    return c;
+  }
+  const double after = *e.ended_t - kill_t;
+  const double allowed = run.timeout_ms / 1000 + 3.0;  // its timeout, the goodbye's linger, a margin
+  c.passed = *e.exit_code == 6 && after <= allowed;
+  c.figure = "exit " + std::to_string(*e.exit_code) + " (6: ended by a fault) " + fixed(after, 1) + " s after the kill, allowed " +
+             fixed(allowed, 1) + " s";
+  return c;
+}
+
+}  // namespace
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(v.size())));
+  return v[std::min(v.size() - 1, rank == 0 ? 0 : rank - 1)];
+}
+
+std::vector<CheckResult> checkRun(const MatchRun& run, const Model& model) {
+  std::vector<CheckResult> out;
+  if (!run.started) {
+    out.push_back({"the match starts", false,
+                   "it never started; host: " + run.ends[0].last_stderr.substr(0, 300) + " join: " + run.ends[1].last_stderr.substr(0, 300)});
+    return out;
+  }
+  out.push_back(driftsCorrected(run));
+  out.push_back(noUnexpectedDesync(run));
+  out.push_back(stallsBounded(run));
+  out.push_back(delayRecovers(run));
+  if (run.script.kills()) {
+    const PeerRole killed = run.script.kills(PeerRole::Host) ? PeerRole::Host : PeerRole::Join;
+    out.push_back(survivorNotices(run, killed));
+    out.push_back(recordsVerify(run, model, {killed == PeerRole::Host ? PeerRole::Join : PeerRole::Host}));
+  } else {
+    out.push_back(finalStatesAgree(run));
+    out.push_back(recordsVerify(run, model, {PeerRole::Host, PeerRole::Join}));
+  }
+  return out;
+}
+
+DriftReport driftReport(const MatchRun& run, const Model& model) {
+  DriftReport d;
+  d.hash_checks = static_cast<int>(run.frames / run.hash_interval);
+  std::map<std::uint32_t, bool> frames;
+  for (const DesyncEvent& e : run.desyncs) {
+    if (frames.count(e.frame)) continue;
+    frames[e.frame] = true;
+    // The joiner writes its own state and the host's snapshot of the desynced frame.
+    const fs::path own = fs::path(run.dump_dir) / ("desync-" + std::to_string(e.frame) + "-join.txt");
+    const fs::path host = fs::path(run.dump_dir) / ("desync-" + std::to_string(e.frame) + "-host-snapshot.txt");
+    std::error_code ec;
+    if (fs::exists(own, ec) && fs::exists(host, ec)) {
+      try {
+        const DriftSize s = driftSize(readStateFile(host, model), readStateFile(own, model), model);
+        d.position_mm.push_back(s.position_mm);
+        d.velocity_mm_s.push_back(s.velocity_mm_s);
+      } catch (const std::exception&) {
+        // an unreadable dump gives no figure; the check that matters is the correction
+      }
+    }
+  }
+  d.desyncs = static_cast<int>(frames.size());
+  for (const DesyncEvent& e : run.desyncs)
+    if (e.peer == PeerRole::Join && e.correction_ms) d.correction_ms.push_back(*e.correction_ms);
+  return d;
+}
+
+}  // namespace kumite::desync
