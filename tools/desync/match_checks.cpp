@@ -94,9 +94,12 @@ CheckResult noUnexpectedDesync(const MatchRun& run) {
 
 CheckResult stallsBounded(const MatchRun& run) {
   CheckResult c{"no stall longer than the bound", true, ""};
-  double worst = 0, worst_allowed = run.stall_bound_ms;
-  std::string worst_who = "";
-  bool any = false;
+  struct Stall {
+    double ms = 0, allowed = 0, start = 0;
+    PeerRole peer = PeerRole::Host;
+    std::string during;
+  };
+  std::vector<Stall> stalls;
   for (PeerRole r : {PeerRole::Host, PeerRole::Join}) {
     const auto& st = run.status[static_cast<std::size_t>(r)];
     for (std::size_t i = 0; i < st.size();) {
@@ -107,27 +110,39 @@ CheckResult stallsBounded(const MatchRun& run) {
       std::size_t j = i;
       while (j + 1 < st.size() && st[j + 1].waiting) ++j;
       // The stall lasted from its first waiting sample until the next sample that was not.
-      const double start = i > 0 ? st[i - 1].t : st[i].t;
+      Stall s;
+      s.peer = r;
+      s.start = i > 0 ? st[i - 1].t : st[i].t;
       const double end = j + 1 < st.size() ? st[j + 1].t : st[j].t;
-      const double ms = (end - start) * 1000;
-      double allowed = run.stall_bound_ms;
+      s.ms = (end - s.start) * 1000;
+      s.allowed = run.stall_bound_ms;
       for (const FaultEvent& f : run.faults)
-        if (f.done && f.start_t < end + 1 && f.end_t + run.stall_bound_ms / 1000 > start) allowed += (f.end_t - f.start_t) * 1000;
-      any = true;
-      if (ms - allowed > worst - worst_allowed || worst_who.empty()) {
-        worst = ms;
-        worst_allowed = allowed;
-        worst_who = roleName(r) + std::string(" at ") + fixed(start, 1) + " s";
-      }
+        if (f.done && f.start_t < end + 1 && f.end_t + run.stall_bound_ms / 1000 > s.start) {
+          s.allowed += (f.end_t - f.start_t) * 1000;
+          s.during += (s.during.empty() ? "during " : ", ") + f.what;
+        }
+      stalls.push_back(s);
       i = j + 1;
     }
   }
-  if (!any) {
+  if (stalls.empty()) {
     c.figure = "no stall seen";
     return c;
   }
-  c.passed = worst <= worst_allowed;
-  c.figure = "longest " + fixed(worst, 0) + " ms (" + worst_who + "), allowed " + fixed(worst_allowed, 0) + " ms";
+  auto text = [](const Stall& s) {
+    return fixed(s.ms, 0) + " ms (" + roleName(s.peer) + " at " + fixed(s.start, 1) + " s" + (s.during.empty() ? "" : ", " + s.during) +
+           "; allowed " + fixed(s.allowed, 0) + " ms)";
+  };
+  const auto longest = std::max_element(stalls.begin(), stalls.end(), [](const Stall& a, const Stall& b) { return a.ms < b.ms; });
+  const auto outside = std::max_element(stalls.begin(), stalls.end(), [](const Stall& a, const Stall& b) {
+    return (a.during.empty() ? a.ms : 0) < (b.during.empty() ? b.ms : 0);
+  });
+  int over = 0;
+  for (const Stall& s : stalls) over += s.ms > s.allowed;
+  c.passed = over == 0;
+  c.figure = std::to_string(stalls.size()) + " stalls; longest " + text(*longest);
+  if (outside->during.empty() && &*outside != &*longest) c.figure += "; longest outside faults " + text(*outside);
+  if (over > 0) c.figure += "; " + std::to_string(over) + " over their bound";
   return c;
 }
 
