@@ -6,9 +6,11 @@
 
 #include <signal.h>
 
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -34,6 +36,7 @@ struct PeerOptions {
   PeerSessionConfig config;
   bool headless = false;
   bool quiet = false;
+  int status_interval_ms = 0;  // headless status lines (0: none)
   std::string json;
   std::vector<std::string> window_args;  // options the window parses
 };
@@ -52,15 +55,21 @@ po::options_description commonOptions(bool host) {
       "record", po::value<std::string>()->value_name("FILE"), "save the match record to FILE when the match ends, however it ends")(
       "json", po::value<std::string>()->value_name("FILE"), "also write the end-of-run numbers as JSON to FILE")(
       "quiet", "headless: no log lines on stderr")(
-      "debug-perturb", po::value<long long>()->value_name("F"),
-      "debug: add 1e-6 rad/s to one joint velocity on this peer right after frame F (forces one desync)");
+      "debug-perturb", po::value<std::vector<std::string>>()->composing()->value_name("FIELD:EPS:FRAME"),
+      "debug: add EPS to state field FIELD on this peer right after frame FRAME (forces a desync; repeatable; "
+      "kumite-desync fields lists the fields); a bare frame F adds 1e-6 rad/s to fighter 0's first joint velocity")(
+      "dump-dir", po::value<std::string>()->value_name("DIR"),
+      "on every desync write the states of the desynced frame to DIR as text (the joiner also the host's snapshot)")(
+      "status-interval", po::value<int>()->value_name("MS"),
+      "headless: a status line on stderr every MS ms (frame, round trip, input delay, waiting, stalls, desyncs)");
   if (host)
     o.add_options()("port", po::value<int>()->default_value(net::kDefaultPort)->value_name("P"), "UDP port to listen on (0: any free one)")(
         "bind", po::value<std::string>()->default_value("0.0.0.0")->value_name("ADDR"), "local address to listen on")(
         "seed", po::value<unsigned long long>()->default_value(1)->value_name("S"), "seed of the match (planners and AIs)")(
         "distance", po::value<double>()->value_name("M"), "start distance between the fighters in metres (default: params.kv)")(
         "speed", po::value<double>()->value_name("X"), "game speed, 0.12 to 1.0 of real time (default: 0.2 in a window, 1.0 headless)")(
-        "hash-interval", po::value<int>()->default_value(30)->value_name("H"), "frames between hash checks (30 = 1 s of game time)");
+        "hash-interval", po::value<int>()->default_value(30)->value_name("H"), "frames between hash checks (30 = 1 s of game time)")(
+        "debug-no-snapshots", "debug: never send a snapshot, so a desync stays uncorrected (kumite-desync match --no-snapshots)");
   addDataOption(o);
   return o;
 }
@@ -78,6 +87,27 @@ const std::map<std::string, bool>& windowOptions() {
   static const std::map<std::string, bool> options = {{"--size", true},         {"--palette", true}, {"--script", true},
                                                       {"--swap-buttons", false}, {"--mute", false},   {"--no-hud", false}};
   return options;
+}
+
+// --debug-perturb values: FIELD:EPS:FRAME each, or the old bare frame number.
+void perturbOptions(const std::vector<std::string>& values, PeerSessionConfig& c, const Model& model) {
+  for (const std::string& v : values) {
+    if (!v.empty() && v.find(':') == std::string::npos) {
+      long long f = 0;
+      const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), f);
+      if (ec != std::errc() || end != v.data() + v.size() || f < 1 || f > 100'000'000)
+        throw UsageError("--debug-perturb takes FIELD:EPS:FRAME or a frame from 1 on, got '" + v + "'");
+      c.perturb_frame = f;
+      continue;
+    }
+    try {
+      FieldPerturbation fp = parseFieldPerturbation(v, model, true);
+      if (fp.frame < 1) throw std::invalid_argument("the frame must be 1 or later");
+      c.perturbations.push_back(std::move(fp));
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--debug-perturb: ") + e.what());
+    }
+  }
 }
 
 PeerOptions parsePeer(const std::vector<std::string>& args, const po::options_description& opts, bool host, po::variables_map& vm) {
@@ -160,9 +190,18 @@ PeerOptions parsePeer(const std::vector<std::string>& args, const po::options_de
     if (n < 1 || n > 100'000'000) throw UsageError("--frames must be between 1 and 100000000");
     c.stop_frame = static_cast<std::uint32_t>(n);
   }
-  if (vm.count("debug-perturb")) {
-    c.perturb_frame = vm["debug-perturb"].as<long long>();
-    if (c.perturb_frame < 1 || c.perturb_frame > 100'000'000) throw UsageError("--debug-perturb must be a frame from 1 on");
+  if (vm.count("debug-perturb")) perturbOptions(vm["debug-perturb"].as<std::vector<std::string>>(), c, loadModelFrom(vm));
+  if (vm.count("dump-dir")) {
+    c.dump_dir = vm["dump-dir"].as<std::string>();
+    std::error_code ec;
+    std::filesystem::create_directories(c.dump_dir, ec);
+    if (!std::filesystem::is_directory(c.dump_dir)) throw UsageError("--dump-dir: cannot create the folder " + c.dump_dir);
+  }
+  if (host && vm.count("debug-no-snapshots")) c.send_snapshots = false;
+  if (vm.count("status-interval")) {
+    if (!p.headless) throw UsageError("--status-interval is for --headless peers");
+    p.status_interval_ms = vm["status-interval"].as<int>();
+    if (p.status_interval_ms < 10 || p.status_interval_ms > 600000) throw UsageError("--status-interval must be 10 to 600000 ms");
   }
   if (vm.count("record")) c.record_path = vm["record"].as<std::string>();
   if (vm.count("json")) p.json = vm["json"].as<std::string>();
@@ -277,6 +316,7 @@ int runHeadlessPeer(const Model& model, const PeerOptions& p) {
   const char* who = p.config.host ? "host" : "join";
   PeerSession session(model, p.config);
   auto last = std::chrono::steady_clock::now();
+  auto next_status = last;
   while (!session.finished()) {
     sigset_t pending;
     sigpending(&pending);
@@ -289,6 +329,12 @@ int runHeadlessPeer(const Model& model, const PeerOptions& p) {
     session.update(std::chrono::duration<double>(now - last).count());
     last = now;
     printEvents(session, who, p.quiet);
+    if (p.status_interval_ms > 0 && now >= next_status) {
+      next_status = now + std::chrono::milliseconds(p.status_interval_ms);
+      const SessionStatus st = session.status();
+      std::fprintf(stderr, "kumite %s: status frame=%u rtt_ms=%.2f delay=%d waiting=%d stalls=%d desyncs=%d\n", who,
+                   session.current().frame, st.rtt_ms, st.input_delay, st.waiting ? 1 : 0, st.stalls, st.desyncs);
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   printEvents(session, who, p.quiet);

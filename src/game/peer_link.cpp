@@ -198,7 +198,7 @@ void PeerLink::onReceived(const TransportEvent& e, std::vector<LinkEvent>& out) 
   }
   if (const auto* pong = std::get_if<Pong>(&m)) {
     const std::uint64_t now = nowUs();
-    if (pong->sent_us <= now) rtt_.add(static_cast<double>(now - pong->sent_us) / 1000.0);
+    if (pong->sent_us <= now) rtt_.add(static_cast<double>(now - pong->sent_us) / 1000.0, static_cast<double>(now) / 1000.0);
     return;
   }
   if (std::holds_alternative<Hello>(m) || std::holds_alternative<Welcome>(m) || std::holds_alternative<Refuse>(m)) return;
@@ -240,7 +240,7 @@ void PeerLink::onStrangerMessage(PeerId id, Conn& conn, const Message& m, std::v
   if (const auto* ping = std::get_if<Ping>(&m)) sendTo(id, Pong{ping->sequence, ping->sent_us});
   if (const auto* pong = std::get_if<Pong>(&m)) {
     const std::uint64_t now = nowUs();
-    if (pong->sent_us <= now) rtt_.add(static_cast<double>(now - pong->sent_us) / 1000.0);
+    if (pong->sent_us <= now) rtt_.add(static_cast<double>(now - pong->sent_us) / 1000.0, static_cast<double>(now) / 1000.0);
     last_ping_ = {};  // probe again at once: the Welcome waits for these
   }
 }
@@ -269,7 +269,7 @@ void PeerLink::onHostMessage(const Message& m, std::vector<LinkEvent>& out) {
     sendTo(opponent_, Pong{ping->sequence, ping->sent_us});
   } else if (const auto* pong = std::get_if<Pong>(&m)) {
     const std::uint64_t now = nowUs();
-    if (pong->sent_us <= now) rtt_.add(static_cast<double>(now - pong->sent_us) / 1000.0);
+    if (pong->sent_us <= now) rtt_.add(static_cast<double>(now - pong->sent_us) / 1000.0, static_cast<double>(now) / 1000.0);
   } else if (const auto* hello = std::get_if<Hello>(&m)) {
     opponent_hello_ = *hello;
     LinkEvent ev;

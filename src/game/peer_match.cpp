@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <utility>
 
 #include "game/hud_tasks.h"
@@ -74,7 +75,7 @@ PeerMatch::PeerMatch(PeerContext& ctx, const net::LinkEvent& started, const Peer
   ctx_.sum.input_delay_initial = delay_.frames();
   message("match started: " + names_[0] + " (host) against " + names_[1] + ", input delay " + std::to_string(d0) +
           " frames, hash check every " + std::to_string(hashInterval()) + " frames");
-  if (config_.perturb_frame == 0) perturb();
+  perturb();
   takeFinished();
   hashFrame(cur_);
 }
@@ -188,7 +189,7 @@ bool PeerMatch::stepOne() {
   const FrameEvents ev = world_.step(a[0], a[1]);
   prev_ = cur_;
   cur_ = world_.save();
-  if (config_.perturb_frame >= 0 && cur_.frame == static_cast<std::uint64_t>(config_.perturb_frame)) perturb();
+  perturb();
   remember(cur_);
   for (const Hit& h : ev.hits) ctx_.events.push_back(SessionEvent::ofHit(h));
   hashFrame(cur_);
@@ -203,13 +204,26 @@ bool PeerMatch::stepOne() {
   return true;
 }
 
+// The debug drifts due right after this frame (--debug-perturb): the state is changed and
+// reloaded, as if this peer's simulation had computed another value.
 void PeerMatch::perturb() {
-  if (perturbed_) return;
-  perturbed_ = true;
-  cur_.fighters[0].joint_vel[0] += kPerturbation;
-  world_.load(cur_);
-  message("debug: added " + std::to_string(kPerturbation) + " rad/s to fighter 0's first joint velocity at frame " +
-          std::to_string(cur_.frame));
+  bool changed = false;
+  if (!perturbed_ && config_.perturb_frame >= 0 && cur_.frame == static_cast<std::uint64_t>(config_.perturb_frame)) {
+    perturbed_ = true;
+    cur_.fighters[0].joint_vel[0] += kPerturbation;
+    message("debug: added " + std::to_string(kPerturbation) + " rad/s to fighter 0's first joint velocity at frame " +
+            std::to_string(cur_.frame));
+    changed = true;
+  }
+  for (const FieldPerturbation& p : config_.perturbations) {
+    if (p.frame != static_cast<std::int64_t>(cur_.frame)) continue;
+    const StateField f = perturbStateField(cur_, model_, p.key, p.eps);
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "debug: added %g to %s at frame %u (now %.17g)", p.eps, p.key.c_str(), cur_.frame, f.value);
+    message(buf);
+    changed = true;
+  }
+  if (changed) world_.load(cur_);
 }
 
 void PeerMatch::onActions(const net::Actions& a) {

@@ -132,6 +132,7 @@ class PeerMatch {
   void judge();
   void onDesync(const net::HashEvent& ev);
   void logDesync(std::uint32_t frame, const std::string& text);
+  void dumpState(const MatchState& s, const std::string& whose);
   void sendSnapshot(std::uint32_t frame);
   void recordCorrection(std::uint32_t frame, const std::string& how);
   void onHostCorrected(const net::HashEvent& ev);

@@ -9,6 +9,8 @@
 
 #include "game/peer_session_impl.h"
 #include "kumite/sim/hash.h"
+#include "kumite/sim/state_diff.h"
+#include "kumite/sim/state_text.h"
 
 namespace kumite {
 namespace {
@@ -61,7 +63,20 @@ void PeerMatch::onDesync(const net::HashEvent& ev) {
   else text += "; waiting for the host's snapshot";
   logDesync(ev.frame, text);
   ctx_.event(SessionEvent::Kind::DesyncDetected, text, ev.frame);
+  if (const MatchState* s = stateAt(ev.frame)) dumpState(*s, config_.host ? "host" : "join");
   if (config_.host) sendSnapshot(ev.frame);
+}
+
+// --dump-dir: DIR/desync-<frame>-<whose>.txt, the text form (kumite-desync diff reads it).
+void PeerMatch::dumpState(const MatchState& s, const std::string& whose) {
+  if (config_.dump_dir.empty()) return;
+  const std::string path = config_.dump_dir + "/desync-" + std::to_string(s.frame) + "-" + whose + ".txt";
+  try {
+    writeStateText(path, s, model_);
+    message("state of frame " + std::to_string(s.frame) + " written to " + path);
+  } catch (const std::exception& e) {
+    message(std::string("could not write the desync dump: ") + e.what());
+  }
 }
 
 void PeerMatch::logDesync(std::uint32_t frame, const std::string& text) {
@@ -70,6 +85,7 @@ void PeerMatch::logDesync(std::uint32_t frame, const std::string& text) {
 }
 
 void PeerMatch::sendSnapshot(std::uint32_t frame) {
+  if (!config_.send_snapshots) return message("debug: no snapshot sent for frame " + std::to_string(frame) + " (snapshots are off)");
   const MatchState* s = stateAt(frame);
   if (!s) {
     message("cannot correct the desync: the state of frame " + std::to_string(frame) + " is no longer kept");
@@ -129,7 +145,9 @@ void PeerMatch::onSnapshot(const net::Snapshot& snap) {
     return message("ignored the host's snapshot of frame " + std::to_string(snap.frame) + ": this peer is at frame " +
                    std::to_string(cur_.frame));
   ++ctx_.sum.snapshots_received;
-  const std::vector<std::string> diffs = describeDifferences(*mine, s);
+  const std::vector<std::string> diffs = describeDifferences(*mine, s, model_, 4);
+  if (!open_frame_) dumpState(*mine, "join");  // else written when this peer found the desync
+  dumpState(s, "host-snapshot");
   // Replay the confirmed actions since the snapshot's frame on the host's state.
   const std::uint32_t until = cur_.frame;
   world_.load(s);

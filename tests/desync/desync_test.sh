@@ -2,10 +2,10 @@
 # kumite-desync run as a program: its command line, and that its checks can fail. Each case
 # is one ctest test (they run in parallel); every process is bounded by `timeout`; the peers
 # of `match` listen on port 0 on 127.0.0.1 only.
-# Usage: desync_test.sh CASE KUMITE_DESYNC DATA_DIR
+# Usage: desync_test.sh CASE KUMITE_DESYNC DATA_DIR [LIBM_NUDGE]
 #   CASE: cli synctest inject ai-synctest dump-diff preset-<name> no-snapshots verify faults-file
 set -u
-case_name=$1 desync=$2 data=$3
+case_name=$1 desync=$2 data=$3 nudge=${4:-}
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 failures=0
@@ -108,7 +108,13 @@ dump-diff)
 preset-*)
   preset=${case_name#preset-}
   extra=()
-  [[ $preset == cross-build ]] && extra=(--peer-binary "$(dirname "$desync")/kumite" --peer-binary "$(dirname "$desync")/kumite")
+  if [[ $preset == cross-build ]]; then
+    # The joiner with another C library's math (one ulp off glibc's): real floating-point drift
+    # from one build, which every hash check finds and the host's snapshots repair.
+    printf '#!/bin/sh\nLD_PRELOAD=%s exec %s "$@"\n' "$nudge" "$(dirname "$desync")/kumite" >"$scratch/nudged-kumite"
+    chmod +x "$scratch/nudged-kumite"
+    extra=(--peer-binary "$(dirname "$desync")/kumite" --peer-binary "$scratch/nudged-kumite")
+  fi
   run 200 match --preset "$preset" --frames "$(preset_frames "$preset")" --work-dir "$scratch/w" --svg "$scratch/t.svg" \
     --json "$scratch/m.json" "${extra[@]}"
   expect_rc 0 "match --preset $preset"
@@ -116,6 +122,9 @@ preset-*)
   grep -q "<svg" "$scratch/t.svg" || fail "no timeline picture"
   [[ $(json "$scratch/m.json" "d['passed']") == True ]] || fail "JSON passed"
   [[ $(json "$scratch/m.json" "len(d['peers']['host']['timeline']) > 10") == True ]] || fail "JSON holds no timeline"
+  if [[ $preset == cross-build ]]; then
+    [[ $(json "$scratch/m.json" "d['drift']['desyncs'] > 0") == True ]] || fail "the nudged math library made no drift"
+  fi
   ;;
 no-snapshots)
   # The checks can fail: with the host's snapshots off, an injected drift stays uncorrected.

@@ -125,5 +125,5 @@ TEST_CASE("a perturbed joiner is detected at the next hash check and repaired by
   CHECK(js.snapshots_received == 1);
   CHECK(p.host.current() == p.join.current());
   REQUIRE_FALSE(js.desync_log.empty());
-  CHECK_THAT(js.desync_log.back(), Catch::Contains("joint_vel"));
+  CHECK_THAT(js.desync_log.back(), Catch::Contains("angular velocity"));  // the differing fields, by name (state_diff.h)
 }

@@ -124,7 +124,7 @@ perturb)
   [[ $(json_number "$scratch/b-join.json" snapshots_received) == 1 ]] || fail "b: the joiner did not load one snapshot"
   found=$(grep -Eo 'desync at frame [0-9]+' "$scratch/b-join.err" | head -n1 | grep -Eo '[0-9]+$')
   [[ -n $found && $found -gt 40 && $found -le 70 ]] || fail "b: desync not found within 30 frames of frame 40 (at '$found')"
-  grep -q 'differences: .*joint_vel' "$scratch/b-join.err" || fail "b: the joiner did not log which fields differed"
+  grep -Eq 'differences: .*\.vel(\.[xyz])? \(fighter ' "$scratch/b-join.err" || fail "b: the joiner did not log which fields differed"
   ;;
 
 netcond)

@@ -45,6 +45,12 @@ std::string fixed(double v, int digits) {
   return buf;
 }
 
+std::string sig(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
 // Reads "key=value" numbers out of a status line.
 std::optional<double> field(const std::string& line, const std::string& key) {
   const auto at = line.find(" " + key + "=");
@@ -513,9 +519,9 @@ int runMatch(const std::vector<std::string>& args) {
   if (drift.desyncs > 0 || run.script.expect_desyncs) {
     std::cout << "  drift: " << drift.desyncs << " desyncs in " << drift.hash_checks << " hash checks";
     if (!drift.position_mm.empty())
-      std::cout << "; at detection up to " << fixed(percentile(drift.position_mm, 100), 4) << " mm (median "
-                << fixed(percentile(drift.position_mm, 50), 4) << ") and " << fixed(percentile(drift.velocity_mm_s, 100), 3)
-                << " mm/s (median " << fixed(percentile(drift.velocity_mm_s, 50), 3) << ")";
+      std::cout << "; at detection up to " << sig(percentile(drift.position_mm, 100)) << " mm (median "
+                << sig(percentile(drift.position_mm, 50)) << ") and " << sig(percentile(drift.velocity_mm_s, 100))
+                << " mm/s (median " << sig(percentile(drift.velocity_mm_s, 50)) << ")";
     if (!drift.correction_ms.empty())
       std::cout << "; correction latency p50 " << fixed(percentile(drift.correction_ms, 50), 0) << " ms, p90 "
                 << fixed(percentile(drift.correction_ms, 90), 0) << " ms, max " << fixed(percentile(drift.correction_ms, 100), 0) << " ms";

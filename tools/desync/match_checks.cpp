@@ -32,8 +32,14 @@ std::string fixed(double v, int digits) {
 }
 
 constexpr double kDelayRecoveryS = 3.0;
+constexpr double kStartUpS = 2.0, kStartUpMs = 2000;  // stalls beginning in the first 2 s may last 2 s longer
+constexpr double kLingerMs = 3000;  // a peer ending by a fault lingers 1.5 s for its goodbye; a margin on top
 
-// Injected drifts: each must be found at the next hash check (frame ceil(P/H)·H) and repaired.
+// The frame whose hash check finds a drift injected after frame `p`: the next on the H grid,
+// or the last frame (both peers hash the frame they end on).
+std::uint32_t dueCheck(std::uint32_t p, std::uint32_t h, std::uint32_t frames) { return std::min((p + h - 1) / h * h, frames); }
+
+// Injected drifts: each must be found at the next hash check and repaired.
 CheckResult driftsCorrected(const MatchRun& run) {
   CheckResult c{"every injected drift is detected at the next hash check and corrected", true, ""};
   const std::uint32_t h = run.hash_interval;
@@ -42,8 +48,7 @@ CheckResult driftsCorrected(const MatchRun& run) {
   std::string first_problem;
   for (PeerRole r : {PeerRole::Host, PeerRole::Join})
     for (std::uint32_t p : run.script.perturbFrames(r, run.frames)) {
-      const std::uint32_t due = (p + h - 1) / h * h;
-      if (due > run.frames) continue;  // the match ends before the check
+      const std::uint32_t due = dueCheck(p, h, run.frames);
       ++n;
       bool detected = false, corrected = false;
       for (const DesyncEvent& d : run.desyncs)
@@ -74,7 +79,7 @@ CheckResult noUnexpectedDesync(const MatchRun& run) {
   CheckResult c{"no desync the script did not cause", true, ""};
   std::vector<std::uint32_t> due;
   for (PeerRole r : {PeerRole::Host, PeerRole::Join})
-    for (std::uint32_t p : run.script.perturbFrames(r, run.frames)) due.push_back((p + run.hash_interval - 1) / run.hash_interval * run.hash_interval);
+    for (std::uint32_t p : run.script.perturbFrames(r, run.frames)) due.push_back(dueCheck(p, run.hash_interval, run.frames));
   std::vector<std::uint32_t> extra;
   for (const DesyncEvent& d : run.desyncs)
     if (std::find(due.begin(), due.end(), d.frame) == due.end() && std::find(extra.begin(), extra.end(), d.frame) == extra.end())
@@ -116,10 +121,17 @@ CheckResult stallsBounded(const MatchRun& run) {
       const double end = j + 1 < st.size() ? st[j + 1].t : st[j].t;
       s.ms = (end - s.start) * 1000;
       s.allowed = run.stall_bound_ms;
+      // The first frames wait while the input delay rises to what the measured path and the
+      // planner need (one frame per stepped frame): a start-up allowance of its own.
+      if (s.start < kStartUpS) {
+        s.allowed += kStartUpMs;
+        s.during = "at the start";
+      }
       for (const FaultEvent& f : run.faults)
         if (f.done && f.start_t < end + 1 && f.end_t + run.stall_bound_ms / 1000 > s.start) {
-          s.allowed += (f.end_t - f.start_t) * 1000;
-          s.during += (s.during.empty() ? "during " : ", ") + f.what;
+          // A kill leaves the survivor waiting for its timeout (then a goodbye's linger).
+          s.allowed += f.what.rfind("kill", 0) == 0 ? run.timeout_ms + kLingerMs : (f.end_t - f.start_t) * 1000;
+          s.during += (s.during.empty() ? "during " : ", during ") + f.what;
         }
       stalls.push_back(s);
       i = j + 1;
@@ -224,7 +236,7 @@ CheckResult survivorNotices(const MatchRun& run, PeerRole killed) {
     return c;
   }
   const double after = *e.ended_t - kill_t;
-  const double allowed = run.timeout_ms / 1000 + 3.0;  // its timeout, the goodbye's linger, a margin
+  const double allowed = (run.timeout_ms + kLingerMs) / 1000 + 1.0;  // its timeout, the goodbye's linger, a margin
   c.passed = *e.exit_code == 6 && after <= allowed;
   c.figure = "exit " + std::to_string(*e.exit_code) + " (6: ended by a fault) " + fixed(after, 1) + " s after the kill, allowed " +
              fixed(allowed, 1) + " s";
@@ -264,7 +276,7 @@ std::vector<CheckResult> checkRun(const MatchRun& run, const Model& model) {
 
 DriftReport driftReport(const MatchRun& run, const Model& model) {
   DriftReport d;
-  d.hash_checks = static_cast<int>(run.frames / run.hash_interval);
+  d.hash_checks = static_cast<int>(run.frames / run.hash_interval) + 1;  // frame 0 is checked too
   std::map<std::uint32_t, bool> frames;
   for (const DesyncEvent& e : run.desyncs) {
     if (frames.count(e.frame)) continue;

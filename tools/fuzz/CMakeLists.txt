@@ -17,8 +17,8 @@ target_link_libraries(kumite-wire-fuzz PRIVATE kumite_options Eigen3::Eigen)
 target_compile_options(kumite-wire-fuzz PRIVATE ${KUMITE_FUZZ_FLAGS})
 target_link_options(kumite-wire-fuzz PRIVATE ${KUMITE_FUZZ_FLAGS})
 
-# The snapshot state bytes, match records and the data files' parser (issue 12). Each target
-# compiles the decoder's sources itself, for the coverage instrumentation.
+# The snapshot state bytes, match records and the data files' parser (issue 12). The decoders'
+# sources are compiled once, instrumented, into an object library the three targets share.
 set(KUMITE_FUZZ_SRC ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 set(KUMITE_FUZZ_SIM_SOURCES
   ${KUMITE_FUZZ_SRC}/src/sim/action.cpp
@@ -29,15 +29,18 @@ set(KUMITE_FUZZ_SIM_SOURCES
   ${KUMITE_FUZZ_SRC}/src/sim/model.cpp
   ${KUMITE_FUZZ_SRC}/src/sim/state_fields.cpp
   ${KUMITE_FUZZ_SRC}/src/sim/state_validation.cpp)
+add_library(kumite_fuzz_decoders OBJECT ${KUMITE_FUZZ_SIM_SOURCES} ${KUMITE_FUZZ_SRC}/src/game/match_record.cpp)
+target_include_directories(kumite_fuzz_decoders PRIVATE ${KUMITE_FUZZ_SRC}/src ${KUMITE_FUZZ_SRC}/src/sim)
+target_link_libraries(kumite_fuzz_decoders PRIVATE kumite_options Eigen3::Eigen)
+target_compile_options(kumite_fuzz_decoders PRIVATE ${KUMITE_FUZZ_FLAGS})
 foreach(target state record kv)
-  add_executable(kumite-${target}-fuzz ${target}_fuzz.cpp ${KUMITE_FUZZ_SIM_SOURCES})
+  add_executable(kumite-${target}-fuzz ${target}_fuzz.cpp $<TARGET_OBJECTS:kumite_fuzz_decoders>)
   target_include_directories(kumite-${target}-fuzz PRIVATE ${KUMITE_FUZZ_SRC}/src ${KUMITE_FUZZ_SRC}/src/sim)
   target_link_libraries(kumite-${target}-fuzz PRIVATE kumite_options Eigen3::Eigen)
   target_compile_options(kumite-${target}-fuzz PRIVATE ${KUMITE_FUZZ_FLAGS})
   target_link_options(kumite-${target}-fuzz PRIVATE ${KUMITE_FUZZ_FLAGS})
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${target}-corpus-work)
 endforeach()
-target_sources(kumite-record-fuzz PRIVATE ${KUMITE_FUZZ_SRC}/src/game/match_record.cpp)
 
 # libFuzzer writes new inputs into its first corpus folder: give it a scratch one first, so
 # the committed seed corpus stays as generated. For the lead to register:

@@ -26,9 +26,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const kumite::DataError&) {
     }
   };
+  // Each refused lookup throws, and under the sanitizers a throw costs tens of µs: the typed
+  // lookups are tried on the first 32 entries, which keeps an input near a millisecond.
+  int budget = 32;
   for (const auto& s : f.sections()) {
     attempt([&] { (void)f.section(s.type, s.name); });
     for (const auto& e : s.entries) {
+      if (budget-- <= 0) break;
       attempt([&] {
         if (!std::isfinite(f.number(s, e.key))) std::abort();
       });

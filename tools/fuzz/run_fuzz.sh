@@ -31,7 +31,10 @@ for t in "${targets[@]}"; do
   mkdir -p "$work"
   log=$build/tools/fuzz/$t-fuzz.log
   start=$(date +%s)
-  if ! "$build/bin/kumite-$t-fuzz" -runs="$runs" "${time_cap[@]}" -print_final_stats=1 "$work" "$seeds" >"$log" 2>&1; then
+  # Data files are parsed whole: inputs of a few kB find what larger ones do, much faster.
+  max_len=()
+  [[ $t == kv ]] && max_len=(-max_len=4096)
+  if ! "$build/bin/kumite-$t-fuzz" -runs="$runs" "${time_cap[@]}" "${max_len[@]}" -print_final_stats=1 "$work" "$seeds" >"$log" 2>&1; then
     echo "run_fuzz: kumite-$t-fuzz FAILED (log: $log)"
     grep -E "ERROR|SUMMARY|Test unit written|==[0-9]+==" "$log" | head -n 20
     exit 1

@@ -46,12 +46,20 @@ grep -q "mean added delay" "$DIR/out2" || fail "no summary after SIGTERM"
 # every datagram while they last and are counted.
 "$NETCOND" --listen 0 --forward 127.0.0.1 --blackout-at 1 >/dev/null 2>"$DIR/err"
 [ $? -eq 2 ] || fail "--blackout-at without --blackout-for was accepted"
-"$NETCOND" --listen 0 --forward 127.0.0.1:9 --blackout-at 0 --blackout-for 0.8 --duration 1.6 --json "$DIR/b.json" >"$DIR/out3" 2>&1 &
+# Waits (at most 10 s) until FILE holds a line matching REGEX.
+wait_line() {
+  for _ in $(seq 100); do
+    grep -q "$2" "$1" && return 0
+    sleep 0.1
+  done
+  return 1
+}
+"$NETCOND" --listen 0 --forward 127.0.0.1:9 --blackout-at 0 --blackout-for 1 --duration 4 --json "$DIR/b.json" >"$DIR/out3" 2>&1 &
 PID=$!
 PORT=$(listen_port "$DIR/out3") || fail "no listening line: $(cat "$DIR/out3")"
-sleep 0.3
+wait_line "$DIR/out3" "blackout starts" || fail "no blackout start: $(cat "$DIR/out3")"
 for i in 1 2 3; do echo "dark $i" >"/dev/udp/127.0.0.1/$PORT"; done
-sleep 0.9
+wait_line "$DIR/out3" "blackout ends" || fail "no blackout end: $(cat "$DIR/out3")"
 for i in 1 2; do echo "light $i" >"/dev/udp/127.0.0.1/$PORT"; done
 wait $PID || fail "blackout run exited $?"
 grep -q "blackout starts at" "$DIR/out3" || fail "no blackout start line: $(cat "$DIR/out3")"
@@ -62,12 +70,13 @@ grep -q '"blackouts": 1' "$DIR/b.json" || fail "JSON blackouts: $(cat "$DIR/b.js
 PID=$!
 PORT=$(listen_port "$DIR/out4") || fail "no listening line"
 kill -USR1 $PID
-sleep 0.3
+wait_line "$DIR/out4" "blackout starts" || fail "SIGUSR1 started no blackout: $(cat "$DIR/out4")"
 echo "dark" >"/dev/udp/127.0.0.1/$PORT"
-kill -USR2 $PID
 sleep 0.3
+kill -USR2 $PID
+wait_line "$DIR/out4" "blackout ends" || fail "SIGUSR2 ended no blackout: $(cat "$DIR/out4")"
 echo "light" >"/dev/udp/127.0.0.1/$PORT"
-sleep 0.2
+sleep 0.3
 kill -TERM $PID
 wait $PID || fail "signalled blackout run exited $?"
 grep -q "blackout starts at .* (SIGUSR1)" "$DIR/out4" || fail "SIGUSR1 did not start a blackout: $(cat "$DIR/out4")"

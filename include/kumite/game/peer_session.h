@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "kumite/game/session.h"
+#include "kumite/sim/state_fields.h"
 
 namespace kumite {
 
@@ -37,6 +38,9 @@ struct PeerSessionConfig {
   int timeout_ms = 5000;               ///< a silent opponent is lost after this long
   std::uint32_t stop_frame = 0;        ///< end the match after this frame (0: play until it is over)
   std::int64_t perturb_frame = -1;     ///< debug: add ε to one joint velocity right after this frame
+  std::vector<FieldPerturbation> perturbations;  ///< debug: add EPS to FIELD right after FRAME, each (--debug-perturb)
+  std::string dump_dir;                ///< on a desync, write the states of the desynced frame here as text (empty: nowhere)
+  bool send_snapshots = true;          ///< host, debug: false leaves every desync uncorrected (kumite-desync --no-snapshots)
   std::string record_path;             ///< where the match record is saved at the end (empty: nowhere)
 };
 
