@@ -39,6 +39,14 @@ constexpr double kLingerMs = 3000;  // a peer ending by a fault lingers 1.5 s fo
 // or the last frame (both peers hash the frame they end on).
 std::uint32_t dueCheck(std::uint32_t p, std::uint32_t h, std::uint32_t frames) { return std::min((p + h - 1) / h * h, frames); }
 
+// The last frame played: --frames, or earlier when the match was won (or a peer ended it).
+std::uint32_t lastFrame(const MatchRun& run) {
+  std::uint32_t last = run.frames;
+  for (const PeerEnd& e : run.ends)
+    if (e.final_frame) last = std::min(last, *e.final_frame);
+  return last;
+}
+
 // Injected drifts: each must be found at the next hash check and repaired.
 CheckResult driftsCorrected(const MatchRun& run) {
   CheckResult c{"every injected drift is detected at the next hash check and corrected", true, ""};
@@ -47,8 +55,8 @@ CheckResult driftsCorrected(const MatchRun& run) {
   std::vector<double> ms;
   std::string first_problem;
   for (PeerRole r : {PeerRole::Host, PeerRole::Join})
-    for (std::uint32_t p : run.script.perturbFrames(r, run.frames)) {
-      const std::uint32_t due = dueCheck(p, h, run.frames);
+    for (std::uint32_t p : run.script.perturbFrames(r, lastFrame(run))) {
+      const std::uint32_t due = dueCheck(p, h, lastFrame(run));
       ++n;
       bool detected = false, corrected = false;
       for (const DesyncEvent& d : run.desyncs)
@@ -79,7 +87,7 @@ CheckResult noUnexpectedDesync(const MatchRun& run) {
   CheckResult c{"no desync the script did not cause", true, ""};
   std::vector<std::uint32_t> due;
   for (PeerRole r : {PeerRole::Host, PeerRole::Join})
-    for (std::uint32_t p : run.script.perturbFrames(r, run.frames)) due.push_back(dueCheck(p, run.hash_interval, run.frames));
+    for (std::uint32_t p : run.script.perturbFrames(r, lastFrame(run))) due.push_back(dueCheck(p, run.hash_interval, lastFrame(run)));
   std::vector<std::uint32_t> extra;
   for (const DesyncEvent& d : run.desyncs)
     if (std::find(due.begin(), due.end(), d.frame) == due.end() && std::find(extra.begin(), extra.end(), d.frame) == extra.end())
