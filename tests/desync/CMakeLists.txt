@@ -2,6 +2,7 @@
 # and kumite-desync itself run as a program (desync_test.sh, one ctest test per case).
 add_executable(desync_tests state_tools_test.cpp corpus_test.cpp)
 target_link_libraries(desync_tests PRIVATE kumite_test_support kumite_peer)
+target_include_directories(desync_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # game/match_record.h
 catch_discover_tests(desync_tests TEST_PREFIX "desync: ")
 
 foreach(case cli synctest ai-synctest inject dump-diff no-snapshots verify
