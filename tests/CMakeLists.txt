@@ -1,6 +1,11 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
+# No router discovery and no STUN in any test (see no_discovery.cmake): set once, for every
+# test ctest runs from the top build folder or from tests/.
+set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/no_discovery.cmake)
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/no_discovery.cmake)
+
 add_library(kumite_test_support STATIC test_main.cpp support.cpp)
 target_link_libraries(kumite_test_support PUBLIC Catch2::Catch2 kumite_sim)
 
@@ -34,21 +39,21 @@ add_test(NAME "app: the .deb package" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/a
 set_tests_properties("app: the .deb package" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 add_subdirectory(net)
+add_subdirectory(nat)
 add_subdirectory(game)
 add_subdirectory(desync)
 add_subdirectory(stream)
+add_subdirectory(replay)
 add_subdirectory(redis)
 add_test(NAME "netcond: command line" COMMAND bash ${PROJECT_SOURCE_DIR}/tools/netcond/cli_test.sh $<TARGET_FILE:kumite-netcond>)
 add_test(NAME "bench: kumite-bench command line" COMMAND bash ${PROJECT_SOURCE_DIR}/tools/bench/cli_test.sh $<TARGET_FILE:kumite-bench>)
 # The decoders' libFuzzer targets need clang: the script builds them in their own folder
 # with clang++-14 and runs a fixed number of inputs of each over its seed corpus (the wire
-# format, the snapshot state bytes, match records, the data files' parser).
+# format, the match stream entries, the snapshot state bytes, match records, the data files'
+# parser). The long campaign is tools/fuzz/run_fuzz.sh's (README, "Fuzzing the decoders").
 add_test(NAME "fuzz: every decoder, 20000 inputs each"
          COMMAND bash ${PROJECT_SOURCE_DIR}/tools/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/fuzz-build 20000)
 set_tests_properties("fuzz: every decoder, 20000 inputs each" PROPERTIES TIMEOUT 900)
-add_test(NAME "fuzz: match stream decoder, 20000 inputs"
-         COMMAND bash ${PROJECT_SOURCE_DIR}/tools/fuzz/run_stream_fuzz.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/fuzz-build-stream 20000)
-set_tests_properties("fuzz: match stream decoder, 20000 inputs" PROPERTIES TIMEOUT 600)
 if(KUMITE_BUILD_CLIENT)
   add_subdirectory(client)
 endif()

@@ -24,12 +24,15 @@ add_library(kumite_client STATIC
   hit_sound.cpp
   hud.cpp
   input_event.cpp
+  instant_replay_mode.cpp
   interpolate.cpp
   key_bindings.cpp
   menu.cpp
   menu_window.cpp
   palette.cpp
   picking.cpp
+  replay_mode.cpp
+  replay_window.cpp
   scene_renderer.cpp
   screenshot.cpp
   script.cpp
@@ -37,5 +40,5 @@ add_library(kumite_client STATIC
   settings_file.cpp)
 # Headers are included as "client/...": kumite_internal gives the src/ root, privately.
 target_link_libraries(kumite_client
-  PUBLIC kumite_sim kumite_game kumite_command_line sfml-graphics sfml-window sfml-system sfml-audio
+  PUBLIC kumite_sim kumite_game kumite_replay kumite_command_line sfml-graphics sfml-window sfml-system sfml-audio
   PRIVATE kumite_internal OpenGL::GL X11::X11 Fontconfig::Fontconfig)

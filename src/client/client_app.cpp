@@ -120,6 +120,7 @@ void ClientApp::input(const InputEvent& original) {
     window_.setView(sf::View(sf::FloatRect(0, 0, float(e.x), float(e.y))));
     if (!fullscreen_ && e.x >= 320 && e.y >= 320) windowed_size_ = {unsigned(e.x), unsigned(e.y)};
   }
+  if (mode_ && e.kind != InputKind::Resized && e.kind != InputKind::Closed && mode_->handle(e, controls_.viewport())) return;
   controls_.handle(e);
 }
 
@@ -153,7 +154,9 @@ void ClientApp::refreshView(double blend) {
   // chest height, so both stay in view as the camera turns.
   Eigen::Vector3d pivot = mine + 0.35 * (theirs - mine);
   pivot.z() = 1.2;
-  camera_.follow(pivot, view_.fighterFrame(me).linear().col(0));
+  Eigen::Vector3d forward = view_.fighterFrame(me).linear().col(0);
+  if (mode_) mode_->placeCamera(pivot, forward);
+  camera_.follow(pivot, forward);
 }
 
 void ClientApp::drainSessionEvents(double wall_now) {
@@ -190,18 +193,21 @@ void ClientApp::drainSessionEvents(double wall_now) {
 }
 
 void ClientApp::report() const {
-  const auto tasks = session_.tasks()[static_cast<std::size_t>(session_.localFighter())];
+  const auto all = session_.tasks();
+  const int me = session_.localFighter();
+  const auto& tasks = all[static_cast<std::size_t>(me)];
+  const auto& theirs = all[static_cast<std::size_t>(1 - me)];
   const OrbitAngles& a = camera_.angles();
   const MatchState& s = session_.current();
-  const int me = session_.localFighter();
   std::printf(
       "script frame=%u left=%s right=%s rail=%g yaw=%.1f pitch=%.1f distance=%.2f view=%s speed=%.2f paused=%d help=%d "
-      "overlay=%d muted=%d score=%d:%d result=%s fullscreen=%d window=%ux%u\n",
+      "overlay=%d muted=%d score=%d:%d result=%s opponent_left=%s opponent_right=%s watching=%d fullscreen=%d window=%ux%u%s\n",
       s.frame, taskWord(tasks[0]).c_str(), taskWord(tasks[1]).c_str(), controls_.rail(), a.yaw * 180 / std::numbers::pi,
       a.pitch * 180 / std::numbers::pi, a.distance, viewName(camera_.view()), session_.gameSpeed(), session_.paused() ? 1 : 0,
       controls_.ui().help ? 1 : 0, controls_.ui().overlay ? 1 : 0, controls_.ui().muted ? 1 : 0,
       s.fighters[static_cast<std::size_t>(me)].score, s.fighters[static_cast<std::size_t>(1 - me)].score, resultName(s.result),
-      fullscreen_ ? 1 : 0, window_.getSize().x, window_.getSize().y);
+      taskWord(theirs[0]).c_str(), taskWord(theirs[1]).c_str(), session_.status().spectators, fullscreen_ ? 1 : 0,
+      window_.getSize().x, window_.getSize().y, mode_ ? mode_->reportFields().c_str() : "");
   std::fflush(stdout);
 }
 
@@ -226,7 +232,7 @@ void ClientApp::runCommand(const ScriptCommand& c) {
 void ClientApp::advanceScriptClock(double idle_frames) {
   idle_frames_ += idle_frames;
   const auto clock = static_cast<std::uint32_t>(session_.current().frame + static_cast<std::uint32_t>(idle_frames_));
-  script_clock_ = std::max(script_clock_, clock);
+  script_clock_ = std::max(script_clock_, mode_ ? mode_->scriptClock(clock) : clock);
 }
 
 void ClientApp::runScript() {
@@ -257,13 +263,23 @@ void ClientApp::render() {
   const int me = session_.localFighter();
   const auto tasks = session_.tasks();
   const MatchState& cur = session_.current();
-  const BoneGlows glows =
-      boneGlows(model_, cur, tasks, me, framesForWallTime(kHitGlowSeconds, session_.gameSpeed(), model_.paper.dt));
+  const SessionStatus status = session_.status();
+  const std::uint32_t glow_frames = framesForWallTime(kHitGlowSeconds, session_.gameSpeed(), model_.paper.dt);
+  BoneGlows glows = boneGlows(model_, cur, tasks, me, glow_frames);
+  if (status.spectating) {
+    // A spectator sees both players' highlights: the other side's, merged (the stronger glow wins).
+    const BoneGlows other = boneGlows(model_, cur, tasks, 1 - me, glow_frames);
+    for (std::size_t f = 0; f < 2; ++f)
+      for (std::size_t b = 0; b < glows[f].size() && b < other[f].size(); ++b) glows[f][b] = std::max(glows[f][b], other[f][b]);
+  }
 
   SceneInput scene{view_, me, camera_, vp, palette_, glows, {}, effects_, std::nullopt};
-  for (int h = 0; h < 2; ++h) {
-    const Task& t = tasks[static_cast<std::size_t>(me)][static_cast<std::size_t>(h)];
-    if (t.kind == TaskKind::Move) scene.move_lines.push_back({view_.handPosition(me, h), t.position});
+  for (int f = 0; f < 2; ++f) {
+    if (f != me && !status.spectating) continue;  // a player sees only its own move targets
+    for (int h = 0; h < 2; ++h) {
+      const Task& t = tasks[static_cast<std::size_t>(f)][static_cast<std::size_t>(h)];
+      if (t.kind == TaskKind::Move) scene.move_lines.push_back({view_.handPosition(f, h), t.position});
+    }
   }
   if (const auto& d = controls_.drag(); d && (d->moved || !d->grabbed))
     scene.move_lines.push_back({view_.handPosition(me, d->hand), d->target});
@@ -287,7 +303,8 @@ void ClientApp::render() {
   hud.muted = controls_.ui().muted;
   hud.sound = sounds_.available();
   hud.swap_buttons = options_.swap_buttons;
-  hud.status = session_.status();
+  hud.status = status;
+  hud.tasks = tasks;
   hud.timing = timing_;
   hud.flash = effects_.flash();
   for (const Popup& p : effects_.popups())
@@ -299,6 +316,7 @@ void ClientApp::render() {
   window_.pushGLStates();
   window_.setView(sf::View(sf::FloatRect(0, 0, float(vp.width), float(vp.height))));
   hud_.draw(window_, hud);
+  if (mode_) mode_->draw(window_, vp);
   window_.popGLStates();
 }
 
@@ -313,15 +331,25 @@ void ClientApp::pollWindow(bool player_input) {
   }
 }
 
-int ClientApp::play() {
+int ClientApp::play(const std::function<bool()>& done) {
   advanceScriptClock(0);
   sf::Clock clock;
   while (window_.isOpen() && !controls_.ui().quit) {
+    if (done && done()) {
+      refreshView(1);
+      if (!options_.screenshot.empty()) {
+        render();
+        if (!screenshot(options_.screenshot)) failed_ = true;
+        window_.display();
+      }
+      break;
+    }
     const double dt = std::min(kMaxFrameSeconds, double(clock.restart().asSeconds()));
     wall_ += dt;
     pollWindow(true);
     runScript();
     controls_.update(dt);
+    if (mode_) mode_->tick(dt);
     const bool still = session_.paused() || session_.current().result != MatchResult::Running;
     session_.update(dt);
     advanceScriptClock(still ? dt * session_.gameSpeed() / model_.paper.dt : 0);
@@ -341,7 +369,7 @@ int ClientApp::play() {
 }
 
 int ClientApp::runFrames(long long frames) {
-  if (!stepper_) throw std::logic_error("runFrames needs a LocalSession");
+  if (!stepper_ && !mode_) throw std::logic_error("runFrames needs a LocalSession or a mode that drives the match");
   advanceScriptClock(0);
   for (long long i = 0;; ++i) {
     pollWindow(false);
@@ -353,10 +381,13 @@ int ClientApp::runFrames(long long frames) {
     const double dt = model_.paper.dt / std::max(0.01, session_.gameSpeed());
     wall_ += dt;
     controls_.update(dt);
-    if (!session_.paused() && session_.current().result == MatchResult::Running)
+    if (mode_ && mode_->drive(dt)) {
+      // the mode moved the match (a replay)
+    } else if (stepper_ && !session_.paused() && session_.current().result == MatchResult::Running) {
       stepper_->stepBlocking();
-    else
+    } else {
       idle_frames_ += 1;
+    }
     advanceScriptClock(0);
     drainSessionEvents(wall_);
     effects_.update(dt);

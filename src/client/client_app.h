@@ -8,6 +8,7 @@
 // run). A --script runs in either, its commands firing when the match reaches their frame.
 
 #include <SFML/Graphics/RenderWindow.hpp>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,6 +23,7 @@
 #include "client/picking.h"
 #include "client/scene_renderer.h"
 #include "client/script.h"
+#include "client/window_mode.h"
 #include "kumite/game/local_session.h"
 
 namespace kumite::client {
@@ -39,11 +41,14 @@ class ClientApp {
   ClientApp(const ClientApp&) = delete;
   ClientApp& operator=(const ClientApp&) = delete;
 
-  /// Plays in real time until the window closes or the player quits; returns the exit code.
-  int play();
+  /// Plays in real time until the window closes, the player quits or `done` (if given) says
+  /// so, in which case the --screenshot is written first; returns the exit code.
+  int play(const std::function<bool()>& done = {});
   /// Steps `frames` frames deterministically (paused or finished frames count without
   /// stepping), runs the script, writes the --screenshot; returns the exit code.
   int runFrames(long long frames);
+  /// Adds a mode (replay timeline, instant replay; it outlives the window), or none.
+  void setMode(WindowMode* mode) { mode_ = mode; }
 
  private:
   void openWindow(bool fullscreen);  // (re)creates the window: at start and on F11
@@ -62,6 +67,7 @@ class ClientApp {
 
   Session& session_;
   LocalSession* stepper_;
+  WindowMode* mode_ = nullptr;
   const Model& model_;
   ClientOptions options_;
   Palette palette_;

@@ -41,13 +41,15 @@ struct ClientOptions {
   std::optional<long long> frames;  ///< step this many frames deterministically, then exit
   std::string script;               ///< synthetic input events (empty: none)
   std::uint32_t script_start = 0;   ///< --script-start: the script's frame that is this run's frame 0
+  std::string record;               ///< also save the match record here (empty: only the replays folder)
+  bool replay_hits = false;         ///< an instant replay after each of the player's scoring hits
   std::optional<std::string> data;  ///< --data DIR
   std::string help_text;            ///< the option list, for --help
 };
 
 /// Parses `args` (the command line without the program name) over the settings file
 /// `settings` (settings_file.h; none when empty or missing): the command line wins. Throws
-/// app::UsageError for unknown options and values out of range, with a message naming the
+/// UsageError for unknown options and values out of range, with a message naming the
 /// option and, for the file's, the file.
 ClientOptions parseClientOptions(const std::vector<std::string>& args, const std::filesystem::path& settings = {});
 

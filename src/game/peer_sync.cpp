@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "game/hud_tasks.h"
 #include "game/peer_session_impl.h"
 #include "kumite/sim/hash.h"
 #include "kumite/sim/state_diff.h"
@@ -64,7 +65,10 @@ void PeerMatch::onDesync(const net::HashEvent& ev) {
   logDesync(ev.frame, text);
   ctx_.event(SessionEvent::Kind::DesyncDetected, text, ev.frame);
   if (const MatchState* s = stateAt(ev.frame)) dumpState(*s, config_.host ? "host" : "join");
-  if (config_.host) sendSnapshot(ev.frame);
+  if (config_.host) {
+    sendSnapshot(ev.frame);
+    ctx_.hub->desync({ev.frame, text.substr(0, kMaxStreamTextBytes)}, ctx_.nowS());
+  }
 }
 
 // --dump-dir: DIR/desync-<frame>-<whose>.txt, the text form (kumite-desync diff reads it).
@@ -95,6 +99,7 @@ void PeerMatch::sendSnapshot(std::uint32_t frame) {
   snap.frame = frame;
   snap.state = s->toBytes(model_);
   if (link_.send(snap)) ++ctx_.sum.snapshots_sent;
+  keepInRecord(*s);
 }
 
 void PeerMatch::recordCorrection(std::uint32_t frame, const std::string& how) {
@@ -154,6 +159,7 @@ void PeerMatch::onSnapshot(const net::Snapshot& snap) {
   prev_ = s;
   MatchState now = s;
   remember(now);
+  keepInRecord(s);
   for (std::uint32_t f = snap.frame; f < until; ++f) {
     const auto& a = finished_.at(f).actions;
     if (!world_.step(a[0], a[1]).stepped) break;
@@ -256,6 +262,7 @@ void PeerMatch::finish(RecordEnd kind, const std::string& reason, bool agreed, S
   fillSummary();
   ctx_.event(event_kind, reason, cur_.frame);
   saveRecord();
+  ctx_.hub->end(endOf(cur_, model_, kind, agreed, reason.substr(0, kMaxStreamTextBytes)), ctx_.nowS());
 }
 
 void PeerMatch::fillSummary() {
@@ -290,7 +297,18 @@ void PeerMatch::saveRecord() {
   r.names = names_;
   r.input_delay = welcome_.input_delay;
   r.hash_interval = welcome_.hash_interval;
-  for (std::uint32_t f = 0; f < cur_.frame && f < finished_.size(); ++f) r.actions.push_back(finished_[f].actions);
+  std::vector<std::array<FighterTasks, 2>> tasks;  // both players' HUD tasks, for the replay's HUDs
+  for (std::uint32_t f = 0; f < cur_.frame && f < finished_.size(); ++f) {
+    r.actions.push_back(finished_[f].actions);
+    auto& t = tasks.emplace_back();
+    for (std::size_t i = 0; i < 2; ++i) {
+      try {
+        t[i] = decodeHudTasks(finished_[f].hud[i]);
+      } catch (const DecodeError&) {
+        t[i] = {};  // the opponent's summary did not decode: shown as guard
+      }
+    }
+  }
   for (const net::HashEvent& ev : hashes_.history())
     r.checks.push_back({ev.frame, ev.own, ev.peer, static_cast<std::uint8_t>(ev.kind)});
   r.desyncs = desyncs_;
@@ -302,7 +320,7 @@ void PeerMatch::saveRecord() {
   r.agreed = ctx_.sum.agreed;
   r.reason = ctx_.sum.reason;
   try {
-    r.save(config_.record_path);
+    kumite::saveRecord(config_.record_path, recordOfNetworkMatch(model_, r, keyframes_, tasks));  // version 2, atomically
     message("match record saved to " + config_.record_path);
   } catch (const std::exception& e) {
     message(std::string("could not save the match record: ") + e.what());

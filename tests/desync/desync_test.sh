@@ -141,18 +141,48 @@ verify)
   run 60 verify "$scratch/w/join.kmr" --json "$scratch/v.json"
   expect_rc 0 "verify of the joiner's record"
   has "verified" "verify"
-  # A record whose actions were changed after the fact must disagree at its first check after.
+  [[ $(json "$scratch/v.json" "d['passed'] and d['hashes_checked'] > 0") == True ]] || fail "verify JSON"
+  # The host's record holds the drift injected on the host at frame 100: the re-simulation
+  # disagrees there, and the players logged that desync.
+  run 60 verify "$scratch/w/host.kmr"
+  expect_rc 0 "verify of the host's record"
+  has "a desync the players logged" "verify explains the host's drift"
+  head -c 200 "$scratch/w/host.kmr" >"$scratch/cut.kmr"
+  run 60 verify "$scratch/cut.kmr"
+  expect_rc 3 "verify of a truncated record"
+  # A record whose actions were changed after the fact (its checksum made to match again)
+  # must disagree at its first hash check after the change.
   python3 - "$scratch/w/host.kmr" "$scratch/bad.kmr" <<'PY'
-import sys
+import struct, sys
 b = bytearray(open(sys.argv[1], 'rb').read())
-# header: magic 4, version 2, hashes 8+8, seed 8, distance 8, local 1, two names (u16 + bytes), delay 1, interval 2
-p = 4 + 2 + 8 + 8 + 8 + 8 + 1
-for _ in range(2):
-    n = b[p] | b[p + 1] << 8
-    p += 2 + n
-p += 1 + 2 + 4          # delay, interval, frame count
-p += 34 * 2 * 10         # frame 10
-b[p] ^= 0x40             # fighter 0's first target
+# record_file.h: magic 4, version 2, program text (u16 + bytes), model hash 8, recorder 1, entries u32
+assert b[:4] == b'KMRC' and struct.unpack_from('<H', b, 4)[0] == 2
+p = 6
+p += 2 + struct.unpack_from('<H', b, p)[0] + 8 + 1
+n = struct.unpack_from('<I', b, p)[0]
+p += 4
+target = 10
+for _ in range(n):
+    size = struct.unpack_from('<I', b, p)[0]
+    e = p + 4
+    p = e + size
+    if b[e] != 3:  # match_stream.h: Frames = 3, first_frame u32, count u16, then the frames
+        continue
+    first, count = struct.unpack_from('<IH', b, e + 1)
+    if not first <= target < first + count:
+        continue
+    q = e + 7
+    for f in range(first, target):
+        q += 68                      # both fighters' actions
+        q += 1 + (120 if b[q] else 0)  # the tasks, when they changed
+    b[q] ^= 0x40                     # fighter 0's first target
+    break
+else:
+    sys.exit('no Frames entry holds frame %d' % target)
+h = 0xcbf29ce484222325               # FNV-1a 64 of every byte before the checksum
+for c in b[:-8]:
+    h = ((h ^ c) * 0x100000001b3) & 0xffffffffffffffff
+struct.pack_into('<Q', b, len(b) - 8, h)
 open(sys.argv[2], 'wb').write(b)
 PY
   run 60 verify "$scratch/bad.kmr"

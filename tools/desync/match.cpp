@@ -115,8 +115,10 @@ class Runner {
                                  std::to_string(o_.generations), std::string("--threads"), std::to_string(o_.threads),
                                  std::string("--name"), who, std::string("--frames"), std::to_string(o_.frames),
                                  std::string("--timeout-ms"), std::to_string(o_.timeout_ms), std::string("--status-interval"),
-                                 std::string("100")})
+                                 std::string("100"), std::string("--stun"), std::string("none")})
       a.push_back(x);
+    // Nothing leaves the machine: no STUN server, and the host asks no router for a mapping.
+    if (r == PeerRole::Host) a.push_back("--no-port-mapping");
     run_.ends[static_cast<std::size_t>(r)].json_path = (fs::path(o_.work_dir) / (who + ".json")).string();
     run_.ends[static_cast<std::size_t>(r)].record_path = (fs::path(o_.work_dir) / (who + ".kmr")).string();
     for (const std::string& x : {std::string("--json"), run_.ends[static_cast<std::size_t>(r)].json_path, std::string("--record"),
@@ -222,6 +224,7 @@ class Runner {
       run_.started = true;
     }
     const double at = sinceStart(l.at);
+    if (!end.lost_t && t.find("the opponent stopped answering") != std::string::npos) end.lost_t = at;
     if (t.find(": status ") != std::string::npos) {
       StatusSample s;
       s.t = at;

@@ -126,7 +126,9 @@ CheckResult stallsBounded(const MatchRun& run) {
       Stall s;
       s.peer = r;
       s.start = i > 0 ? st[i - 1].t : st[i].t;
-      const double end = j + 1 < st.size() ? st[j + 1].t : st[j].t;
+      double end = j + 1 < st.size() ? st[j + 1].t : st[j].t;
+      // A survivor stops waiting when it notices the lost opponent (then it says goodbye and ends).
+      if (const auto& lost = run.ends[static_cast<std::size_t>(r)].lost_t; lost && *lost > st[i].t) end = std::min(end, *lost);
       s.ms = (end - s.start) * 1000;
       s.allowed = run.stall_bound_ms;
       // The first frames wait while the input delay rises to what the measured path and the
@@ -220,7 +222,7 @@ CheckResult recordsVerify(const MatchRun& run, const Model& model, const std::ve
     const PeerEnd& e = run.ends[static_cast<std::size_t>(r)];
     std::string verdict;
     try {
-      const RecordVerdict v = verifyRecord(MatchRecord::load(e.record_path), model);
+      const RecordVerdict v = verifyMatchRecord(loadRecord(e.record_path), model);
       c.passed &= v.passed;
       verdict = (v.passed ? "" : "FAILED: ") + v.summary;
     } catch (const std::exception& ex) {
@@ -243,11 +245,18 @@ CheckResult survivorNotices(const MatchRun& run, PeerRole killed) {
     c.figure = "it did not end";
     return c;
   }
-  const double after = *e.ended_t - kill_t;
-  const double allowed = (run.timeout_ms + kLingerMs) / 1000 + 1.0;  // its timeout, the goodbye's linger, a margin
-  c.passed = *e.exit_code == 6 && after <= allowed;
-  c.figure = "exit " + std::to_string(*e.exit_code) + " (6: ended by a fault) " + fixed(after, 1) + " s after the kill, allowed " +
-             fixed(allowed, 1) + " s";
+  if (!e.lost_t) {
+    c.figure = "it ended (exit " + std::to_string(*e.exit_code) + ") without logging that the opponent stopped answering";
+    return c;
+  }
+  // Noticed: its timeout of silence, plus a margin for a loaded machine. Ended: the goodbye's
+  // linger after that, and the record and report written.
+  const double noticed = *e.lost_t - kill_t, allowed = run.timeout_ms / 1000 + 1.5;
+  const double ended = *e.ended_t - *e.lost_t, allowed_end = kLingerMs / 1000 + 2.0;
+  c.passed = *e.exit_code == 6 && noticed <= allowed && ended <= allowed_end;
+  c.figure = "noticed " + fixed(noticed, 1) + " s after the kill (timeout " + fixed(run.timeout_ms / 1000, 1) + " s, allowed " +
+             fixed(allowed, 1) + " s), exit " + std::to_string(*e.exit_code) + " (6: ended by a fault) " + fixed(ended, 1) +
+             " s after that (allowed " + fixed(allowed_end, 1) + " s)";
   return c;
 }
 

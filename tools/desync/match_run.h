@@ -50,6 +50,7 @@ struct PeerEnd {
   std::string final_line;
   std::string record_path, json_path;
   std::optional<double> ended_t;  ///< when the process exited, s since the match started
+  std::optional<double> lost_t;   ///< when it logged that the opponent stopped answering
   std::string last_stderr;        ///< the last lines it wrote, for a failure report
 };
 

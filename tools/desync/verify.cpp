@@ -2,107 +2,109 @@
 
 #include "verify.h"
 
+#include <cstdio>
 #include <iostream>
-#include <map>
 #include <set>
 
 #include "common.h"
-#include "kumite/sim/hash.h"
-#include "kumite/sim/world.h"
 
 namespace po = boost::program_options;
 
 namespace kumite::desync {
 
-RecordVerdict verifyRecord(const MatchRecord& r, const Model& model) {
+RecordVerdict verifyMatchRecord(const Record& record, const Model& model, const VerifyProgress& progress) {
   RecordVerdict v;
-  v.desyncs_recorded = static_cast<int>(r.desyncs.size());
-  if (r.model_hash != model.hash()) {
-    v.summary = "the record was made with another model (model hash " + hashHex(r.model_hash) + ", this data " + hashHex(model.hash()) +
-                "): use --data";
+  v.report = verifyRecord(model, record, progress);
+  const VerifyReport& r = v.report;
+  if (!r.error.empty()) {
+    v.summary = "cannot follow the record: " + r.error;
     return v;
   }
-  // The host's hash of each checked frame (the last one recorded wins: a joiner re-sends its
-  // hashes after a repair, and the host's never change).
-  std::map<std::uint32_t, std::uint64_t> canonical;
-  for (const MatchRecord::Check& c : r.checks) canonical[c.frame] = r.local_fighter == 0 ? c.own : c.peer;
-  v.checks = static_cast<int>(canonical.size());
-  std::set<std::uint32_t> desync_frames;
-  for (const MatchRecord::Desync& d : r.desyncs) desync_frames.insert(d.frame);
-
-  World w(model);
-  MatchState s = initialState(model, r.start_distance);
-  w.load(s);
-  auto judge = [&](std::uint32_t frame, const MatchState& st) {
-    const auto it = canonical.find(frame);
-    if (it == canonical.end()) return true;
-    if (st.hash(model) == it->second) {
-      ++v.checks_verified;
-      return true;
+  // A disagreement the re-simulation finds at frame X is one the players saw when they logged
+  // a desync at X, or at the first hash check after X (a snapshot of a drifted state taken
+  // between two checks shows the drift before the players' next check does).
+  std::set<std::uint32_t> logged;
+  for (const StreamEntry& e : record.entries)
+    if (const auto* d = std::get_if<StreamDesync>(&e)) logged.insert(d->frame);
+  v.desyncs_recorded = static_cast<int>(logged.size());
+  const std::uint32_t interval = record.header().hash_interval;
+  for (std::uint32_t x : r.disagreement_frames) {
+    const auto it = logged.lower_bound(x);
+    if (it != logged.end() && *it - x < interval) {
+      ++v.explained;
+    } else if (!v.first_unexplained) {
+      v.first_unexplained = x;
     }
-    v.first_disagreement = frame;
-    v.explained = desync_frames.count(frame) > 0;
-    return false;
-  };
-  bool ok = judge(0, s);
-  for (std::size_t f = 0; ok && f < r.actions.size(); ++f) {
-    if (!w.step(r.actions[f][0], r.actions[f][1]).stepped) break;
-    s = w.save();
-    ++v.frames;
-    ok = judge(s.frame, s);
   }
-  if (ok) {
-    v.final_verified = s.frame == r.final_frame && s.hash(model) == r.final_hash;
-    v.passed = v.final_verified;
-    v.summary = v.final_verified ? "verified: " + std::to_string(v.checks_verified) + " hash checks and the final hash (frame " +
-                                       std::to_string(r.final_frame) + ") agree with the re-simulation of " + std::to_string(v.frames) +
-                                       " frames"
-                                 : "the final hash disagrees: recorded frame " + std::to_string(r.final_frame) + " hash " +
-                                       hashHex(r.final_hash) + ", re-simulated frame " + std::to_string(s.frame) + " hash " +
-                                       hashHex(s.hash(model));
-  } else if (v.explained) {
-    v.passed = true;
-    v.summary = "verified up to frame " + std::to_string(*v.first_disagreement) + " (" + std::to_string(v.checks_verified) +
-                " hash checks agree); there the host's state leaves the actions' trajectory, as the record's desync at that frame "
-                "says, and the record holds no snapshot to follow it further";
+  const bool end_ok = r.end && r.end_matches;
+  v.passed = !v.first_unexplained && end_ok;
+  const std::string checked = std::to_string(r.hashes_checked) + " recorded hashes checked over " + std::to_string(r.frames) + " frames";
+  if (v.first_unexplained) {
+    std::string what;
+    for (const VerifyReport::Disagreement& d : r.disagreements)
+      if (d.frame == *v.first_unexplained && what.empty()) what = ": " + d.text;
+    v.summary = "FIRST DISAGREES at frame " + std::to_string(*v.first_unexplained) + what + " (" + checked +
+                "), and the record logs no desync there";
+  } else if (!r.end) {
+    v.summary = "the record has no end entry (" + checked + ", all agree): the match was cut short";
+  } else if (!r.end_matches) {
+    v.summary = "the final state differs from the record's end (frame " + std::to_string(r.end->final_frame) + "): " + checked;
   } else {
-    v.summary = "FIRST DISAGREES at frame " + std::to_string(*v.first_disagreement) + ": the host's recorded hash " +
-                hashHex(canonical[*v.first_disagreement]) + ", re-simulated " + hashHex(s.hash(model)) + ", and the record logs no desync there";
+    v.summary = "verified: " + checked + ", the final state (frame " + std::to_string(r.end->final_frame) + ") reached exactly; ";
+    v.summary += v.explained == 0 ? std::string("every hash agrees")
+                                  : std::to_string(v.explained) + (v.explained == 1 ? " disagreement, and it is a desync" : " disagreements, each a desync") +
+                                        " the players logged (the drifted state is in the record, followed from its snapshot)";
   }
   return v;
 }
 
 int runVerify(const std::vector<std::string>& args) {
   po::options_description o("kumite-desync verify RECORD: re-simulate a match record and check every recorded hash");
-  o.add_options()("help,h", "show this help")("record", po::value<std::string>()->value_name("RECORD"), "the match record (kumite host/join --record)")(
-      "json", po::value<std::string>()->value_name("FILE"), "also write the verdict as JSON to FILE");
+  o.add_options()("help,h", "show this help")("record", po::value<std::string>()->value_name("RECORD"),
+                                               "the match record (kumite host/join --record, any record kumite replay plays)");
+  addReportOptions(o);
   app::addDataOption(o);
   po::positional_options_description pos;
   pos.add("record", 1);
   const auto vm = app::parseArgs(args, o, &pos);
   if (vm.count("help")) {
-    std::cout << "usage: kumite-desync verify RECORD\n\n" << o << "\nExit 0 when the record verifies, 1 when it disagrees.\n";
+    std::cout << "usage: kumite-desync verify RECORD\n\n"
+              << o
+              << "\nThe re-simulation is kumite replay --headless's; a record verifies when every disagreement it finds is a\n"
+                 "desync the players logged and the end is reached exactly. Exit 0 when the record verifies, 1 when it\n"
+                 "disagrees, 3 when it cannot be read.\n";
     return 0;
   }
   if (!vm.count("record")) throw app::UsageError("verify needs a match record: kumite-desync verify RECORD");
   const Model model = app::loadModelFrom(vm);
   const std::string path = vm["record"].as<std::string>();
-  const MatchRecord r = MatchRecord::load(path);
-  const RecordVerdict v = verifyRecord(r, model);
-  std::cout << path << ": " << r.actions.size() << " frames, " << v.checks << " hash checks, " << v.desyncs_recorded
-            << " desyncs recorded, ended " << recordEndName(r.end) << "\n"
-            << v.summary << "\n";
-  writeJsonIfAsked(vm, {{"subcommand", "verify"},
-                        {"record", path},
-                        {"passed", v.passed},
-                        {"summary", v.summary},
-                        {"frames", v.frames},
-                        {"checks", v.checks},
-                        {"checks_verified", v.checks_verified},
-                        {"first_disagreement", v.first_disagreement ? nlohmann::json(*v.first_disagreement) : nlohmann::json()},
-                        {"explained", v.explained},
-                        {"final_verified", v.final_verified},
-                        {"desyncs_recorded", v.desyncs_recorded}});
+  Record record;
+  try {
+    record = loadRecord(path);
+  } catch (const RecordError& e) {
+    std::fprintf(stderr, "kumite-desync: %s\n", e.what());
+    return kBadInput;
+  }
+  const bool show = showProgress(vm);
+  const RecordVerdict v = verifyMatchRecord(record, model, [show](std::uint32_t done, std::uint32_t total) {
+    if (show) std::fprintf(stderr, "\rverify: frame %u of %u", done, total);
+  });
+  if (show) std::fprintf(stderr, "\n");
+  // The re-simulation's report, without its own verdict line (which counts every
+  // disagreement as a failure): the harness's verdict takes its place.
+  std::string text = verifyText(v.report, model);
+  if (const auto last = text.rfind("\nverify: "); last != std::string::npos && v.report.error.empty()) text.resize(last + 1);
+  std::cout << path << ": record version " << record.version << ", " << v.desyncs_recorded << " desyncs logged by the players\n"
+            << text << v.summary << "\nverify: " << (v.passed ? "PASSED" : "FAILED") << "\n";
+  nlohmann::json j = nlohmann::json::parse(verifyJson(v.report, model));
+  j["subcommand"] = "verify";
+  j["record"] = path;
+  j["passed"] = v.passed;
+  j["summary"] = v.summary;
+  j["desyncs_recorded"] = v.desyncs_recorded;
+  j["explained"] = v.explained;
+  j["first_unexplained"] = v.first_unexplained ? nlohmann::json(*v.first_unexplained) : nlohmann::json();
+  writeJsonIfAsked(vm, j);
   return v.passed ? kPassed : kFailed;
 }
 

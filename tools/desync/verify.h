@@ -1,34 +1,32 @@
 #pragma once
-// Verifying a match record: re-simulate its actions from frame 0 and compare with every
-// recorded hash check, the desyncs it recorded and its final hash; say where it first
-// disagrees. The host's state is the canonical one, so each check is compared with the
-// host's hash of it (the record's own hash in the host's record, the opponent's in the
-// joiner's). A disagreement at a frame the record logged as a desync is explained: the host's
-// state left the actions' trajectory there (an injected drift or a drifting build on the
-// host), and a record without the host's snapshot cannot be followed further.
+// The harness's verdict on a match record. The re-simulation itself is the replay verifier's
+// (game/replay_verify.h: every frame stepped again, every recorded hash, snapshot and the end
+// checked, a disagreement repaired from the next snapshot); this adds the one rule the
+// harness needs on top: a record verifies when each disagreement the re-simulation finds is a
+// desync the players logged themselves (a drift injected on a peer, or a drifting build, puts
+// that peer's own states in its record), and the end is reached exactly.
 
 #include <cstdint>
 #include <optional>
 #include <string>
 
-#include "game/match_record.h"
+#include "game/record_file.h"
+#include "game/replay_verify.h"
 #include "kumite/sim/model.h"
 
 namespace kumite::desync {
 
 /// What verifying a record found.
 struct RecordVerdict {
+  VerifyReport report;                       ///< the re-simulation's findings
   bool passed = false;
-  std::string summary;                  ///< one line for a person
-  std::uint32_t frames = 0;             ///< frames re-simulated
-  int checks = 0, checks_verified = 0;  ///< recorded hash checks, and those that agree
-  std::optional<std::uint32_t> first_disagreement;  ///< frame
-  bool explained = false;               ///< the first disagreement is a recorded desync
-  bool final_verified = false;          ///< the final hash agrees with the re-simulation
-  int desyncs_recorded = 0;
+  std::string summary;                       ///< one line for a person
+  int desyncs_recorded = 0;                  ///< Desync entries in the record
+  int explained = 0;                         ///< disagreements at a desync the players logged
+  std::optional<std::uint32_t> first_unexplained;  ///< the first disagreement no logged desync explains
 };
 
-/// Verifies `r` against `model` (the record's model hash must match it).
-RecordVerdict verifyRecord(const MatchRecord& r, const Model& model);
+/// Verifies `record` against `model` (the record's model hash must match it).
+RecordVerdict verifyMatchRecord(const Record& record, const Model& model, const VerifyProgress& progress = {});
 
 }  // namespace kumite::desync

@@ -1,26 +1,17 @@
-# libFuzzer targets. -fsanitize=fuzzer is clang's, so they are built only with
-# KUMITE_FUZZ=ON and clang (e.g. CXX=clang++-14). The decoder's sources are compiled into the
-# target itself so that they carry the fuzzer's coverage instrumentation.
+# libFuzzer targets, one per decoder of untrusted bytes: the wire format, the match stream
+# entries (spectators, Redis), the snapshot state bytes, match record files and the data files'
+# parser. -fsanitize=fuzzer is clang's, so they are built only with KUMITE_FUZZ=ON and clang
+# (e.g. CXX=clang++-14). The decoders' sources are compiled once, with the fuzzer's coverage
+# instrumentation, into an object library every target shares (run_fuzz.sh builds and runs
+# them).
 if(NOT KUMITE_FUZZ OR NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   return()
 endif()
 
 set(KUMITE_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-
-add_executable(kumite-wire-fuzz
-  wire_fuzz.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/../../net/wire.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/../../src/sim/bytes.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/../../src/sim/action_bytes.cpp)
-target_include_directories(kumite-wire-fuzz PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../..)
-target_link_libraries(kumite-wire-fuzz PRIVATE kumite_options Eigen3::Eigen)
-target_compile_options(kumite-wire-fuzz PRIVATE ${KUMITE_FUZZ_FLAGS})
-target_link_options(kumite-wire-fuzz PRIVATE ${KUMITE_FUZZ_FLAGS})
-
-# The snapshot state bytes, match records and the data files' parser (issue 12). The decoders'
-# sources are compiled once, instrumented, into an object library the three targets share.
 set(KUMITE_FUZZ_SRC ${CMAKE_CURRENT_SOURCE_DIR}/../..)
-set(KUMITE_FUZZ_SIM_SOURCES
+add_library(kumite_fuzz_decoders OBJECT
+  ${KUMITE_FUZZ_SRC}/net/wire.cpp
   ${KUMITE_FUZZ_SRC}/src/sim/action.cpp
   ${KUMITE_FUZZ_SRC}/src/sim/action_bytes.cpp
   ${KUMITE_FUZZ_SRC}/src/sim/bytes.cpp
@@ -28,35 +19,20 @@ set(KUMITE_FUZZ_SIM_SOURCES
   ${KUMITE_FUZZ_SRC}/src/sim/match_state.cpp
   ${KUMITE_FUZZ_SRC}/src/sim/model.cpp
   ${KUMITE_FUZZ_SRC}/src/sim/state_fields.cpp
-  ${KUMITE_FUZZ_SRC}/src/sim/state_validation.cpp)
-add_library(kumite_fuzz_decoders OBJECT ${KUMITE_FUZZ_SIM_SOURCES} ${KUMITE_FUZZ_SRC}/src/game/match_record.cpp)
-target_include_directories(kumite_fuzz_decoders PRIVATE ${KUMITE_FUZZ_SRC}/src ${KUMITE_FUZZ_SRC}/src/sim)
-target_link_libraries(kumite_fuzz_decoders PRIVATE kumite_options Eigen3::Eigen)
+  ${KUMITE_FUZZ_SRC}/src/sim/state_validation.cpp
+  ${KUMITE_FUZZ_SRC}/src/game/match_record.cpp
+  ${KUMITE_FUZZ_SRC}/src/game/match_stream.cpp
+  ${KUMITE_FUZZ_SRC}/src/game/record_file.cpp
+  ${KUMITE_FUZZ_SRC}/src/game/stream_builder.cpp)
+target_include_directories(kumite_fuzz_decoders PUBLIC ${KUMITE_FUZZ_SRC} ${KUMITE_FUZZ_SRC}/src ${KUMITE_FUZZ_SRC}/src/sim)
+target_link_libraries(kumite_fuzz_decoders PUBLIC kumite_options Eigen3::Eigen)
 target_compile_options(kumite_fuzz_decoders PRIVATE ${KUMITE_FUZZ_FLAGS})
-foreach(target state record kv)
-  add_executable(kumite-${target}-fuzz ${target}_fuzz.cpp $<TARGET_OBJECTS:kumite_fuzz_decoders>)
-  target_include_directories(kumite-${target}-fuzz PRIVATE ${KUMITE_FUZZ_SRC}/src ${KUMITE_FUZZ_SRC}/src/sim)
-  target_link_libraries(kumite-${target}-fuzz PRIVATE kumite_options Eigen3::Eigen)
+
+# libFuzzer writes new inputs into its first corpus folder: run_fuzz.sh gives it a scratch one
+# (<target>-corpus-work here) first, so the committed seed corpus stays as generated.
+foreach(target wire stream state record kv)
+  add_executable(kumite-${target}-fuzz ${target}_fuzz.cpp)
+  target_link_libraries(kumite-${target}-fuzz PRIVATE kumite_fuzz_decoders kumite_version)
   target_compile_options(kumite-${target}-fuzz PRIVATE ${KUMITE_FUZZ_FLAGS})
   target_link_options(kumite-${target}-fuzz PRIVATE ${KUMITE_FUZZ_FLAGS})
-  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${target}-corpus-work)
 endforeach()
-
-# libFuzzer writes new inputs into its first corpus folder: give it a scratch one first, so
-# the committed seed corpus stays as generated. For the lead to register:
-#   add_test(NAME "fuzz: wire format" COMMAND kumite-wire-fuzz -runs=20000
-#            ${CMAKE_CURRENT_BINARY_DIR}/corpus-work ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
-file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/corpus-work)
-
-# The match stream codec (src/game/match_stream.h); textProblem comes from the wire format.
-add_executable(kumite-stream-fuzz
-  stream_fuzz.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/../../src/game/match_stream.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/../../net/wire.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/../../src/sim/bytes.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/../../src/sim/action_bytes.cpp)
-target_include_directories(kumite-stream-fuzz PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../.. ${CMAKE_CURRENT_SOURCE_DIR}/../../src)
-target_link_libraries(kumite-stream-fuzz PRIVATE kumite_options Eigen3::Eigen)
-target_compile_options(kumite-stream-fuzz PRIVATE ${KUMITE_FUZZ_FLAGS})
-target_link_options(kumite-stream-fuzz PRIVATE ${KUMITE_FUZZ_FLAGS})
-file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/stream-corpus-work)

@@ -3,13 +3,14 @@
 # number of inputs of each over its committed seed corpus; prints one line per target with
 # the inputs run and the corpus reached, and fails on the first target that crashes.
 # Usage: run_fuzz.sh SOURCE_DIR BUILD_DIR RUNS [TARGET...]
-#   TARGET: wire state record kv (default: all). A long campaign:
+#   TARGET: wire stream state record kv (default: all), each with its seed corpus
+#   tools/fuzz/<target>_corpus (the wire's: tools/fuzz/corpus). A long campaign:
 #   nice -n 19 bash tools/fuzz/run_fuzz.sh . build-fuzz 10000000   (no time limit per target then)
 set -euo pipefail
 src=$1 build=$2 runs=$3
 shift 3
 targets=("$@")
-((${#targets[@]})) || targets=(wire state record kv)
+((${#targets[@]})) || targets=(wire stream state record kv)
 if ! command -v clang++-14 >/dev/null; then
   echo "run_fuzz: clang++-14 is not installed (bash tools/setup.sh installs it)" >&2
   exit 1

@@ -10,6 +10,7 @@
 // own thread.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -42,6 +43,27 @@ struct PeerSessionConfig {
   std::string dump_dir;                ///< on a desync, write the states of the desynced frame here as text (empty: nowhere)
   bool send_snapshots = true;          ///< host, debug: false leaves every desync uncorrected (kumite-desync --no-snapshots)
   std::string record_path;             ///< where the match record is saved at the end (empty: nowhere)
+  // Reaching a peer behind a home router (net/rendezvous.h); all off unless asked for, as
+  // everything here sends packets beyond this machine. `kumite host` turns the first two on.
+  bool port_mapping = false;           ///< host: ask the router to forward `port` (UPnP IGD, then NAT-PMP)
+  std::string stun_server;             ///< "HOST[:PORT]" asked for the public address (empty: none)
+  std::string peer_code;               ///< host: a joiner's match code to punch a hole to; joiner: the host's, punched before connecting
+  int punch_timeout_ms = 120000;       ///< hole punching gives up after this long, with a message
+  /// Lines that come after the session's last event: the router mapping's removal when the
+  /// session is destroyed. Empty: dropped.
+  std::function<void(const std::string&)> late_log;
+  double spectator_delay = 2.0;        ///< host: s between a frame being played and spectators seeing it (anti-ghosting)
+  int max_spectators = 32;             ///< host: spectators served at once (0: none); more are refused
+};
+
+/// One spectator as the host served it.
+struct SpectatorServed {
+  std::string name;
+  std::string address;
+  double seconds = 0;             ///< connected for
+  double upload_bytes_per_s = 0;  ///< stream payload sent to it (ENet's headers not included)
+  int snapshots = 0;              ///< snapshots sent to it (the first and one per resync)
+  int ignored = 0;                ///< messages it sent that a spectator may not send
 };
 
 /// Figures of a networked run, for the summary line and --json.
@@ -67,6 +89,12 @@ struct PeerSummary {
   int plans = 0, skips = 0;       ///< frames planned, frames sent as the shifted previous plan
   double plan_ms_mean = 0;
   std::vector<std::string> desync_log;  ///< one line per desync: frame, fields that differed and by how much
+  int spectators_served = 0;      ///< host: spectators welcomed
+  int spectators_most = 0;        ///< host: most at once
+  int spectators_dropped = 0;     ///< host: dropped for falling behind
+  int spectator_ignored = 0;      ///< host: messages spectators sent that they may not send
+  int spectator_resyncs = 0;      ///< host: snapshots sent to spectators that reported drift
+  std::vector<SpectatorServed> spectators;  ///< host: every spectator, with its figures
 };
 
 /// One player's side of a network match.
