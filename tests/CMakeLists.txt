@@ -41,19 +41,19 @@ set_tests_properties("app: the .deb package" PROPERTIES SKIP_RETURN_CODE 77 TIME
 add_subdirectory(net)
 add_subdirectory(nat)
 add_subdirectory(game)
+add_subdirectory(desync)
 add_subdirectory(stream)
 add_subdirectory(replay)
 add_subdirectory(redis)
 add_test(NAME "netcond: command line" COMMAND bash ${PROJECT_SOURCE_DIR}/tools/netcond/cli_test.sh $<TARGET_FILE:kumite-netcond>)
 add_test(NAME "bench: kumite-bench command line" COMMAND bash ${PROJECT_SOURCE_DIR}/tools/bench/cli_test.sh $<TARGET_FILE:kumite-bench>)
-# The wire decoder's libFuzzer target needs clang: the script builds it in its own folder
-# with clang++-14 and runs a fixed number of inputs over the seed corpus.
-add_test(NAME "fuzz: wire decoder, 20000 inputs"
+# The decoders' libFuzzer targets need clang: the script builds them in their own folder
+# with clang++-14 and runs a fixed number of inputs of each over its seed corpus (the wire
+# format, the match stream entries, the snapshot state bytes, match records, the data files'
+# parser). The long campaign is tools/fuzz/run_fuzz.sh's (README, "Fuzzing the decoders").
+add_test(NAME "fuzz: every decoder, 20000 inputs each"
          COMMAND bash ${PROJECT_SOURCE_DIR}/tools/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/fuzz-build 20000)
-set_tests_properties("fuzz: wire decoder, 20000 inputs" PROPERTIES TIMEOUT 600)
-add_test(NAME "fuzz: match stream decoder, 20000 inputs"
-         COMMAND bash ${PROJECT_SOURCE_DIR}/tools/fuzz/run_stream_fuzz.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/fuzz-build-stream 20000)
-set_tests_properties("fuzz: match stream decoder, 20000 inputs" PROPERTIES TIMEOUT 600)
+set_tests_properties("fuzz: every decoder, 20000 inputs each" PROPERTIES TIMEOUT 900)
 if(KUMITE_BUILD_CLIENT)
   add_subdirectory(client)
 endif()

@@ -5,9 +5,11 @@
 #include "peer_main.h"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -39,6 +41,7 @@ struct PeerOptions {
   std::string join_code;  // joiner: the host's match code when joined by one
   bool headless = false;
   bool quiet = false;
+  int status_interval_ms = 0;  // headless status lines (0: none)
   std::string json;
   std::vector<std::string> window_args;  // options the window parses
 };
@@ -63,8 +66,13 @@ po::options_description commonOptions(bool host) {
        net::kDefaultStunServer + "; none: skip)")
           .c_str())(
       "punch-timeout", po::value<int>()->default_value(120)->value_name("S"), "hole punching gives up after S seconds")(
-      "debug-perturb", po::value<long long>()->value_name("F"),
-      "debug: add 1e-6 rad/s to one joint velocity on this peer right after frame F (forces one desync)");
+      "debug-perturb", po::value<std::vector<std::string>>()->composing()->value_name("FIELD:EPS:FRAME"),
+      "debug: add EPS to state field FIELD on this peer right after frame FRAME (forces a desync; repeatable; "
+      "kumite-desync fields lists the fields); a bare frame F adds 1e-6 rad/s to fighter 0's first joint velocity")(
+      "dump-dir", po::value<std::string>()->value_name("DIR"),
+      "on every desync write the states of the desynced frame to DIR as text (the joiner also the host's snapshot)")(
+      "status-interval", po::value<int>()->value_name("MS"),
+      "headless: a status line on stderr every MS ms (frame, round trip, input delay, waiting, stalls, desyncs)");
   if (host)
     o.add_options()("port", po::value<int>()->default_value(net::kDefaultPort)->value_name("P"), "UDP port to listen on (0: any free one)")(
         "bind", po::value<std::string>()->default_value("0.0.0.0")->value_name("ADDR"), "local address to listen on")(
@@ -77,8 +85,10 @@ po::options_description commonOptions(bool host) {
         "max-spectators", po::value<int>()->default_value(32)->value_name("N"), "spectators served at once (0: none); more are refused")(
         "no-port-mapping", "do not ask the router to forward the port (UPnP IGD, NAT-PMP)")(
         "peer", po::value<std::string>()->value_name("CODE"),
-        "the joiner's match code (from kumite join HOSTCODE --code-out): punch a hole to it through both routers");
-  if (host) addPublishOption(o, "the match as spectators see it (--spectator-delay behind)");
+        "the joiner's match code (from kumite join HOSTCODE --code-out): punch a hole to it through both routers")(
+        "debug-no-snapshots", "debug: never send a snapshot, so a desync stays uncorrected (kumite-desync match --no-snapshots)");
+  if (host)
+    addPublishOption(o, "the match as spectators see it (--spectator-delay behind)");
   else
     o.add_options()("code-out", "joining by the host's match code: print this side's code for the host and punch a hole to it");
   addDataOption(o);
@@ -90,6 +100,27 @@ std::string defaultName(bool host) {
   std::string name = user && *user ? user : (host ? "host" : "joiner");
   if (name.size() > net::kMaxNameBytes) name.resize(net::kMaxNameBytes);
   return net::textProblem(name, net::kMaxNameBytes).empty() ? name : (host ? "host" : "joiner");
+}
+
+// --debug-perturb values: FIELD:EPS:FRAME each, or the old bare frame number.
+void perturbOptions(const std::vector<std::string>& values, PeerSessionConfig& c, const Model& model) {
+  for (const std::string& v : values) {
+    if (!v.empty() && v.find(':') == std::string::npos) {
+      long long f = 0;
+      const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), f);
+      if (ec != std::errc() || end != v.data() + v.size() || f < 1 || f > 100'000'000)
+        throw UsageError("--debug-perturb takes FIELD:EPS:FRAME or a frame from 1 on, got '" + v + "'");
+      c.perturb_frame = f;
+      continue;
+    }
+    try {
+      FieldPerturbation fp = parseFieldPerturbation(v, model, true);
+      if (fp.frame < 1) throw std::invalid_argument("the frame must be 1 or later");
+      c.perturbations.push_back(std::move(fp));
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--debug-perturb: ") + e.what());
+    }
+  }
 }
 
 PeerOptions parsePeer(const std::vector<std::string>& args, const po::options_description& opts, bool host, po::variables_map& vm) {
@@ -205,9 +236,18 @@ PeerOptions parsePeer(const std::vector<std::string>& args, const po::options_de
     if (n < 1 || n > 100'000'000) throw UsageError("--frames must be between 1 and 100000000");
     c.stop_frame = static_cast<std::uint32_t>(n);
   }
-  if (vm.count("debug-perturb")) {
-    c.perturb_frame = vm["debug-perturb"].as<long long>();
-    if (c.perturb_frame < 1 || c.perturb_frame > 100'000'000) throw UsageError("--debug-perturb must be a frame from 1 on");
+  if (vm.count("debug-perturb")) perturbOptions(vm["debug-perturb"].as<std::vector<std::string>>(), c, loadModelFrom(vm));
+  if (vm.count("dump-dir")) {
+    c.dump_dir = vm["dump-dir"].as<std::string>();
+    std::error_code ec;
+    std::filesystem::create_directories(c.dump_dir, ec);
+    if (!std::filesystem::is_directory(c.dump_dir)) throw UsageError("--dump-dir: cannot create the folder " + c.dump_dir);
+  }
+  if (host && vm.count("debug-no-snapshots")) c.send_snapshots = false;
+  if (vm.count("status-interval")) {
+    if (!p.headless) throw UsageError("--status-interval is for --headless peers");
+    p.status_interval_ms = vm["status-interval"].as<int>();
+    if (p.status_interval_ms < 10 || p.status_interval_ms > 600000) throw UsageError("--status-interval must be 10 to 600000 ms");
   }
   if (vm.count("record")) c.record_path = vm["record"].as<std::string>();
   if (!p.quiet) c.late_log = [host](const std::string& line) { std::fprintf(stderr, "kumite %s: %s\n", host ? "host" : "join", line.c_str()); };
@@ -311,12 +351,19 @@ int runHeadlessPeer(const Model& model, const PeerOptions& p, const PeerSessionC
   const char* who = p.config.host ? "host" : "join";
   PeerSession session(model, config);
   auto last = std::chrono::steady_clock::now();
+  auto next_status = last;
   while (!session.finished()) {
     if (takeStopSignal(stop)) session.quit("interrupted");
     const auto now = std::chrono::steady_clock::now();
     session.update(std::chrono::duration<double>(now - last).count());
     last = now;
     printEvents(session, who, p.quiet);
+    if (p.status_interval_ms > 0 && now >= next_status) {
+      next_status = now + std::chrono::milliseconds(p.status_interval_ms);
+      const SessionStatus st = session.status();
+      std::fprintf(stderr, "kumite %s: status frame=%u rtt_ms=%.2f delay=%d waiting=%d stalls=%d desyncs=%d\n", who,
+                   session.current().frame, st.rtt_ms, st.input_delay, st.waiting ? 1 : 0, st.stalls, st.desyncs);
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   printEvents(session, who, p.quiet);

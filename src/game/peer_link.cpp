@@ -189,8 +189,25 @@ std::vector<LinkEvent> PeerLink::service(int timeout_ms) {
   if (!closed_ && (started_ || candidate_since_ || !config_.host)) probe();
   if (config_.host && !started_ && candidate_since_ && !closed_) finishHostHandshake(out);
   if (config_.host) dropSilent(out);
+  loseSilentOpponent(out);
   return out;
 }
+
+// ENet gives a peer up only when a resend times out, and its resends back off, so a vanished
+// opponent would be noticed 1 to 2 timeouts after its last packet: the link keeps the promise
+// of --timeout-ms itself (a live opponent answers the pings every 250 ms).
+void PeerLink::loseSilentOpponent(std::vector<LinkEvent>& out) {
+  if (!started_ || closed_ || leaving_ || heard_ == Clock::time_point{}) return;
+  if (Clock::now() - heard_ < std::chrono::milliseconds(config_.timeout_ms)) return;
+  closed_ = true;
+  LinkEvent ev;
+  ev.kind = LinkEvent::Kind::Lost;
+  ev.timeout = true;
+  ev.text = silenceText();
+  out.push_back(std::move(ev));
+}
+
+std::string PeerLink::silenceText() const { return "the opponent stopped answering for " + std::to_string(config_.timeout_ms) + " ms"; }
 
 void PeerLink::dropSilent(std::vector<LinkEvent>& out) {
   const auto now = Clock::now();
@@ -234,6 +251,7 @@ void PeerLink::onReceived(const TransportEvent& e, std::vector<LinkEvent>& out) 
     }
     return;
   }
+  if (e.peer == opponent_) heard_ = Clock::now();
   if (config_.host && e.peer != opponent_) return onStrangerMessage(e.peer, conn, m, out);
   if (config_.host && !started_) return onStrangerMessage(e.peer, conn, m, out);  // the candidate
   if (!config_.host && !started_) return onHostMessage(m, out);
@@ -243,7 +261,7 @@ void PeerLink::onReceived(const TransportEvent& e, std::vector<LinkEvent>& out) 
   }
   if (const auto* pong = std::get_if<Pong>(&m)) {
     const std::uint64_t now = nowUs();
-    if (pong->sent_us <= now) rtt_.add(static_cast<double>(now - pong->sent_us) / 1000.0);
+    if (pong->sent_us <= now) rtt_.add(static_cast<double>(now - pong->sent_us) / 1000.0, static_cast<double>(now) / 1000.0);
     return;
   }
   if (std::holds_alternative<Hello>(m) || std::holds_alternative<Welcome>(m) || std::holds_alternative<Refuse>(m)) return;
@@ -285,7 +303,7 @@ void PeerLink::onStrangerMessage(PeerId id, Conn& conn, const Message& m, std::v
   if (const auto* ping = std::get_if<Ping>(&m)) sendTo(id, Pong{ping->sequence, ping->sent_us});
   if (const auto* pong = std::get_if<Pong>(&m)) {
     const std::uint64_t now = nowUs();
-    if (pong->sent_us <= now) rtt_.add(static_cast<double>(now - pong->sent_us) / 1000.0);
+    if (pong->sent_us <= now) rtt_.add(static_cast<double>(now - pong->sent_us) / 1000.0, static_cast<double>(now) / 1000.0);
     last_ping_ = {};  // probe again at once: the Welcome waits for these
   }
 }
@@ -363,7 +381,7 @@ void PeerLink::onHostMessage(const Message& m, std::vector<LinkEvent>& out) {
     sendTo(opponent_, Pong{ping->sequence, ping->sent_us});
   } else if (const auto* pong = std::get_if<Pong>(&m)) {
     const std::uint64_t now = nowUs();
-    if (pong->sent_us <= now) rtt_.add(static_cast<double>(now - pong->sent_us) / 1000.0);
+    if (pong->sent_us <= now) rtt_.add(static_cast<double>(now - pong->sent_us) / 1000.0, static_cast<double>(now) / 1000.0);
   } else if (const auto* hello = std::get_if<Hello>(&m)) {
     opponent_hello_ = *hello;
     LinkEvent ev;
@@ -439,7 +457,7 @@ void PeerLink::onDisconnected(const TransportEvent& e, std::vector<LinkEvent>& o
                          : "the host closed the connection";
   } else {
     ev.kind = LinkEvent::Kind::Lost;
-    ev.text = ev.timeout ? "the opponent stopped answering for " + std::to_string(config_.timeout_ms) + " ms"
+    ev.text = ev.timeout ? silenceText()
                          : "the opponent closed the connection without a goodbye";
   }
   out.push_back(std::move(ev));

@@ -134,6 +134,8 @@ class PeerLink {
   void serviceRendezvous(std::vector<LinkEvent>& out);
   // Host: drops connections that said no Hello within the timeout (a stranger holding a slot).
   void dropSilent(std::vector<LinkEvent>& out);
+  void loseSilentOpponent(std::vector<LinkEvent>& out);
+  std::string silenceText() const;
   void finishHostHandshake(std::vector<LinkEvent>& out);
   bool sendTo(PeerId id, const Message& m);
   std::uint64_t nowUs() const;
@@ -153,6 +155,7 @@ class PeerLink {
   RttEstimator rtt_;
   std::uint32_t ping_sequence_ = 0;
   std::chrono::steady_clock::time_point last_ping_{};
+  std::chrono::steady_clock::time_point heard_{};  // when the opponent last sent a message
 };
 
 }  // namespace kumite::net

@@ -124,6 +124,7 @@ class PeerMatch {
   // peer_match.cpp
   const MatchState* stateAt(std::uint32_t frame) const;
   void remember(const MatchState& s);
+  void keepInRecord(const MatchState& s);
   void publishInputs();
   void takePlans();
   void takeFinished();
@@ -146,6 +147,7 @@ class PeerMatch {
   void judge();
   void onDesync(const net::HashEvent& ev);
   void logDesync(std::uint32_t frame, const std::string& text);
+  void dumpState(const MatchState& s, const std::string& whose);
   void sendSnapshot(std::uint32_t frame);
   void recordCorrection(std::uint32_t frame, const std::string& how);
   void onHostCorrected(const net::HashEvent& ev);
@@ -189,7 +191,7 @@ class PeerMatch {
   double plan_dev_ms_ = 0;  // mean deviation of the smoothed planning time (ctx.plan_ms)
   std::set<std::uint32_t> hash_requests_, sent_hashes_;
   std::vector<MatchRecord::Desync> desyncs_;
-  std::map<std::uint32_t, MatchState> keyframes_;  // with --record: the states the record's keyframes hold
+  std::map<std::uint32_t, MatchState> keyframes_;  // with --record: the states the record's keyframes and corrections hold
   std::optional<std::uint32_t> open_frame_;
   PeerClock::time_point open_since_;
   double correction_ms_sum_ = 0, correction_frames_sum_ = 0;

@@ -12,6 +12,7 @@
 #include "kumite/sim/bytes.h"
 #include "kumite/sim/hash.h"
 #include "kumite/version.h"
+#include "net/wire.h"
 
 
 namespace kumite {
@@ -119,11 +120,22 @@ Record decodeRecord(std::span<const std::uint8_t> bytes, const std::string& name
     throw RecordError(name + ": record version " + std::to_string(version) + " is newer than this build reads (1 to " +
                       std::to_string(kRecordVersion) + "); a later Kumite wrote it");
   if (version == 2) return decodeV2(bytes, name);
+  Record rec;
   try {
-    return recordFromV1(MatchRecord::fromBytes(bytes));
+    rec = recordFromV1(MatchRecord::fromBytes(bytes));
   } catch (const DecodeError& e) {
     throw RecordError(name + " (version 1): " + e.what());
   }
+  // Version 1 checked less than the stream does (action ranges, for one): what the stream
+  // codec refuses is refused here too, so every record read can be replayed and saved again.
+  for (const StreamEntry& e : rec.entries) {
+    try {
+      encodeStreamEntry(e);
+    } catch (const std::invalid_argument& err) {
+      throw RecordError(name + " (version 1): " + err.what());
+    }
+  }
+  return rec;
 }
 
 void writeFileAtomically(const std::filesystem::path& path, std::span<const std::uint8_t> bytes) {
@@ -165,6 +177,15 @@ Record loadRecord(const std::filesystem::path& path) {
 
 namespace {
 
+// A version-1 text as the stream carries it: cut to `max` bytes at a character boundary; one
+// the stream would refuse (version 1 never checked its texts) becomes a note, so the record
+// still reads and can be saved again.
+std::string streamText(const std::string& s, std::size_t max) {
+  std::string t = s.substr(0, max);
+  while (!t.empty() && t.size() < s.size() && (static_cast<unsigned char>(s[t.size()]) & 0xC0) == 0x80) t.pop_back();
+  return net::textProblem(t, max).empty() ? t : std::string("(unreadable text)");
+}
+
 // The stream of a version-1 record; with `model`, snapshots of the start and of `keyframes`
 // (batches are cut at them).
 // A task the stream can carry (a Move target further than the codec allows is shown as guard).
@@ -186,7 +207,7 @@ Record convertV1(const MatchRecord& v1, const Model* model, const std::map<std::
   h.seed = v1.seed;
   h.start_distance = v1.start_distance;
   h.names = v1.names;
-  for (auto& n : h.names) n = n.substr(0, kMaxStreamNameBytes);
+  for (auto& n : h.names) n = streamText(n, kMaxStreamNameBytes);
   h.hash_interval = std::max<std::uint16_t>(1, v1.hash_interval);
   h.input_delay = std::min<std::uint8_t>(v1.input_delay, 30);
   rec.entries.emplace_back(h);
@@ -205,7 +226,7 @@ Record convertV1(const MatchRecord& v1, const Model* model, const std::map<std::
     for (; next_hash != host_hashes.end() && next_hash->first <= frame; ++next_hash)
       rec.entries.emplace_back(StreamHash{next_hash->first, next_hash->second});
     for (; next_desync != v1.desyncs.end() && next_desync->frame <= frame; ++next_desync)
-      rec.entries.emplace_back(StreamDesync{next_desync->frame, next_desync->text.substr(0, kMaxStreamTextBytes)});
+      rec.entries.emplace_back(StreamDesync{next_desync->frame, streamText(next_desync->text, kMaxStreamTextBytes)});
     for (; model && next_key != keyframes.end() && next_key->first <= frame; ++next_key)
       if (next_key->first == frame && next_key->second.frame == frame) rec.entries.emplace_back(snapshotOf(next_key->second, *model));
   };
@@ -226,6 +247,7 @@ Record convertV1(const MatchRecord& v1, const Model* model, const std::map<std::
     rec.entries.emplace_back(std::move(batch));
     first = end;
   }
+  entriesAt(static_cast<std::uint32_t>(n));  // the final state's hash, desyncs and snapshot
   entriesAt(UINT32_MAX);
   StreamEnd end;
   end.final_frame = v1.final_frame;
@@ -234,7 +256,7 @@ Record convertV1(const MatchRecord& v1, const Model* model, const std::map<std::
   end.result = v1.result;
   end.end = v1.end;
   end.agreed = v1.agreed;
-  end.reason = v1.reason.substr(0, kMaxStreamTextBytes);
+  end.reason = streamText(v1.reason, kMaxStreamTextBytes);
   rec.entries.emplace_back(end);
   return rec;
 }

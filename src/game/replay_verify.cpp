@@ -42,6 +42,7 @@ VerifyReport verifyStream(const Model& model, std::span<const StreamEntry> entri
     for (const SessionEvent& e : follower.pollEvents()) {
       if (e.kind != SessionEvent::Kind::DesyncDetected) continue;
       ++rep.disagreement_count;
+      rep.disagreement_frames.push_back(e.frame);
       if (rep.disagreements.size() < VerifyReport::kMaxListed) rep.disagreements.push_back({e.frame, e.text});
     }
   };

@@ -31,6 +31,7 @@ struct VerifyReport {
   int hashes_checked = 0;               ///< Hash entries compared
   std::vector<Disagreement> disagreements;  ///< in frame order (at most kMaxListed)
   int disagreement_count = 0;           ///< all of them
+  std::vector<std::uint32_t> disagreement_frames;  ///< the frame of each one, listed or not
   std::vector<std::string> recorded_desyncs;  ///< the desyncs the players themselves logged
   std::optional<StreamEnd> end;         ///< the record's End, if any
   bool end_matches = false;             ///< the final state is the End's frame and hash
