@@ -21,6 +21,7 @@ add_executable(control_tests
   control/aim_test.cpp
   control/cmaes_test.cpp
   control/costs_test.cpp
+  control/task_test.cpp
   control/plan_test.cpp
   control/planner_test.cpp)
 target_link_libraries(control_tests PRIVATE kumite_test_support kumite_game)

@@ -48,7 +48,6 @@ void Controls::mouseDown(const InputEvent& e) {
   const Pick p = picker_.pickAt(camera_, viewport_, pixel);
   const Ray ray = camera_.ray(pixel, viewport_);
   const World& w = picker_.world();
-  const std::uint32_t frame = session_.current().frame;
   press_pixel_ = pixel;
   plane_normal_ = camera_.forward();
   last_sent_.reset();
@@ -63,7 +62,7 @@ void Controls::mouseDown(const InputEvent& e) {
   }
   if (hand < 0) return;
   if (!e.shift && (p.kind == PickKind::OpponentHead || p.kind == PickKind::OpponentChest)) {
-    session_.setTask(hand, Task::punch(p.kind == PickKind::OpponentHead ? HitTarget::Head : HitTarget::Chest, frame));
+    session_.setTask(hand, Task::punch(p.kind == PickKind::OpponentHead ? HitTarget::Head : HitTarget::Chest));  // the session stamps the frame
     return;
   }
   // Place a Move target: on the opponent's surface where one was clicked, else in the plane
@@ -103,7 +102,7 @@ void Controls::sendMove(const Eigen::Vector3d& target, bool force) {
   if (!drag_) return;
   if (!force && last_sent_ && (*last_sent_ - target).norm() < kResendMetres) return;
   if (force && last_sent_ && *last_sent_ == target) return;
-  session_.setTask(drag_->hand, Task::move(target, session_.current().frame));
+  session_.setTask(drag_->hand, Task::move(target));
   last_sent_ = target;
 }
 

@@ -5,6 +5,8 @@ add_library(kumite_control STATIC
   costs.cpp
   plan.cpp
   planner.cpp
+  screen.cpp
+  task.cpp
   thread_pool.cpp)
 target_link_libraries(kumite_control PUBLIC kumite_sim kumite_rng Threads::Threads)
 

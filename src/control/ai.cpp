@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
-#include "kumite/control/costs.h"
 #include "kumite/sim/scenario.h"
 
 namespace kumite {
@@ -11,59 +11,115 @@ namespace {
 
 double unit(std::uint64_t h) { return static_cast<double>(h >> 11) * 0x1.0p-53; }
 
+// A fist is a threat when it closes on one of the fighter's targets at kThreatSpeed or more
+// (a guard's hand drifts at a few cm/s; a punch passes 1 m/s in its first frame), from no
+// farther than a punch reaches, on a line that passes near the target.
+constexpr double kThreatSpeed = 1.0;  // m/s
+constexpr double kThreatReach = 0.8;  // m, fist to target
+constexpr double kThreatMiss = 0.3;   // m, target to the fist's line of travel
+// A fist that stopped being a threat for more than this many frames and comes again is a
+// new punch (a new chance to block it).
+constexpr std::int64_t kNewPunchFrames = 3;
+// The punch starts while the step in is still closing this last bit of the distance.
+constexpr double kStrikeLead = 0.06;  // m
+
 }  // namespace
 
+std::uint64_t aiSeed(std::uint64_t match_seed, int fighter) { return match_seed * 0x100000001b3ull + static_cast<std::uint64_t>(10 + fighter) + 1; }
+
+SeenThreat readThreat(const SeenFighter& seen, int hand, const SeenFighter& own, double ahead_s) {
+  const double min_speed = kThreatSpeed;
+  SeenThreat t;
+  const Eigen::Vector3d& p = seen.hand[static_cast<std::size_t>(hand)];
+  const Eigen::Vector3d& v = seen.hand_velocity[static_cast<std::size_t>(hand)];
+  const double speed = v.norm();
+  if (speed < min_speed) return t;
+  const Eigen::Vector3d dir = v / speed;
+  double soonest = std::numeric_limits<double>::infinity();
+  for (const HitTarget target : {HitTarget::Head, HitTarget::Chest}) {
+    const Eigen::Vector3d d = own.point(target) - p;
+    const double dist = d.norm(), along = d.dot(dir);
+    if (dist > kThreatReach || along <= 0) continue;
+    const double closing = v.dot(d) / std::max(dist, 1e-9);
+    if (closing < min_speed || (d - along * dir).norm() > kThreatMiss) continue;
+    const double eta = dist / closing;
+    if (eta >= soonest) continue;
+    soonest = eta;
+    t.incoming = true;
+    t.target = target;
+    // Where the fist is by now, had it kept going (never past the target).
+    t.fist = p + dir * std::min(speed * ahead_s, std::max(0.0, along - 0.05));
+  }
+  return t;
+}
+
 AiCommander::AiCommander(const Model& model, int fighter, int level, std::uint64_t seed)
-    : model_(model), fighter_(fighter), level_(std::clamp(level, 1, 3)), seed_(mix64(seed ^ (0xa1ull + static_cast<std::uint64_t>(fighter)))) {}
+    : model_(model),
+      fighter_(fighter),
+      level_(std::clamp(level, 1, 3)),
+      seed_(mix64(seed ^ (0xa1ull + static_cast<std::uint64_t>(fighter)))),
+      lifecycle_(model) {}
 
 int AiCommander::generations() const { return model_.ai[static_cast<std::size_t>(level_ - 1)].generations; }
 
-void AiCommander::decide(const World& world, const FighterTasks& opponent_tasks, FighterTasks& tasks, double& rail) {
+void AiCommander::decide(const World& world, FighterTasks& tasks, double& rail) { decide(Screen::of(world), tasks, rail); }
+
+void AiCommander::decide(const Screen& screen, FighterTasks& tasks, double& rail) {
   const AiLevel& lv = model_.ai[static_cast<std::size_t>(level_ - 1)];
-  const std::uint32_t frame = world.frame();
-  const int me = fighter_, them = 1 - fighter_;
-  const int task_frames = static_cast<int>(std::lround(model_.paper.tau_max_task / model_.paper.dt));
-  auto active = [&](const Task& t) { return taskActive(t, frame, task_frames); };
+  const std::uint32_t frame = screen.frame;
+  const auto me = static_cast<std::size_t>(fighter_), them = 1 - me;
+  auto active = [&](const Task& t) { return lifecycle_.active(t, frame); };
   auto roll = [&](std::uint64_t salt) { return unit(mix64(seed_ ^ mix64(frame * 0x9e37ull + salt))); };
 
-  // Distance: keep the pelvises at a striking range just outside the distance at which the
-  // two guards touch (about 0.75 m), drifting in and out a little.
-  const double gap = std::abs(world.boneCenter(them, model_.pelvis).x() - world.boneCenter(me, model_.pelvis).x());
-  const double wanted = 0.77 + 0.05 * std::sin(frame * 0.05 + static_cast<double>(seed_ % 7));
+  // Perception: the opponent as it was reaction_frames ago (a jump in frames — a new match,
+  // a loaded snapshot — starts the memory afresh); its own body as it is now.
+  if (!history_.empty() && history_.back().frame + 1 != frame) history_.clear();
+  history_.push_back(screen);
+  while (history_.size() > static_cast<std::size_t>(lv.reaction_frames) + 1) history_.pop_front();
+  const Screen& seen = history_.front();
+  const SeenFighter& opp = seen.fighters[them];
+  const SeenFighter& own = screen.fighters[me];
+  const double delay_s = static_cast<double>(frame - seen.frame) * model_.paper.dt;
+  auto punching = [&](int hand) { return tasks[static_cast<std::size_t>(hand)].kind == TaskKind::Punch && active(tasks[static_cast<std::size_t>(hand)]); };
+  const bool busy = punching(0) || punching(1);
+
+  // Footwork: between attacks hold home_gap (pelvis to pelvis), where a standing opponent's
+  // punches fall short; to attack, step in to strike_gap, punch, and step out again.
+  const auto pelvis = static_cast<std::size_t>(model_.pelvis);
+  const double gap = std::abs(opp.center[pelvis].x() - own.center[pelvis].x());
+  if (!busy && frame >= next_punch_frame_) stepping_in_ = true;
+  const double wanted = stepping_in_ || busy ? lv.strike_gap : lv.home_gap;
   rail = std::clamp((gap - wanted) * 6.0, -1.0, 1.0);
 
-  // Block an incoming punch with the hand nearer to its path, after the level's
-  // reaction time and with its chance (decided once per punch).
+  // Block a fist it sees coming with the hand nearer to its path, with the level's chance
+  // (decided once per punch).
   for (int h = 0; h < 2; ++h) {
-    const Task& incoming = opponent_tasks[static_cast<std::size_t>(h)];
-    if (incoming.kind != TaskKind::Punch || !active(incoming)) continue;
-    if (incoming.start_frame != seen_incoming_) {
-      seen_incoming_ = incoming.start_frame;
-      blocking_incoming_ = roll(11 + static_cast<std::uint64_t>(h)) < lv.block_chance;
+    const SeenThreat threat = readThreat(opp, h, own, delay_s);
+    if (!threat.incoming) continue;
+    const auto uh = static_cast<std::size_t>(h);
+    if (static_cast<std::int64_t>(seen.frame) > last_incoming_[uh] + kNewPunchFrames) {
+      blocking_[uh] = roll(11 + static_cast<std::uint64_t>(h)) < lv.block_chance;
+      ++seen_count_;
+      block_count_ += blocking_[uh];
     }
-    if (!blocking_incoming_ || frame < incoming.start_frame + static_cast<std::uint32_t>(lv.reaction_frames)) continue;
-    // Intercept: every frame, put a hand on the segment from the target to the attacking
-    // fist where it is now, at the point nearest to the hand (at least 8 cm out, short of the
-    // fist), with the hand nearer to it: the fist has to pass there, and the hand tracks the
-    // fist's real path rather than the straight line an optimizer steers around. With the
-    // cover held, kumite-bench quality --only block: 70% of punches score; with a fixed point
-    // on the target-to-shoulder line 88%, with both hands intercepting 78%, re-aimed every
-    // other frame 74%; without the cover 100%.
-    const Eigen::Vector3d guarded = punchPoint(world, me, incoming.target);
-    const Eigen::Vector3d fist = world.handPosition(them, h);
-    const Eigen::Vector3d line = (fist - guarded).normalized();
-    const double reach = std::max(0.08, (fist - guarded).norm() - 0.05);
+    last_incoming_[uh] = seen.frame;
+    if (!blocking_[uh]) continue;
+    // Intercept: every frame, put a hand on the segment from the target to where the fist
+    // must be now, at the point nearest to the hand (at least 8 cm out, short of the fist):
+    // the fist has to pass there, and the hand tracks the fist's real path rather than the
+    // straight line an optimizer steers around.
+    const Eigen::Vector3d& guarded = own.point(threat.target);
+    const Eigen::Vector3d line = (threat.fist - guarded).normalized();
+    const double reach = std::max(0.08, (threat.fist - guarded).norm() - 0.05);
     auto onLine = [&](int hand) {
-      const double s = std::clamp((world.handPosition(me, hand) - guarded).dot(line), 0.08, reach);
+      const double s = std::clamp((own.hand[static_cast<std::size_t>(hand)] - guarded).dot(line), 0.08, reach);
       return Eigen::Vector3d(guarded + s * line);
     };
     // A hand in the middle of its own punch keeps punching; the other one blocks.
-    auto punching = [&](int hand) { return tasks[static_cast<std::size_t>(hand)].kind == TaskKind::Punch && active(tasks[static_cast<std::size_t>(hand)]); };
-    int blocker = (world.handPosition(me, 0) - onLine(0)).norm() < (world.handPosition(me, 1) - onLine(1)).norm() ? 0 : 1;
+    int blocker = (own.hand[0] - onLine(0)).norm() < (own.hand[1] - onLine(1)).norm() ? 0 : 1;
     if (punching(blocker)) blocker = 1 - blocker;
     if (punching(blocker)) continue;
-    Task& t = tasks[static_cast<std::size_t>(blocker)];
-    t = Task::move(onLine(blocker), frame);
+    tasks[static_cast<std::size_t>(blocker)] = Task::move(onLine(blocker), frame);
   }
 
   // Between punches, hold a cover: a free hand on the line from the own head to the
@@ -71,31 +127,29 @@ void AiCommander::decide(const World& world, const FighterTasks& opponent_tasks,
   // four frames from a guard in reach, faster than a hand can get to the line after seeing
   // it start (kumite-bench quality --only block), so a cover is taken in advance. Decided
   // per hand for each 15-frame segment with the level's chance.
-  if (gap < 0.9)
+  if (gap < lv.home_gap + 0.1)
     for (int h = 0; h < 2; ++h) {
       Task& t = tasks[static_cast<std::size_t>(h)];
       if (active(t) && !(t.kind == TaskKind::Move && frame >= t.start_frame + 10)) continue;
       const std::uint64_t segment = frame / 15;
       if (unit(mix64(seed_ ^ mix64(segment * 0x51ull + 61 + static_cast<std::uint64_t>(h)))) >= lv.cover_chance) continue;
       const int their_hand = model_.hand[static_cast<std::size_t>(1 - h)];
-      const int shoulder = model_.bones[static_cast<std::size_t>(model_.bones[static_cast<std::size_t>(their_hand)].parent)].parent;
-      const Eigen::Vector3d head = punchPoint(world, me, HitTarget::Head);
-      const Eigen::Vector3d line = (world.bonePose(them, shoulder).position - head).normalized();
-      t = Task::move(head + 0.2 * line, frame);
+      const auto shoulder = static_cast<std::size_t>(model_.bones[static_cast<std::size_t>(model_.bones[static_cast<std::size_t>(their_hand)].parent)].parent);
+      const Eigen::Vector3d line = (opp.pivot[shoulder] - own.head).normalized();
+      t = Task::move(own.head + 0.2 * line, frame);
     }
 
-  // Punch when the timer allows and the opponent is in reach, at the more open target.
-  const bool busy = (tasks[0].kind == TaskKind::Punch && active(tasks[0])) || (tasks[1].kind == TaskKind::Punch && active(tasks[1]));
-  if (!busy && frame >= next_punch_frame_ && gap < 0.9) {
-    const Eigen::Vector3d head = world.boneCenter(them, model_.head);
+  // Punch once the step in has brought the opponent into reach, at the more open target.
+  if (stepping_in_ && !busy && gap < lv.strike_gap + kStrikeLead) {
     double guard_height = 0;
-    for (int h = 0; h < 2; ++h) guard_height += world.handPosition(them, h).z() / 2;
-    const HitTarget target = guard_height < head.z() - 0.12 || roll(21) < 0.5 ? HitTarget::Head : HitTarget::Chest;
+    for (int h = 0; h < 2; ++h) guard_height += opp.hand[static_cast<std::size_t>(h)].z() / 2;
+    const HitTarget target = guard_height < opp.head.z() - 0.12 || roll(21) < 0.5 ? HitTarget::Head : HitTarget::Chest;
     int hand = next_hand_;
     if (tasks[static_cast<std::size_t>(hand)].kind == TaskKind::Move && active(tasks[static_cast<std::size_t>(hand)])) hand = 1 - hand;
     tasks[static_cast<std::size_t>(hand)] = Task::punch(target, frame);
     next_hand_ = roll(31) < 0.6 ? 1 - hand : hand;
     next_punch_frame_ = frame + static_cast<std::uint32_t>(lv.punch_interval * (0.7 + 0.6 * roll(41)));
+    stepping_in_ = false;
   }
 }
 

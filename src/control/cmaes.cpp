@@ -92,6 +92,9 @@ Cmaes::Cmaes(const Eigen::VectorXd& mean, double sigma, const CmaesParams& param
     constants_.c_1 = std::min(1.0, constants_.c_1 * scale);
     constants_.c_mu = std::min(1 - constants_.c_1, constants_.c_mu * scale);
   }
+  if (!(params_.rate_scale > 0) || !std::isfinite(params_.rate_scale)) fail("rate_scale must be positive");
+  constants_.c_1 = std::min(1.0, constants_.c_1 * params_.rate_scale);
+  constants_.c_mu = std::min(1 - constants_.c_1, constants_.c_mu * params_.rate_scale);
   if (params_.c_1) constants_.c_1 = *params_.c_1;
   if (params_.c_mu) constants_.c_mu = *params_.c_mu;
   else constants_.c_mu = std::min(constants_.c_mu, 1 - constants_.c_1);

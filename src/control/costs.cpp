@@ -5,14 +5,13 @@
 
 namespace kumite {
 
-CostModel::CostModel(const Model& model) {
+CostModel::CostModel(const Model& model) : lifecycle(model) {
   World w(model);
   w.load(initialState(model));
   const Eigen::Quaterniond frame_rot(w.fighterFrame(0).linear());
   for (std::size_t b = 0; b < model.bones.size(); ++b)
     guard_rotation.push_back(frame_rot.conjugate() * w.bonePose(0, static_cast<int>(b)).orientation);
   for (int h = 0; h < 2; ++h) guard_hand[static_cast<std::size_t>(h)] = w.fighterFrame(0).inverse() * w.handPosition(0, h);
-  task_frames = static_cast<int>(std::lround(model.paper.tau_max_task / model.paper.dt));
   // An arm is a hand and its ancestors below the torso.
   arm_side.assign(model.bones.size(), -1);
   for (int h = 0; h < 2; ++h)
@@ -20,22 +19,11 @@ CostModel::CostModel(const Model& model) {
       arm_side[static_cast<std::size_t>(b)] = h;
 }
 
-bool taskActive(const Task& task, std::uint32_t frame, int task_frames) {
-  return task.kind != TaskKind::Null && frame >= task.start_frame && frame < task.start_frame + static_cast<std::uint32_t>(task_frames);
-}
-
 Eigen::Vector3d punchPoint(const World& world, int f, HitTarget target) {
   const Model& m = world.model();
   if (target == HitTarget::Head) return world.boneCenter(f, m.head);
   const Capsule chest = world.boneCapsule(f, m.torso);
   return chest.a.z() > chest.b.z() ? chest.a : chest.b;
-}
-
-FighterTasks activeTasks(const FighterTasks& tasks, std::uint32_t frame, int task_frames) {
-  FighterTasks out = tasks;
-  for (Task& t : out)
-    if (!taskActive(t, frame, task_frames)) t = Task{};
-  return out;
 }
 
 double punchPower(const Model& model, double speed) {

@@ -56,26 +56,18 @@ struct Planner::Impl {
     if (track_fighter >= 0) predictor = std::make_unique<World>(rollout_model);
   }
 
+  // CMA-ES sees the whole population (λ = n_population): its own samples plus the
+  // injected ones, as Hansen's injection scheme intends. [planner] cmaes_rate_scale
+  // multiplies the learning rates in use (sep-CMA's with the diagonal covariance).
   CmaesParams cmaParams() const {
     CmaesParams p;
-    p.lambda = model.paper.n_population - 1 - model.paper.n_last_best - model.paper.n_default_pose;
+    p.lambda = model.paper.n_population;
     p.diagonal = model.planner.cmaes_diagonal;
-    const CmaesConstants c = cmaesConstants(dim, model.paper.n_population);
-    if (model.planner.cmaes_rate_scale != 1.0) {
-      const double c1 = c.c_1 * model.planner.cmaes_rate_scale;
-      p.c_1 = c1;
-      p.c_mu = std::min(1.0 - c1, c.c_mu * model.planner.cmaes_rate_scale);
-    }
+    p.rate_scale = model.planner.cmaes_rate_scale;
     return p;
   }
 
-  // CMA-ES sees the whole population (λ = n_population): its own samples plus the
-  // injected ones, as Hansen's injection scheme intends.
-  Cmaes makeCma(const Eigen::VectorXd& mean_params) const {
-    CmaesParams p = cmaParams();
-    p.lambda = model.paper.n_population;
-    return Cmaes(mean_params.cwiseQuotient(scale), model.planner.cmaes_sigma_null, p);
-  }
+  Cmaes makeCma(const Eigen::VectorXd& mean_params) const { return Cmaes(mean_params.cwiseQuotient(scale), model.planner.cmaes_sigma_null, cmaParams()); }
 
   // A hand with a new task is a new search problem: the CMA-ES step size restarts at the
   // task kind's σ, and for a punch or a move the mean of that arm's coordinates moves to its
@@ -190,7 +182,10 @@ struct Planner::Impl {
   PlanResult plan(const MatchState& s, const FighterTasks& given, double rail, const std::vector<Action>& opponent,
                   const PlanBudget& budget) {
     const auto t0 = std::chrono::steady_clock::now();
-    const FighterTasks tasks = activeTasks(given, s.frame, costs.task_frames);
+    // The tasks active at the frame planned from: a rollout pursues them over the whole
+    // horizon (the paper: the controller plans to complete the current task) rather than
+    // anticipating their expiry, which made the hand leave a Move target before τ_MaxTask.
+    const FighterTasks tasks = costs.lifecycle.activeAt(given, s.frame);
     shiftForward(s);
     // The default pose: the guard, with the arms of hands with tasks posed for them
     // (control/aim.h).
@@ -210,12 +205,13 @@ struct Planner::Impl {
       for (auto& w : worlds) w->followTrack(track);
     }
     for (int g = 0; g < std::max(1, budget.generations); ++g) {
-      // Population: the shifted best itself (first generation only: it is deterministic),
-      // n_last_best around it, n_default_pose around the guard, the rest from CMA-ES.
+      // Population: the shifted best itself (in the first generation, or in every one with
+      // [planner] inject_shifted_best = every), n_last_best around it, n_default_pose around
+      // the guard, the rest from CMA-ES.
       std::vector<Eigen::VectorXd> x;  // plan space
       std::vector<bool> injected;
       auto rngFor = [&](int i) { return Rng(seed, s.frame, g, i); };
-      if (g == 0) {
+      if (g == 0 || model.planner.inject_shifted_best_every) {
         x.push_back(best_params);
         injected.push_back(true);
       }
@@ -281,7 +277,13 @@ Action Planner::skip(const MatchState& state, double rail) {
 std::vector<Action> Planner::prediction(int frames, double rail) const {
   std::vector<Action> out;
   if (!impl_->best) return out;
-  for (int i = 1; i <= frames; ++i) out.push_back(impl_->best->actionForFrame(i, rail));
+  // Entry i - 1 is the action for frame start + i: the spline at (i + 1)·dt, the end of that
+  // frame. The prediction begins at the start of frame start + 1 (τ = dt) and reaches exactly
+  // τ_OpponentHorizon past it: the last entry, which the opponent then holds, is the spline at
+  // dt + τ_OpponentHorizon (0.15 s = 4.5 frames: the 5th entry is taken half-way through its
+  // frame, not at its end).
+  const double dt = impl_->model.paper.dt, end = dt + impl_->model.paper.tau_opponent_horizon;
+  for (int i = 1; i <= frames; ++i) out.push_back(Action::fromTargets(impl_->best->at(std::min((i + 1) * dt, end)), rail));
   return out;
 }
 

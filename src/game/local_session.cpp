@@ -49,7 +49,7 @@ struct LocalSession::Impl {
   SessionStatus status;
   double accum = 0, speed;
   bool is_paused = false, waiting_counted = false;
-  int task_frames;
+  TaskLifecycle lifecycle;
 
   std::thread thread;
   std::mutex mutex;
@@ -59,13 +59,12 @@ struct LocalSession::Impl {
   Result result;
 
   Impl(const Model& m, const LocalSessionConfig& c)
-      : model(m), config(c), world(m), pool(c.threads), speed(std::clamp(c.game_speed, 0.12, 1.0)) {
-    task_frames = static_cast<int>(std::lround(m.paper.tau_max_task / m.paper.dt));
+      : model(m), config(c), world(m), pool(c.threads), speed(std::clamp(c.game_speed, 0.12, 1.0)), lifecycle(m) {
     for (int f = 0; f < 2; ++f) {
       planners[static_cast<std::size_t>(f)] = std::make_unique<Planner>(m, f, pool, mix(c.seed, f));
       if (f != c.local_fighter || c.player_is_ai)
         ai[static_cast<std::size_t>(f)] =
-            std::make_unique<AiCommander>(m, f, f != c.local_fighter && c.ai_level_second > 0 ? c.ai_level_second : c.ai_level, mix(c.seed, 10 + f));
+            std::make_unique<AiCommander>(m, f, f != c.local_fighter && c.ai_level_second > 0 ? c.ai_level_second : c.ai_level, aiSeed(c.seed, f));
     }
     thread = std::thread([this] { planLoop(); });
     start();
@@ -134,7 +133,7 @@ struct LocalSession::Impl {
     if (cur.result != MatchResult::Running) return;
     for (int f = 0; f < 2; ++f) {
       const auto fi = static_cast<std::size_t>(f);
-      if (ai[fi]) ai[fi]->decide(world, tasks[1 - fi], tasks[fi], rail[fi]);
+      if (ai[fi]) ai[fi]->decide(world, tasks[fi], rail[fi]);  // from the screen alone, never the other's tasks
     }
     Job j;
     j.state = cur;
@@ -150,18 +149,8 @@ struct LocalSession::Impl {
     cv.notify_all();
   }
 
-  // Expires tasks after τ_MaxTask and ends punches that landed (the paper: a task becomes
-  // Null when done or timed out).
   void expireTasks() {
-    for (std::size_t f = 0; f < 2; ++f)
-      for (std::size_t h = 0; h < 2; ++h) {
-        Task& t = tasks[f][h];
-        if (t.kind == TaskKind::Null) continue;
-        const HandState& hs = cur.fighters[f].hands[h];
-        const bool landed = t.kind == TaskKind::Punch && hs.last_hit_frame >= static_cast<std::int32_t>(t.start_frame) &&
-                            hs.last_hit_target == t.target;
-        if (landed || cur.frame >= t.start_frame + static_cast<std::uint32_t>(task_frames)) t = Task{};
-      }
+    for (std::size_t f = 0; f < 2; ++f) lifecycle.expire(tasks[f], cur.fighters[f], cur.frame);
   }
 
   void applyResult(const Result& r) {
@@ -242,7 +231,10 @@ SessionStatus LocalSession::status() const { return impl_->status; }
 
 void LocalSession::setTask(int hand, const Task& task) {
   if (hand < 0 || hand > 1) return;
-  impl_->tasks[static_cast<std::size_t>(impl_->config.local_fighter)][static_cast<std::size_t>(hand)] = task;
+  // The session stamps the start: the frame under way is already being planned, so the task
+  // first shapes the next one and its τ_MaxTask starts there.
+  Impl& s = *impl_;
+  s.tasks[static_cast<std::size_t>(s.config.local_fighter)][static_cast<std::size_t>(hand)] = TaskLifecycle::given(task, s.cur.frame + 1);
 }
 
 void LocalSession::setRail(double fraction) {

@@ -8,7 +8,7 @@
 namespace kumite::net {
 namespace {
 
-std::uint64_t mix(std::uint64_t seed, int salt) { return seed * 0x100000001b3ull + static_cast<std::uint64_t>(salt) + 1; }
+std::uint64_t mix(std::uint64_t seed, int salt) { return seed * 0x100000001b3ull + static_cast<std::uint64_t>(salt) + 1; }  // the planner's seed
 
 }  // namespace
 
@@ -23,26 +23,15 @@ MatchState predictState(World& world, const MatchState& confirmed, std::uint32_t
   return world.save();
 }
 
-void expireTasks(FighterTasks& tasks, const MatchState& state, int fighter, std::uint32_t frame, int task_frames) {
-  for (std::size_t h = 0; h < 2; ++h) {
-    Task& t = tasks[h];
-    if (t.kind == TaskKind::Null) continue;
-    const HandState& hs = state.fighters[static_cast<std::size_t>(fighter)].hands[h];
-    const bool landed = t.kind == TaskKind::Punch && hs.last_hit_frame >= static_cast<std::int32_t>(t.start_frame) &&
-                        hs.last_hit_target == t.target;
-    if (landed || frame >= t.start_frame + static_cast<std::uint32_t>(task_frames)) t = Task{};
-  }
-}
-
 PeerPlanner::PeerPlanner(const Model& model, int fighter, int ai_level, std::uint64_t seed, int threads, const Prefill& own_prefill)
     : model_(model),
       fighter_(fighter),
-      task_frames_(static_cast<int>(std::lround(model.paper.tau_max_task / model.paper.dt))),
+      lifecycle_(model),
       pool_(threads),
       planner_(model, fighter, pool_, mix(seed, fighter)),
       world_(model),
       own_(own_prefill.frames, own_prefill.action) {
-  if (ai_level > 0) ai_ = std::make_unique<AiCommander>(model, fighter, ai_level, mix(seed, 10 + fighter));
+  if (ai_level > 0) ai_ = std::make_unique<AiCommander>(model, fighter, ai_level, aiSeed(seed, fighter));
   thread_ = std::thread([this] { loop(); });
 }
 
@@ -89,12 +78,12 @@ PlannedFrame PeerPlanner::planOne(const PlanInputs& in) {
   FighterTasks tasks = in.tasks;
   double rail = in.rail;
   if (ai_) {
-    ai_->decide(world_, in.opponent_tasks, ai_tasks_, ai_rail_);
-    expireTasks(ai_tasks_, state, fighter_, frame, task_frames_);
+    ai_->decide(world_, ai_tasks_, ai_rail_);
+    lifecycle_.expire(ai_tasks_, state.fighters[static_cast<std::size_t>(fighter_)], frame);
     tasks = ai_tasks_;
     rail = ai_rail_;
   } else {
-    expireTasks(tasks, state, fighter_, frame, task_frames_);
+    lifecycle_.expire(tasks, state.fighters[static_cast<std::size_t>(fighter_)], frame);
   }
   std::vector<Action> opponent;
   const int horizon = static_cast<int>(std::lround(model_.paper.tau_horizon / model_.paper.dt));

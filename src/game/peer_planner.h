@@ -24,7 +24,6 @@ namespace kumite::net {
 struct PlanInputs {
   MatchState confirmed;              ///< the newest confirmed state (frame c)
   ActionStream::View opponent;       ///< the opponent's actions from frame c on
-  FighterTasks opponent_tasks;       ///< as its HUD shows them (what an AI may react to)
   FighterTasks tasks;                ///< the player's tasks (ignored when an AI commands)
   double rail = 0;                   ///< the player's rail command
   std::uint32_t cap = 0;             ///< plan frames up to this one (c + D)
@@ -45,10 +44,6 @@ struct PlannedFrame {
 /// With target <= confirmed.frame the world just holds `confirmed`.
 MatchState predictState(World& world, const MatchState& confirmed, std::uint32_t target, int fighter,
                         const std::vector<Action>& own, const ActionStream::View& opponent);
-
-/// Ends the tasks of fighter `fighter` whose punch landed in `state` or whose τ_MaxTask ran
-/// out by `frame` (the paper: a task becomes Null when done or timed out).
-void expireTasks(FighterTasks& tasks, const MatchState& state, int fighter, std::uint32_t frame, int task_frames);
 
 /// The planning thread of one peer.
 class PeerPlanner {
@@ -72,7 +67,7 @@ class PeerPlanner {
 
   const Model& model_;
   int fighter_;
-  int task_frames_;
+  TaskLifecycle lifecycle_;
   ThreadPool pool_;
   Planner planner_;
   std::unique_ptr<AiCommander> ai_;

@@ -49,7 +49,7 @@ PeerSession::Impl::Impl(const Model& m, const PeerSessionConfig& c)
     : model(m),
       config(c),
       me(c.host ? 0 : 1),
-      task_frames(static_cast<int>(std::lround(m.paper.tau_max_task / m.paper.dt))),
+      lifecycle(m),
       world(m) {
   cur = initialState(model, c.host ? c.start_distance : 0);
   prev = cur;
@@ -137,7 +137,6 @@ void PeerSession::Impl::publishInputs() {
   net::PlanInputs in;
   in.confirmed = cur;
   in.opponent = opp->view(cur.frame);
-  in.opponent_tasks = opponentTasks();
   in.tasks = tasks;
   in.rail = rail;
   in.cap = cur.frame + static_cast<std::uint32_t>(delay->frames());
@@ -226,7 +225,7 @@ bool PeerSession::Impl::stepOne() {
   remember(cur);
   for (const Hit& h : ev.hits) events.push_back(SessionEvent::ofHit(h));
   hashFrame(cur);
-  net::expireTasks(tasks, cur, me, own->next(), task_frames);
+  lifecycle.expire(tasks, cur.fighters[static_cast<std::size_t>(me)], own->next());
   const net::RttEstimator& rtt = link->rtt();
   const int needed = net::neededDelay({rtt.smoothed(), rtt.deviation(), plan_ms + plan_dev_ms, frameMs(speedNow())});
   delay->update(needed, std::chrono::duration<double>(Clock::now() - started_at).count());
@@ -402,10 +401,9 @@ SessionStatus PeerSession::status() const { return impl_->status; }
 void PeerSession::setTask(int hand, const Task& task) {
   Impl& s = *impl_;
   if (hand < 0 || hand > 1 || s.config.ai_level > 0) return;
-  Task t = task;
-  // The task can first shape the frame the planner takes up next: its τ_MaxTask starts there.
-  if (s.own) t.start_frame = std::max(t.start_frame, s.own->next());
-  s.tasks[static_cast<std::size_t>(hand)] = t;
+  // The session stamps the start: the task can first shape the frame the planner takes up
+  // next, so its τ_MaxTask starts there.
+  s.tasks[static_cast<std::size_t>(hand)] = TaskLifecycle::given(task, s.own ? s.own->next() : s.cur.frame);
   s.inputs_dirty = true;
 }
 

@@ -34,7 +34,7 @@ struct PeerSession::Impl {
   const Model& model;
   PeerSessionConfig config;
   const int me;  // 0 host, 1 joiner
-  const int task_frames;
+  const TaskLifecycle lifecycle;
   std::unique_ptr<net::PeerLink> link;
   Phase phase = Phase::Connecting;
   std::vector<SessionEvent> events;

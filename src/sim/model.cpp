@@ -233,6 +233,9 @@ void loadParams(Model& m, const std::filesystem::path& path) {
   const std::string opp = f.word(pl, "rollout_opponent");
   if (opp != "track" && opp != "simulate") f.fail(pl, "rollout_opponent", "must be track or simulate, got '" + opp + "'");
   q.rollout_opponent_track = opp == "track";
+  const std::string inject = f.word(pl, "inject_shifted_best");
+  if (inject != "first" && inject != "every") f.fail(pl, "inject_shifted_best", "must be first or every, got '" + inject + "'");
+  q.inject_shifted_best_every = inject == "every";
 
   for (int level = 1; level <= 3; ++level) {
     const KvSection& s = f.section("ai", "level" + std::to_string(level));
@@ -244,6 +247,9 @@ void loadParams(Model& m, const std::filesystem::path& path) {
     if (l.block_chance < 0 || l.block_chance > 1) f.fail(s, "block_chance", "must be in [0, 1]");
     l.cover_chance = f.number(s, "cover_chance");
     if (l.cover_chance < 0 || l.cover_chance > 1) f.fail(s, "cover_chance", "must be in [0, 1]");
+    l.home_gap = positive(s, "home_gap");
+    l.strike_gap = positive(s, "strike_gap");
+    if (l.strike_gap > l.home_gap) f.fail(s, "strike_gap", "must be at most home_gap (it steps in to strike)");
   }
   f.rejectUnused();
 }
@@ -382,12 +388,15 @@ void writeControl(const Model& m, ByteWriter& w) {
   w.i32(planner.rollout_substeps);
   w.i32(planner.rollout_solver_iterations);
   w.u8(planner.rollout_opponent_track ? 1 : 0);
+  w.u8(planner.inject_shifted_best_every ? 1 : 0);
   for (const AiLevel& l : m.ai) {
     w.i32(l.generations);
     w.i32(l.reaction_frames);
     w.i32(l.punch_interval);
     w.f64(l.block_chance);
     w.f64(l.cover_chance);
+    w.f64(l.home_gap);
+    w.f64(l.strike_gap);
   }
 }
 

@@ -1,4 +1,5 @@
-// The AI commander and AI-against-AI matches through the local session.
+// The AI commander: what it perceives, how it reacts, and AI-against-AI matches through the
+// local session.
 
 #include <catch2/catch.hpp>
 
@@ -8,6 +9,22 @@
 
 using namespace kumite;
 
+namespace {
+
+// The screen of `w`, with fighter `f`'s hand `hand` moving at `speed` m/s towards the other
+// fighter's head (a punch as the screen shows it).
+Screen punchingScreen(const World& w, int f, int hand, double speed) {
+  Screen s = Screen::of(w);
+  SeenFighter& a = s.fighters[static_cast<std::size_t>(f)];
+  const Eigen::Vector3d to = s.fighters[static_cast<std::size_t>(1 - f)].head - a.hand[static_cast<std::size_t>(hand)];
+  a.hand_velocity[static_cast<std::size_t>(hand)] = speed * to.normalized();
+  return s;
+}
+
+bool moves(const FighterTasks& t) { return t[0].kind == TaskKind::Move || t[1].kind == TaskKind::Move; }
+
+}  // namespace
+
 TEST_CASE("the AI commander steps in to striking range and punches", "[ai]") {
   const Model& m = test::builtinModel();
   World w(m);
@@ -15,37 +32,119 @@ TEST_CASE("the AI commander steps in to striking range and punches", "[ai]") {
   AiCommander ai(m, 0, 3, 1);
   FighterTasks tasks{};
   double rail = 0;
-  ai.decide(w, {}, tasks, rail);
+  ai.decide(w, tasks, rail);
   CHECK(rail > 0);  // 1.2 m is too far: step in
   w.load(initialState(m, 0.75));
   bool punched = false;
   for (int f = 0; f < 40 && !punched; ++f) {
-    ai.decide(w, {}, tasks, rail);
+    ai.decide(w, tasks, rail);
     punched = tasks[0].kind == TaskKind::Punch || tasks[1].kind == TaskKind::Punch;
     w.step(Action::guard(m), Action::guard(m));
   }
   CHECK(punched);
 }
 
-TEST_CASE("the AI commander blocks an incoming punch with a Move of its other hand", "[ai]") {
+TEST_CASE("the AI commander holds its home range between attacks and steps out after a punch", "[ai]") {
   Model m = test::builtinModel();
-  for (auto& level : m.ai) level.cover_chance = 0.0;  // a Move here is a block, not a cover
+  m.ai[2].punch_interval = 1000;  // one attack in this test
+  const AiLevel& lv = m.ai[2];
   World w(m);
-  w.load(initialState(m, 0.75));
-  AiCommander ai(m, 1, 3, 9);  // level 3 blocks 85% of punches after 2 frames
-  FighterTasks opponent{};
-  int blocked = 0;
-  for (int trial = 0; trial < 10; ++trial) {
+  AiCommander ai(m, 0, 3, 1);
+  double rail = 0;
+  FighterTasks tasks{};
+  // Its first punch: stepping in from the home range.
+  w.load(initialState(m, lv.home_gap));
+  ai.decide(w, tasks, rail);
+  CHECK(rail > 0);
+  // Close in: it punches; with the punch over, it steps back out to its home range.
+  MatchState s = initialState(m, lv.strike_gap);
+  s.frame = 5;  // a jump in frames: it forgets the screens before
+  w.load(s);
+  ai.decide(w, tasks, rail);
+  REQUIRE((tasks[0].kind == TaskKind::Punch || tasks[1].kind == TaskKind::Punch));
+  s.frame = 30;  // the punch has run out, the next one is not due yet
+  w.load(s);
+  tasks = {};
+  ai.decide(w, tasks, rail);
+  CHECK(rail < 0);
+}
+
+TEST_CASE("the AI commander blocks a fist it sees coming, after its reaction time", "[ai]") {
+  Model m = test::builtinModel();
+  for (auto& level : m.ai) level.cover_chance = 0.0, level.block_chance = 1.0;  // a Move here is a block
+  World w(m);
+  w.load(initialState(m, 0.76));
+  for (int level : {1, 2, 3}) {
+    const int reaction = m.ai[static_cast<std::size_t>(level - 1)].reaction_frames;
+    INFO("level " << level << ", reaction " << reaction << " frames");
+    AiCommander ai(m, 1, level, 9);
     FighterTasks tasks{};
     double rail = 0;
-    MatchState s = initialState(m, 0.75);
-    s.frame = static_cast<std::uint32_t>(100 * trial + 50);
-    w.load(s);
-    opponent[1] = Task::punch(HitTarget::Head, s.frame - 3);
-    ai.decide(w, opponent, tasks, rail);
-    blocked += tasks[0].kind == TaskKind::Move || tasks[1].kind == TaskKind::Move;
+    // Frame `flying` shows the opponent's right fist flying at its head; every other frame a
+    // still fist.
+    const int flying = reaction + 3;
+    int first_block = -1;
+    for (int f = 0; f <= flying + reaction + 2 && first_block < 0; ++f) {
+      Screen s = f == flying ? punchingScreen(w, 0, 1, 5.0) : Screen::of(w);
+      s.frame = static_cast<std::uint32_t>(f);
+      ai.decide(s, tasks, rail);
+      if (moves(tasks)) first_block = f;
+    }
+    CHECK(first_block == flying + reaction);
+    CHECK(ai.punchesSeen() == 1);
   }
-  CHECK(blocked >= 6);
+}
+
+TEST_CASE("the AI commander ignores fists that are slow or fly elsewhere", "[ai]") {
+  Model m = test::builtinModel();
+  for (auto& level : m.ai) level.cover_chance = 0.0, level.block_chance = 1.0;
+  World w(m);
+  w.load(initialState(m, 0.76));
+  AiCommander ai(m, 1, 3, 9);
+  FighterTasks tasks{};
+  double rail = 0;
+  for (int f = 0; f < 6; ++f) {
+    Screen s = f % 2 ? punchingScreen(w, 0, 0, 0.5)    // too slow for a punch
+                     : punchingScreen(w, 0, 1, -5.0);  // pulling back
+    s.frame = static_cast<std::uint32_t>(f);
+    ai.decide(s, tasks, rail);
+  }
+  CHECK_FALSE(moves(tasks));
+  CHECK(ai.punchesSeen() == 0);
+}
+
+TEST_CASE("an AI decides from the screen alone: the same screens without the opponent's tasks give the same decisions", "[ai]") {
+  // A player (fighter 0) punches at the level-3 AI in a local match; a second AI, fed only
+  // the screens of that match (no tasks exist for it), must decide exactly as the session's.
+  Model m = test::builtinModel();
+  m.ai[2].block_chance = 1.0;  // every punch it sees is a decision to make
+  LocalSessionConfig cfg;
+  cfg.ai_level = 3;
+  cfg.seed = 4;
+  cfg.wall_clock_cap = false;
+  cfg.threads = 2;
+  LocalSession session(m, cfg);
+  const TaskLifecycle life(m);
+  AiCommander shadow(m, 1, 3, aiSeed(cfg.seed, 1));
+  World w(m);
+  FighterTasks tasks{};
+  double rail = 0;
+  w.load(session.current());
+  shadow.decide(w, tasks, rail);
+  int differing = 0, blocks = 0;
+  for (int f = 0; f < 45; ++f) {
+    if (f % 12 == 2) session.setTask((f / 12) % 2, Task::punch(f % 24 < 12 ? HitTarget::Head : HitTarget::Chest));
+    REQUIRE(session.stepBlocking());
+    const MatchState& s = session.current();
+    life.expire(tasks, s.fighters[1], s.frame);
+    w.load(s);
+    shadow.decide(w, tasks, rail);
+    differing += !(tasks == session.tasks()[1]);
+    blocks += moves(tasks);
+  }
+  CHECK(differing == 0);
+  CHECK(shadow.punchesSeen() > 0);  // the punches were seen, from the motion alone
+  CHECK(blocks > 0);
 }
 
 TEST_CASE("the AI commander holds a cover on the opponent's punch lines between punches", "[ai]") {
@@ -57,7 +156,7 @@ TEST_CASE("the AI commander holds a cover on the opponent's punch lines between 
   FighterTasks tasks{};
   tasks[0] = Task::punch(HitTarget::Head, 0);  // its own first punch takes one hand
   double rail = 0;
-  ai.decide(w, {}, tasks, rail);
+  ai.decide(w, tasks, rail);
   const Eigen::Vector3d head = w.boneCenter(1, m.head);
   int covers = 0;
   for (int h = 0; h < 2; ++h) {
@@ -76,7 +175,7 @@ TEST_CASE("the AI commander holds a cover on the opponent's punch lines between 
   for (auto& level : m.ai) level.cover_chance = 0.0;
   AiCommander idle(m, 1, 3, 5);
   FighterTasks none{};
-  idle.decide(w, {}, none, rail);
+  idle.decide(w, none, rail);
   CHECK(none[0].kind != TaskKind::Move);
   CHECK(none[1].kind != TaskKind::Move);
 }

@@ -194,6 +194,29 @@ TEST_CASE("Cmaes: params override the learning rates; diagonal mode scales them 
   CHECK_THROWS_AS(Cmaes(m, 1, box), std::invalid_argument);
 }
 
+TEST_CASE("Cmaes: rate_scale multiplies the learning rates in use, at 1 and at 1.01, full and diagonal", "[cmaes]") {
+  // The planner's problem: n = 51, lambda = 16.
+  const Eigen::VectorXd m = Eigen::VectorXd::Zero(51);
+  const CmaesConstants k = cmaesConstants(51, 16);
+  for (const bool diagonal : {false, true}) {
+    INFO((diagonal ? "diagonal" : "full"));
+    CmaesParams p;
+    p.lambda = 16;
+    p.diagonal = diagonal;
+    const double sep = diagonal ? (51 + 2) / 3.0 : 1.0;
+    const CmaesConstants one = Cmaes(m, 1, p).constants();
+    CHECK(one.c_1 == Approx(k.c_1 * sep));
+    CHECK(one.c_mu == Approx(k.c_mu * sep));
+    p.rate_scale = 1.01;
+    const CmaesConstants more = Cmaes(m, 1, p).constants();
+    CHECK(more.c_1 == Approx(1.01 * one.c_1));  // not the tutorial's rates x 1.01, 18x smaller in diagonal mode
+    CHECK(more.c_mu == Approx(1.01 * one.c_mu));
+  }
+  CmaesParams bad;
+  bad.rate_scale = 0;
+  CHECK_THROWS_AS(Cmaes(m, 1, bad), std::invalid_argument);
+}
+
 namespace {
 
 // One generation of the tutorial's Appendix A, written out independently of Cmaes (full C,

@@ -112,23 +112,12 @@ TEST_CASE("PunchPower maps the scoring speeds onto the paper's range 1000 to 300
   CHECK(punchPower(m, (m.score.hit_speed_min + m.score.hit_speed_full) / 2) == Approx(2000));
 }
 
-TEST_CASE("a task expires tau_MaxTask after it was given and is then left out of planning", "[costs]") {
-  const int frames = CostModel(test::builtinModel()).task_frames;
-  CHECK(frames == 15);
-  const Task t = Task::punch(HitTarget::Head, 10);
-  CHECK_FALSE(taskActive(t, 9, frames));
-  CHECK(taskActive(t, 10, frames));
-  CHECK(taskActive(t, 24, frames));
-  CHECK_FALSE(taskActive(t, 25, frames));
-  CHECK_FALSE(taskActive(Task{}, 10, frames));
+TEST_CASE("a task left out of planning by the lifecycle costs nothing", "[costs]") {
   FighterTasks tasks{};
   tasks[0] = Task::move(Eigen::Vector3d(0, 0, 1), 2);
   tasks[1] = Task::punch(HitTarget::Head, 10);
-  const FighterTasks at20 = activeTasks(tasks, 20, frames);
-  CHECK(at20[0].kind == TaskKind::Null);  // given at 2: expired at 17
-  CHECK(at20[1] == tasks[1]);
   Fixture f;
   f.w.load(f.s);
   RolloutMemory mem;
-  CHECK(stateCost(f.costs, f.w, 0, activeTasks(tasks, 40, frames), {}, mem).total() == Approx(0).margin(1e-6));
+  CHECK(stateCost(f.costs, f.w, 0, f.costs.lifecycle.activeAt(tasks, 40), {}, mem).total() == Approx(0).margin(1e-6));
 }

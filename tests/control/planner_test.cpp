@@ -122,5 +122,8 @@ TEST_CASE("the shared prediction covers tau_OpponentHorizon and follows the best
   p.plan(initialState(m), {}, 0.0, {}, PlanBudget{1, 0});
   const auto pred = p.prediction(p.opponentFrames(), 0.0);
   REQUIRE(pred.size() == 5);
-  for (int i = 0; i < 5; ++i) CHECK(pred[static_cast<std::size_t>(i)] == p.best().actionForFrame(i + 1, 0.0));
+  for (int i = 0; i < 4; ++i) CHECK(pred[static_cast<std::size_t>(i)] == p.best().actionForFrame(i + 1, 0.0));
+  // The last entry is the plan exactly 0.15 s after the prediction begins (the start of the
+  // next frame), not at the end of its frame (0.167 s).
+  CHECK(pred[4] == Action::fromTargets(p.best().at(m.paper.dt + 0.15), 0.0));
 }

@@ -33,21 +33,6 @@ TEST_CASE("the predicted state is the confirmed one stepped with own and guessed
   CHECK(net::predictState(w, start, 0, 1, own, opp.view(0)) == start);
 }
 
-TEST_CASE("tasks end when their punch lands or their time runs out", "[peer]") {
-  const Model& m = test::builtinModel();
-  MatchState s = initialState(m);
-  FighterTasks t{Task::punch(HitTarget::Head, 10), Task::move(Eigen::Vector3d(0.3, 0, 1.4), 10)};
-  net::expireTasks(t, s, 0, 12, 15);
-  CHECK(t[0].kind == TaskKind::Punch);
-  s.fighters[0].hands[0].last_hit_frame = 11;
-  s.fighters[0].hands[0].last_hit_target = HitTarget::Head;
-  net::expireTasks(t, s, 0, 12, 15);
-  CHECK(t[0].kind == TaskKind::Null);
-  CHECK(t[1].kind == TaskKind::Move);
-  net::expireTasks(t, s, 0, 25, 15);
-  CHECK(t[1].kind == TaskKind::Null);
-}
-
 namespace {
 
 struct Pair {

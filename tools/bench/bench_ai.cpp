@@ -1,69 +1,278 @@
+// kumite-bench ai: the AI levels against each other (round robin, both sides) or against a
+// scripted player (--versus), through the local session as in a headless match. Besides the
+// points it watches every match as a spectator would:
+// - chest-to-chest distance: between the two torso centres, per frame (median printed);
+// - clinch: a frame where an arm bone of one fighter touches an arm bone of the other
+//   (capsules within 5 mm) while neither fighter has a punch under way;
+// - punches it could have seen coming: an opponent punch whose fist the screen showed closing
+//   on the AI's head or chest (control/ai.h readThreat) at least reaction_frames + 1 frames
+//   before the punch ended (landed or ran out); "stopped" = of those, the share that did
+//   not score.
+
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "../../src/app/cli.h"
+#include "bench_common.h"
 #include "bench_control.h"
+#include "kumite/control/ai.h"
 #include "kumite/game/local_session.h"
+#include "kumite/sim/geometry.h"
+#include "scripted_player.h"
 
 namespace po = boost::program_options;
 
 namespace kumite::bench {
+namespace {
+
+constexpr double kClinchContact = 0.005;  // m between arm capsules
+
+// What the watcher counts of one match.
+struct Watch {
+  std::vector<double> chest_distance;
+  int frames = 0, clinch = 0;
+  std::array<int, 2> seen{}, stopped{};  // [f]: punches fighter f could have seen coming, and those that did not score
+};
+
+// One punch of one hand, as the watcher follows it.
+struct PunchWatch {
+  bool live = false;
+  std::uint32_t start = 0;
+  std::int64_t first_incoming = -1;  // first frame the screen showed its fist closing in
+  bool scored = false;
+};
+
+class Watcher {
+ public:
+  Watcher(const Model& m, std::array<int, 2> reaction) : m_(m), world_(m), life_(m), reaction_(reaction) {}
+
+  // After each step: the state and tasks now, and the hits of the step.
+  void frame(const MatchState& s, const std::array<FighterTasks, 2>& tasks, const std::vector<SessionEvent>& events, Watch& w) {
+    world_.load(s);
+    const Screen screen = Screen::of(world_);
+    w.chest_distance.push_back((world_.boneCenter(0, m_.torso) - world_.boneCenter(1, m_.torso)).norm());
+    ++w.frames;
+    bool punch_on = false;
+    for (int a = 0; a < 2; ++a)
+      for (int h = 0; h < 2; ++h) {
+        const Task& t = tasks[static_cast<std::size_t>(a)][static_cast<std::size_t>(h)];
+        PunchWatch& p = punches_[static_cast<std::size_t>(a)][static_cast<std::size_t>(h)];
+        for (const SessionEvent& e : events)
+          if (e.kind == SessionEvent::Kind::Hit && e.hit.fighter == a && e.hit.hand == h && p.live) p.scored = true;
+        const bool is_punch = t.kind == TaskKind::Punch && life_.active(t, s.frame);
+        punch_on |= is_punch;
+        if (p.live && (!is_punch || t.start_frame != p.start)) close(a, h, s.frame, w);
+        if (is_punch && !p.live) p = PunchWatch{true, t.start_frame, -1, false};
+        if (p.live && p.first_incoming < 0 &&
+            readThreat(screen.fighters[static_cast<std::size_t>(a)], h, screen.fighters[static_cast<std::size_t>(1 - a)], 0).incoming)
+          p.first_incoming = s.frame;
+      }
+    if (!punch_on && armsTouch()) ++w.clinch;
+  }
+
+  void finish(std::uint32_t frame, Watch& w) {
+    for (int a = 0; a < 2; ++a)
+      for (int h = 0; h < 2; ++h)
+        if (punches_[static_cast<std::size_t>(a)][static_cast<std::size_t>(h)].live) close(a, h, frame, w);
+  }
+
+ private:
+  void close(int a, int h, std::uint32_t end, Watch& w) {
+    PunchWatch& p = punches_[static_cast<std::size_t>(a)][static_cast<std::size_t>(h)];
+    const auto d = static_cast<std::size_t>(1 - a);
+    if (p.first_incoming >= 0 && p.first_incoming + reaction_[d] + 1 <= static_cast<std::int64_t>(end)) {
+      ++w.seen[d];
+      w.stopped[d] += !p.scored;
+    }
+    p.live = false;
+  }
+
+  bool armsTouch() const {
+    for (int h0 = 0; h0 < 2; ++h0)
+      for (int h1 = 0; h1 < 2; ++h1)
+        for (int b0 = m_.hand[static_cast<std::size_t>(h0)]; b0 > 0 && b0 != m_.torso; b0 = m_.bones[static_cast<std::size_t>(b0)].parent)
+          for (int b1 = m_.hand[static_cast<std::size_t>(h1)]; b1 > 0 && b1 != m_.torso; b1 = m_.bones[static_cast<std::size_t>(b1)].parent)
+            if (capsuleDistance(world_.boneCapsule(0, b0), world_.boneCapsule(1, b1)) < kClinchContact) return true;
+    return false;
+  }
+
+  const Model& m_;
+  World world_;
+  TaskLifecycle life_;
+  std::array<int, 2> reaction_;
+  std::array<std::array<PunchWatch, 2>, 2> punches_{};
+};
+
+// Plays one match of `frames` frames; `script` non-empty: fighter 0 is that scripted player
+// (reaction 0 for the watcher), fighter 1 the AI at `levels[1]`.
+MatchState play(const Model& m, LocalSessionConfig cfg, const std::string& script, int frames, Watch& w) {
+  LocalSession session(m, cfg);
+  const std::array<int, 2> levels{script.empty() ? cfg.ai_level : 0, script.empty() ? cfg.ai_level_second : cfg.ai_level};
+  std::array<int, 2> reaction{};
+  for (int f = 0; f < 2; ++f)
+    reaction[static_cast<std::size_t>(f)] = levels[static_cast<std::size_t>(f)] > 0 ? m.ai[static_cast<std::size_t>(levels[static_cast<std::size_t>(f)] - 1)].reaction_frames : 0;
+  Watcher watcher(m, reaction);
+  World world(m);
+  for (int f = 0; f < frames; ++f) {
+    if (!script.empty()) {
+      world.load(session.current());
+      scriptedClicks(script, session, world);
+    }
+    const bool running = session.stepBlocking();
+    watcher.frame(session.current(), session.tasks(), session.pollEvents(), w);
+    if (!running) break;
+  }
+  watcher.finish(session.current().frame, w);
+  return session.current();
+}
+
+struct Tally {
+  int points_a = 0, points_b = 0, wins_a = 0, wins_b = 0, draws = 0;
+  Watch watch;
+  void add(int a, int b) {
+    points_a += a;
+    points_b += b;
+    wins_a += a > b;
+    wins_b += b > a;
+    draws += a == b;
+  }
+};
+
+void merge(Watch& into, const Watch& w) {
+  into.chest_distance.insert(into.chest_distance.end(), w.chest_distance.begin(), w.chest_distance.end());
+  into.frames += w.frames;
+  into.clinch += w.clinch;
+}
+
+std::string pct(int part, int whole) {
+  char b[32];
+  if (whole) std::snprintf(b, sizeof b, "%.0f%% of %d", 100.0 * part / whole, whole);
+  else std::snprintf(b, sizeof b, "none of 0");
+  return b;
+}
+
+}  // namespace
 
 int runAiBench(const std::vector<std::string>& args) {
-  po::options_description opts("kumite-bench ai: round robin of the AI levels (each pair plays both sides)");
+  po::options_description opts("kumite-bench ai: round robin of the AI levels (each pair plays both sides), or each level against a scripted player");
   opts.add_options()("help,h", "show this help")("frames", po::value<int>()->default_value(600)->value_name("N"), "frames per match")(
-      "matches", po::value<int>()->default_value(2)->value_name("K"), "matches per pair and side")(
+      "matches", po::value<int>()->default_value(2)->value_name("K"), "matches per pair and side (per level with --versus)")(
+      "versus", po::value<std::string>()->value_name("PLAYER"), "play each level against a scripted player: spam, steady, turtle or idle")(
+      "levels", po::value<std::string>()->default_value("123")->value_name("DIGITS"), "with --versus: the levels to play, e.g. 3 or 23")(
       "threads", po::value<int>()->default_value(0)->value_name("N"), "planner threads (0: all cores)")(
       "json", po::value<std::string>()->value_name("FILE"), "also write the results as JSON");
   app::addDataOption(opts);
   const auto vm = app::parseArgs(args, opts);
   if (vm.count("help")) {
-    std::cout << opts;
+    std::cout << opts << "\nScripted players (tools/bench/scripted_player.h): spam = a punch every 0.4 s, hands and targets in turn; steady = one a second;\n"
+                         "turtle = both hands covering, a punch every 2 s; idle = nothing. None steps on the rail.\n";
     return 0;
   }
   const int frames = vm["frames"].as<int>(), matches = vm["matches"].as<int>();
   if (frames < 30 || matches < 1) throw app::UsageError("--frames must be >= 30 and --matches >= 1");
+  const std::string versus = vm.count("versus") ? vm["versus"].as<std::string>() : "";
+  if (!versus.empty() && std::find(scriptedPlayers().begin(), scriptedPlayers().end(), versus) == scriptedPlayers().end())
+    throw app::UsageError("--versus must be spam, steady, turtle or idle, got '" + versus + "'");
+  std::vector<int> levels;
+  for (char c : vm["levels"].as<std::string>()) {
+    if (c < '1' || c > '3') throw app::UsageError("--levels takes digits 1 to 3, e.g. 123");
+    levels.push_back(c - '0');
+  }
   const Model m = app::loadModelFrom(vm);
-  const std::pair<int, int> pairs[] = {{2, 1}, {3, 2}, {3, 1}};
-  const int total = 3 * 2 * matches;
-  app::Progress progress("matches", static_cast<std::uint64_t>(total), app::stderrIsTerminal());
-  int done = 0;
   std::ostringstream json;
-  json << "{\"frames\": " << frames << ", \"pairs\": [";
-  std::printf("ai round robin: %d frames per match, %d matches per pair and side\n", frames, matches);
-  std::printf("%7s %7s %12s %12s %8s %8s %8s\n", "higher", "lower", "points hi", "points lo", "hi wins", "lo wins", "draws");
-  for (std::size_t pi = 0; pi < 3; ++pi) {
-    const auto [hi, lo] = pairs[pi];
-    int points_hi = 0, points_lo = 0, wins_hi = 0, wins_lo = 0, draws = 0;
-    for (int side = 0; side < 2; ++side)
+  json << "{\"frames\": " << frames << ", \"matches\": " << matches;
+  std::array<int, 3> seen{}, stopped{};  // per level, over every match it played
+  Watch all;
+  auto level_line = [&](int lv) {
+    std::printf("  level %d: stopped %s punches it could have seen coming\n", lv, pct(stopped[static_cast<std::size_t>(lv - 1)], seen[static_cast<std::size_t>(lv - 1)]).c_str());
+  };
+  auto base = [&](std::uint64_t seed) {
+    LocalSessionConfig cfg;
+    cfg.seed = seed;
+    cfg.threads = vm["threads"].as<int>();
+    cfg.wall_clock_cap = false;
+    return cfg;
+  };
+
+  if (!versus.empty()) {
+    const int total = static_cast<int>(levels.size()) * matches;
+    app::Progress progress("matches", static_cast<std::uint64_t>(total), app::stderrIsTerminal());
+    int done = 0;
+    std::printf("ai versus %s: %d frames per match, %d matches per level (the scripted player is the first fighter)\n", versus.c_str(), frames, matches);
+    std::printf("%6s %10s %10s %8s %8s %8s  %s\n", "level", "points ai", "points " , "ai wins", "pl wins", "draws", "result");
+    json << ", \"versus\": \"" << versus << "\", \"levels\": [";
+    for (std::size_t li = 0; li < levels.size(); ++li) {
+      const int lv = levels[li];
+      Tally t;
       for (int k = 0; k < matches; ++k) {
-        LocalSessionConfig cfg;
-        cfg.player_is_ai = true;
+        LocalSessionConfig cfg = base(500 + static_cast<std::uint64_t>(k) * 7 + static_cast<std::uint64_t>(lv) * 100);
         cfg.local_fighter = 0;
-        cfg.ai_level = side == 0 ? hi : lo;
-        cfg.ai_level_second = side == 0 ? lo : hi;
-        cfg.seed = 100 + static_cast<std::uint64_t>(k) * 7 + pi * 1000 + static_cast<std::uint64_t>(side) * 31;
-        cfg.threads = vm["threads"].as<int>();
-        cfg.wall_clock_cap = false;
-        LocalSession session(m, cfg);
-        for (int f = 0; f < frames && session.stepBlocking(); ++f) {
-        }
-        const MatchState& s = session.current();
-        const int a = s.fighters[static_cast<std::size_t>(side)].score, b = s.fighters[static_cast<std::size_t>(1 - side)].score;
-        points_hi += a;
-        points_lo += b;
-        wins_hi += a > b;
-        wins_lo += b > a;
-        draws += a == b;
+        cfg.ai_level = lv;
+        Watch w;
+        const MatchState s = play(m, cfg, versus, frames, w);
+        t.add(s.fighters[1].score, s.fighters[0].score);
+        seen[static_cast<std::size_t>(lv - 1)] += w.seen[1];
+        stopped[static_cast<std::size_t>(lv - 1)] += w.stopped[1];
+        merge(t.watch, w);
         progress.update(static_cast<std::uint64_t>(++done));
       }
-    std::printf("%7d %7d %12d %12d %8d %8d %8d\n", hi, lo, points_hi, points_lo, wins_hi, wins_lo, draws);
-    json << (pi ? ", " : "") << "{\"higher\": " << hi << ", \"lower\": " << lo << ", \"points_higher\": " << points_hi << ", \"points_lower\": " << points_lo
-         << ", \"wins_higher\": " << wins_hi << ", \"wins_lower\": " << wins_lo << ", \"draws\": " << draws << "}";
+      const char* result = t.points_a > t.points_b ? "AI ahead" : t.points_a < t.points_b ? "player ahead" : "even";
+      std::printf("%6d %10d %10d %8d %8d %8d  %s\n", lv, t.points_a, t.points_b, t.wins_a, t.wins_b, t.draws, result);
+      merge(all, t.watch);
+      json << (li ? ", " : "") << "{\"level\": " << lv << ", \"points_ai\": " << t.points_a << ", \"points_player\": " << t.points_b << ", \"wins_ai\": " << t.wins_a
+           << ", \"wins_player\": " << t.wins_b << ", \"draws\": " << t.draws << ", \"seen\": " << seen[static_cast<std::size_t>(lv - 1)]
+           << ", \"stopped\": " << stopped[static_cast<std::size_t>(lv - 1)] << "}";
+    }
+    progress.finish();
+    json << "]";
+    for (int lv : levels) level_line(lv);
+  } else {
+    const std::pair<int, int> pairs[] = {{2, 1}, {3, 2}, {3, 1}};
+    const int total = 3 * 2 * matches;
+    app::Progress progress("matches", static_cast<std::uint64_t>(total), app::stderrIsTerminal());
+    int done = 0;
+    std::printf("ai round robin: %d frames per match, %d matches per pair and side\n", frames, matches);
+    std::printf("%7s %7s %12s %12s %8s %8s %8s\n", "higher", "lower", "points hi", "points lo", "hi wins", "lo wins", "draws");
+    json << ", \"pairs\": [";
+    for (std::size_t pi = 0; pi < 3; ++pi) {
+      const auto [hi, lo] = pairs[pi];
+      Tally t;
+      for (int side = 0; side < 2; ++side)
+        for (int k = 0; k < matches; ++k) {
+          LocalSessionConfig cfg = base(100 + static_cast<std::uint64_t>(k) * 7 + pi * 1000 + static_cast<std::uint64_t>(side) * 31);
+          cfg.player_is_ai = true;
+          cfg.local_fighter = 0;
+          cfg.ai_level = side == 0 ? hi : lo;
+          cfg.ai_level_second = side == 0 ? lo : hi;
+          Watch w;
+          const MatchState s = play(m, cfg, "", frames, w);
+          const auto us = static_cast<std::size_t>(side);
+          t.add(s.fighters[us].score, s.fighters[1 - us].score);
+          for (int f = 0; f < 2; ++f) {
+            const int lv = f == 0 ? cfg.ai_level : cfg.ai_level_second;
+            seen[static_cast<std::size_t>(lv - 1)] += w.seen[static_cast<std::size_t>(f)];
+            stopped[static_cast<std::size_t>(lv - 1)] += w.stopped[static_cast<std::size_t>(f)];
+          }
+          merge(t.watch, w);
+          progress.update(static_cast<std::uint64_t>(++done));
+        }
+      std::printf("%7d %7d %12d %12d %8d %8d %8d\n", hi, lo, t.points_a, t.points_b, t.wins_a, t.wins_b, t.draws);
+      merge(all, t.watch);
+      json << (pi ? ", " : "") << "{\"higher\": " << hi << ", \"lower\": " << lo << ", \"points_higher\": " << t.points_a << ", \"points_lower\": " << t.points_b
+           << ", \"wins_higher\": " << t.wins_a << ", \"wins_lower\": " << t.wins_b << ", \"draws\": " << t.draws << "}";
+    }
+    progress.finish();
+    json << "]";
+    for (int lv : {1, 2, 3}) level_line(lv);
   }
-  progress.finish();
-  json << "]}\n";
+  const double median = quantile(all.chest_distance, 0.5);
+  const double clinch = all.frames ? static_cast<double>(all.clinch) / all.frames : 0;
+  std::printf("  chest-to-chest distance median %.2f m (p10 %.2f, p90 %.2f); clinch (arms touching, no punch under way) %.1f%% of %d frames\n", median,
+              quantile(all.chest_distance, 0.1), quantile(all.chest_distance, 0.9), 100 * clinch, all.frames);
+  json << ", \"chest_distance_median_m\": " << median << ", \"clinch_share\": " << clinch << ", \"seen\": [" << seen[0] << ", " << seen[1] << ", " << seen[2]
+       << "], \"stopped\": [" << stopped[0] << ", " << stopped[1] << ", " << stopped[2] << "]}\n";
   if (vm.count("json")) app::writeFile(vm["json"].as<std::string>(), json.str());
   return 0;
 }

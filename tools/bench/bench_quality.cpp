@@ -9,7 +9,8 @@
 //   punching hand on the asked target within τ_MaxTask (hits on the other target are
 //   reported separately).
 // - Punch, blocking AI: the same, the opponent commanded by the level-3 AI set to cover up
-//   against every punch (block chance 1; it sees the punch task as a player sees the HUD)
+//   against every punch it sees coming (block chance 1; it reads the fist's motion on the
+//   screen after its reaction time, never the punch task)
 //   and to hold its cover between punches (cover chance 1), not to punch itself (its own
 //   punches would take a hand out of the defence and mix counter-attacks into the measure),
 //   moved by its own planner. The punch starts after 15 frames in reach, the time the AI
@@ -35,7 +36,7 @@ namespace {
 
 double unit(std::uint64_t h) { return static_cast<double>(h >> 11) * 0x1.0p-53; }
 
-constexpr double kPunchDistance = 0.76;  // m between the pelvises
+constexpr double kPunchDistance = 0.76;  // m between the pelvises (default of --distance)
 constexpr int kCoverLead = 15;           // frames the blocking AI has before the punch
 
 struct MoveTrial {
@@ -72,12 +73,12 @@ MoveTrial moveTrial(const Model& m, ThreadPool& pool, int trial) {
   return r;
 }
 
-PunchTrial punchTrial(const Model& m, const Model& blocker, ThreadPool& pool, int trial, bool blocking) {
+PunchTrial punchTrial(const Model& m, const Model& blocker, ThreadPool& pool, int trial, bool blocking, double distance) {
   Planner p(m, 0, pool, 2000 + static_cast<std::uint64_t>(trial));
   Planner opp(m, 1, pool, 3000 + static_cast<std::uint64_t>(trial));
   AiCommander ai(blocker, 1, 3, 4000 + static_cast<std::uint64_t>(trial));
   World w(m);
-  w.load(initialState(m, kPunchDistance));
+  w.load(initialState(m, distance));
   const int hand = trial % 2;
   const HitTarget target = (trial / 2) % 2 ? HitTarget::Chest : HitTarget::Head;
   FighterTasks tasks{}, opp_tasks{};
@@ -93,7 +94,7 @@ PunchTrial punchTrial(const Model& m, const Model& blocker, ThreadPool& pool, in
     const MatchState s = w.save();
     Action b = Action::guard(m);
     if (blocking) {
-      ai.decide(w, tasks, opp_tasks, opp_rail);
+      ai.decide(w, opp_tasks, opp_rail);  // from the screen: it sees the punch when the fist moves
       for (Task& t : opp_tasks)
         if (t.kind == TaskKind::Punch) t = Task{};  // it only defends
       opp_rail = 0;  // keep the distance fixed: the trial measures blocking, not footwork
@@ -151,6 +152,7 @@ int runQualityBench(const std::vector<std::string>& args) {
   opts.add_options()("help,h", "show this help")("trials", po::value<int>()->default_value(50)->value_name("N"), "trials per task")(
       "threads", po::value<int>()->default_value(0)->value_name("N"), "planner threads (0: all cores)")(
       "only", po::value<std::string>()->value_name("TASK"), "run one task: move, punch or block")(
+      "distance", po::value<double>()->default_value(kPunchDistance)->value_name("M"), "punch trials: metres between the pelvises")(
       "json", po::value<std::string>()->value_name("FILE"), "also write the results as JSON");
   app::addDataOption(opts);
   const auto vm = app::parseArgs(args, opts);
@@ -162,6 +164,8 @@ int runQualityBench(const std::vector<std::string>& args) {
   if (trials < 1 || trials > 100000) throw app::UsageError("--trials must be between 1 and 100000");
   const std::string only = vm.count("only") ? vm["only"].as<std::string>() : "";
   if (!only.empty() && only != "move" && only != "punch" && only != "block") throw app::UsageError("--only must be move, punch or block");
+  const double distance = vm["distance"].as<double>();
+  if (!(distance >= 0.5 && distance <= 2.0)) throw app::UsageError("--distance must be between 0.5 and 2.0 m");
   const Model m = app::loadModelFrom(vm);
   ThreadPool pool(vm["threads"].as<int>());
   Model blocker = m;  // the blocking AI: level 3, covering up against every punch, never punching
@@ -196,14 +200,14 @@ int runQualityBench(const std::vector<std::string>& args) {
     std::vector<PunchTrial> t;
     app::Progress progress(blocking ? "punch vs blocking AI" : "punch vs passive guard", static_cast<std::uint64_t>(trials), app::stderrIsTerminal());
     for (int i = 0; i < trials; ++i) {
-      t.push_back(punchTrial(m, blocker, pool, i, blocking));
+      t.push_back(punchTrial(m, blocker, pool, i, blocking, distance));
       progress.update(static_cast<std::uint64_t>(i + 1));
     }
     progress.finish();
     const PunchSummary s = summarize(t);
-    std::printf("  punch vs %-13s scoring hits %5.1f%% (head %.0f%%, chest %.0f%%; %.0f%% hit the other target instead), median impact %.2f m/s, "
+    std::printf("  punch at %.2f m vs %-13s scoring hits %5.1f%% (head %.0f%%, chest %.0f%%; %.0f%% hit the other target instead), median impact %.2f m/s, "
                 "median points %.0f, median frames to hit %.0f\n",
-                blocking ? "blocking AI:" : "passive guard:", 100 * s.rate, 100 * s.head_rate, 100 * s.chest_rate, 100 * s.other_rate, s.median_speed,
+                distance, blocking ? "blocking AI:" : "passive guard:", 100 * s.rate, 100 * s.head_rate, 100 * s.chest_rate, 100 * s.other_rate, s.median_speed,
                 s.median_points, s.median_frames);
     json << ", \"" << (blocking ? "punch_blocking" : "punch_passive") << "\": {\"hit_rate\": " << s.rate << ", \"median_speed\": " << s.median_speed
          << ", \"median_points\": " << s.median_points << ", \"median_frames\": " << s.median_frames << ", \"head_rate\": " << s.head_rate

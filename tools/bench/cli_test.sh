@@ -10,7 +10,7 @@ trap 'rm -rf "$DIR"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 
 for args in "nosuch" "planner --repeat 0" "planner --repeat 101" "planner --frames 2" "physics --bogus" \
-            "quality --trials x" "cmaes --function nosuch"; do
+            "quality --trials x" "quality --distance 5" "ai --versus nosuch" "ai --versus spam --levels 4" "cmaes --function nosuch"; do
   "$BENCH" $args >/dev/null 2>"$DIR/err"
   rc=$?
   [ $rc -eq 2 ] || fail "'$args' exited $rc, expected 2"
@@ -27,4 +27,8 @@ grep -q "fastest of 2 runs" "$DIR/planner.txt" || fail "planner did not say how 
 grep -q "slowest run" "$DIR/planner.txt" || fail "planner did not print the slowest run"
 grep -q '"repeat": 2' "$DIR/planner.json" || fail "planner JSON lacks repeat"
 [ "$(grep -o '"slowest_run_ms_per_frame"' "$DIR/planner.json" | wc -l)" -eq 2 ] || fail "planner JSON lacks the slowest run per thread count"
+"$BENCH" ai --versus spam --levels 1 --frames 30 --matches 1 --json "$DIR/ai.json" >"$DIR/ai.txt" || fail "ai --versus run failed"
+grep -q "ai versus spam" "$DIR/ai.txt" || fail "ai --versus printed no table"
+grep -q "chest-to-chest distance median" "$DIR/ai.txt" || fail "ai printed no chest-to-chest distance"
+grep -q '"clinch_share"' "$DIR/ai.json" || fail "ai JSON lacks the clinch share"
 echo "kumite-bench command line: ok"

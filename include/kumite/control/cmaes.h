@@ -63,6 +63,10 @@ struct CmaesParams {
   /// overridden, c_1 and c_μ are multiplied by (n+2)/3 as sep-CMA prescribes (c_μ then capped
   /// at 1 − c_1).
   bool diagonal = false;
+  /// Multiplies the learning rates in use, c_1 and c_μ (the tutorial's, or sep-CMA's in
+  /// diagonal mode; c_μ then capped at 1 − c_1); explicit c_1 / c_mu overrides are taken as
+  /// they are. Must be positive.
+  double rate_scale = 1.0;
   Eigen::VectorXd lower;  ///< box lower bounds (size n, entries may be −inf); empty: none
   Eigen::VectorXd upper;  ///< box upper bounds (size n, entries may be +inf); empty: none
 };

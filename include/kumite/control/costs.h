@@ -18,7 +18,7 @@ struct CostModel {
   std::vector<Eigen::Quaterniond> guard_rotation;  ///< per bone, relative to the fighter frame
   std::array<Eigen::Vector3d, 2> guard_hand;       ///< hand centres in the fighter frame at rail 0
   std::vector<int> arm_side;                       ///< per bone: 0 left arm, 1 right arm, -1 not an arm
-  int task_frames = 15;                            ///< τ_MaxTask in frames
+  TaskLifecycle lifecycle;                         ///< when a task is active
 };
 
 /// One state's cost, by term.
@@ -34,15 +34,6 @@ struct StateCost {
 struct RolloutMemory {
   std::array<bool, 2> punched{};
 };
-
-/// True while `task` is active at `frame` (given, not expired after τ_MaxTask).
-bool taskActive(const Task& task, std::uint32_t frame, int task_frames);
-
-/// `tasks` with every task not active at `frame` replaced by Null. The planner applies it
-/// once, at the frame it plans from: a rollout pursues the current task over the whole
-/// horizon (the paper: the controller plans to complete the current task) rather than
-/// anticipating its expiry, which made the hand leave a Move target before τ_MaxTask.
-FighterTasks activeTasks(const FighterTasks& tasks, std::uint32_t frame, int task_frames);
 
 /// The point a punch at `target` aims for on fighter `f`: the head centre, or the top of
 /// the chest capsule.

@@ -53,7 +53,8 @@ class Planner {
   /// The deadline was missed: advance without planning (the previous best plan shifted).
   Action skip(const MatchState& state, double rail);
   /// The actions the current best plan implies for the next `frames` frames (what the
-  /// opponent's planner may see: the first τ_OpponentHorizon of the plan).
+  /// opponent's planner may see: the first τ_OpponentHorizon of the plan, exactly: the last
+  /// of opponentFrames() entries is the plan at τ_OpponentHorizon, held from then on).
   std::vector<Action> prediction(int frames, double rail) const;
   /// Frames covered by τ_OpponentHorizon.
   int opponentFrames() const;

@@ -22,12 +22,12 @@ struct Task {
   TaskKind kind = TaskKind::Null;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< Move: world position of the hand centre
   HitTarget target = HitTarget::None;                  ///< Punch: Head or Chest
-  std::uint32_t start_frame = 0;  ///< frame the task was given (it expires after τ_MaxTask)
+  std::uint32_t start_frame = 0;  ///< frame the task was given, stamped by the session (it expires after τ_MaxTask)
 
-  /// A Move task to `p`, given at `frame`.
-  static Task move(const Eigen::Vector3d& p, std::uint32_t frame) { return {TaskKind::Move, p, HitTarget::None, frame}; }
-  /// A Punch task at `t`, given at `frame`.
-  static Task punch(HitTarget t, std::uint32_t frame) { return {TaskKind::Punch, Eigen::Vector3d::Zero(), t, frame}; }
+  /// A Move task to `p`, given at `frame` (a session's setTask stamps its own frame).
+  static Task move(const Eigen::Vector3d& p, std::uint32_t frame = 0) { return {TaskKind::Move, p, HitTarget::None, frame}; }
+  /// A Punch task at `t`, given at `frame` (a session's setTask stamps its own frame).
+  static Task punch(HitTarget t, std::uint32_t frame = 0) { return {TaskKind::Punch, Eigen::Vector3d::Zero(), t, frame}; }
 
   friend bool operator==(const Task& a, const Task& b) {
     return a.kind == b.kind && a.position == b.position && a.target == b.target && a.start_frame == b.start_frame;
@@ -36,5 +36,38 @@ struct Task {
 
 /// The tasks of one fighter: [0] left hand, [1] right hand.
 using FighterTasks = std::array<Task, 2>;
+
+/// The life of a task, the one rule every user of tasks follows (costs, the AI, the local
+/// session, the peer planner): a task is given at a frame the session stamps, is active from
+/// then for τ_MaxTask, and becomes Null when it ran out or, for a punch, when it landed (the
+/// paper: "if current task is completed, or time spent on task has passed τ_MaxTask").
+class TaskLifecycle {
+ public:
+  /// The lifecycle under `model`'s τ_MaxTask.
+  explicit TaskLifecycle(const Model& model);
+  /// τ_MaxTask in frames.
+  int frames() const { return frames_; }
+  /// True while `task` is active at `frame` (given, not Null, not run out).
+  bool active(const Task& task, std::uint32_t frame) const;
+  /// `tasks` with every task not active at `frame` replaced by Null.
+  FighterTasks activeAt(const FighterTasks& tasks, std::uint32_t frame) const;
+  /// True when `task` is a punch that landed on its target since it was given (`hand` is the
+  /// state of the hand pursuing it).
+  static bool landed(const Task& task, const HandState& hand);
+  /// True when `task` has ended by `frame`: it landed, or its τ_MaxTask ran out.
+  bool ended(const Task& task, const HandState& hand, std::uint32_t frame) const;
+  /// Ends (sets to Null) every task of `tasks` that has ended by `frame`; `fighter` is the
+  /// state of the fighter pursuing them.
+  void expire(FighterTasks& tasks, const FighterState& fighter, std::uint32_t frame) const;
+  /// `task` given at `frame`: the session stamps the start frame when it takes a task in,
+  /// whatever the caller wrote there.
+  static Task given(Task task, std::uint32_t frame) {
+    task.start_frame = frame;
+    return task;
+  }
+
+ private:
+  int frames_;
+};
 
 }  // namespace kumite

@@ -126,6 +126,7 @@ struct PlannerParams {
   int rollout_substeps = 2;         ///< Bullet steps per frame in the planner's rollouts (its own model of the world)
   int rollout_solver_iterations = 4;  ///< constraint solver iterations in the planner's rollouts
   bool rollout_opponent_track = true;  ///< rollouts move the opponent along one predicted track (World's track fighter) instead of simulating it
+  bool inject_shifted_best_every = false;  ///< the unperturbed shifted best is a candidate in every generation (false: the first only)
 };
 
 /// One difficulty level of the AI commander.
@@ -135,6 +136,8 @@ struct AiLevel {
   int punch_interval = 20;   ///< frames between its punches (at least)
   double block_chance = 0.5; ///< probability that it blocks an incoming punch
   double cover_chance = 0.0; ///< probability that a free hand holds a cover over the next 15 frames
+  double home_gap = 0.9;     ///< m between the pelvises it holds between attacks
+  double strike_gap = 0.76;  ///< m between the pelvises it steps in to when it strikes
 };
 
 /// Everything constant about a match: character, rail and parameters.

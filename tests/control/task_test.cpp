@@ -1,0 +1,60 @@
+// The task lifecycle: one rule for when a task is active and when it ends.
+
+#include <catch2/catch.hpp>
+
+#include "kumite/control/task.h"
+#include "../support.h"
+
+using namespace kumite;
+
+TEST_CASE("a task is active for tau_MaxTask from the frame it was given", "[task]") {
+  const TaskLifecycle life(test::builtinModel());
+  CHECK(life.frames() == 15);  // 0.5 s at 30 frames per second
+  const Task t = Task::punch(HitTarget::Head, 10);
+  CHECK_FALSE(life.active(t, 9));
+  CHECK(life.active(t, 10));
+  CHECK(life.active(t, 24));
+  CHECK_FALSE(life.active(t, 25));
+  CHECK_FALSE(life.active(Task{}, 10));
+  FighterTasks tasks{};
+  tasks[0] = Task::move(Eigen::Vector3d(0, 0, 1), 2);
+  tasks[1] = Task::punch(HitTarget::Head, 10);
+  const FighterTasks at20 = life.activeAt(tasks, 20);
+  CHECK(at20[0].kind == TaskKind::Null);  // given at 2: ran out at 17
+  CHECK(at20[1] == tasks[1]);
+}
+
+TEST_CASE("a task ends when it runs out or, for a punch, when it lands on its target", "[task]") {
+  const TaskLifecycle life(test::builtinModel());
+  FighterState fighter;
+  FighterTasks tasks{};
+  tasks[0] = Task::punch(HitTarget::Head, 10);
+  tasks[1] = Task::move(Eigen::Vector3d(0, 0, 1), 10);
+  life.expire(tasks, fighter, 12);
+  CHECK(tasks[0].kind == TaskKind::Punch);
+  CHECK(tasks[1].kind == TaskKind::Move);
+  // A hit on the other target, or one from before the punch began, does not end it.
+  fighter.hands[0].last_hit_frame = 11;
+  fighter.hands[0].last_hit_target = HitTarget::Chest;
+  life.expire(tasks, fighter, 12);
+  CHECK(tasks[0].kind == TaskKind::Punch);
+  fighter.hands[0].last_hit_frame = 9;
+  fighter.hands[0].last_hit_target = HitTarget::Head;
+  life.expire(tasks, fighter, 12);
+  CHECK(tasks[0].kind == TaskKind::Punch);
+  fighter.hands[0].last_hit_frame = 12;
+  life.expire(tasks, fighter, 13);
+  CHECK(tasks[0].kind == TaskKind::Null);
+  CHECK(tasks[1].kind == TaskKind::Move);
+  life.expire(tasks, fighter, 25);
+  CHECK(tasks[1].kind == TaskKind::Null);
+}
+
+TEST_CASE("a task stamped for a later frame has not ended before it begins", "[task]") {
+  const TaskLifecycle life(test::builtinModel());
+  const Task t = TaskLifecycle::given(Task::punch(HitTarget::Chest, 3), 40);
+  CHECK(t.start_frame == 40);
+  CHECK_FALSE(life.ended(t, HandState{}, 30));
+  CHECK_FALSE(life.active(t, 30));
+  CHECK(life.ended(t, HandState{}, 55));
+}
