@@ -83,14 +83,6 @@ void AiCommander::decide(const Screen& screen, FighterTasks& tasks, double& rail
   auto punching = [&](int hand) { return tasks[static_cast<std::size_t>(hand)].kind == TaskKind::Punch && active(tasks[static_cast<std::size_t>(hand)]); };
   const bool busy = punching(0) || punching(1);
 
-  // Footwork: between attacks hold home_gap (pelvis to pelvis), where a standing opponent's
-  // punches fall short; to attack, step in to strike_gap, punch, and step out again.
-  const auto pelvis = static_cast<std::size_t>(model_.pelvis);
-  const double gap = std::abs(opp.center[pelvis].x() - own.center[pelvis].x());
-  if (!busy && frame >= next_punch_frame_) stepping_in_ = true;
-  const double wanted = stepping_in_ || busy ? lv.strike_gap : lv.home_gap;
-  rail = std::clamp((gap - wanted) * 6.0, -1.0, 1.0);
-
   // Block a fist it sees coming with the hand nearer to its path, with the level's chance
   // (decided once per punch).
   for (int h = 0; h < 2; ++h) {
@@ -122,6 +114,18 @@ void AiCommander::decide(const Screen& screen, FighterTasks& tasks, double& rail
     tasks[static_cast<std::size_t>(blocker)] = Task::move(onLine(blocker), frame);
   }
 
+  // Footwork: to attack, step in to strike_gap, punch, and step out again to home_gap
+  // (pelvis to pelvis), where a standing opponent's punches fall short. Between attacks hold
+  // the ground (an opponent stepping in comes into its reach), closing in only from farther
+  // than home_gap.
+  const auto pelvis = static_cast<std::size_t>(model_.pelvis);
+  const double gap = std::abs(opp.center[pelvis].x() - own.center[pelvis].x());
+  if (!busy && frame >= next_punch_frame_) stepping_in_ = true;
+  if (stepping_in_ || busy) stepping_out_ = false;
+  if (stepping_out_ && gap >= lv.home_gap - 0.02) stepping_out_ = false;
+  const double wanted = stepping_in_ || busy ? lv.strike_gap : stepping_out_ || gap > lv.home_gap ? lv.home_gap : gap;
+  rail = std::clamp((gap - wanted) * 6.0, -1.0, 1.0);
+
   // Between punches, hold a cover: a free hand on the line from the own head to the
   // opponent's shoulder on that side, the line its straight punch takes. A punch lands in
   // four frames from a guard in reach, faster than a hand can get to the line after seeing
@@ -145,11 +149,19 @@ void AiCommander::decide(const Screen& screen, FighterTasks& tasks, double& rail
     for (int h = 0; h < 2; ++h) guard_height += opp.hand[static_cast<std::size_t>(h)].z() / 2;
     const HitTarget target = guard_height < opp.head.z() - 0.12 || roll(21) < 0.5 ? HitTarget::Head : HitTarget::Chest;
     int hand = next_hand_;
+    // A hand still recovering from its last hit scores less ([score] recovery_frames): take
+    // the other one if it has had longer.
+    auto since = [&](int h) {
+      const std::int32_t last = own.last_hit_frame[static_cast<std::size_t>(h)];
+      return last < 0 ? std::numeric_limits<std::int64_t>::max() : static_cast<std::int64_t>(frame) - last;
+    };
+    if (since(hand) < model_.score.recovery_frames && since(1 - hand) > since(hand)) hand = 1 - hand;
     if (tasks[static_cast<std::size_t>(hand)].kind == TaskKind::Move && active(tasks[static_cast<std::size_t>(hand)])) hand = 1 - hand;
     tasks[static_cast<std::size_t>(hand)] = Task::punch(target, frame);
     next_hand_ = roll(31) < 0.6 ? 1 - hand : hand;
     next_punch_frame_ = frame + static_cast<std::uint32_t>(lv.punch_interval * (0.7 + 0.6 * roll(41)));
     stepping_in_ = false;
+    stepping_out_ = true;
   }
 }
 

@@ -208,6 +208,7 @@ void loadParams(Model& m, const std::filesystem::path& path) {
   z.contact_distance = f.number(sc, "contact_distance");
   z.separation_distance = positive(sc, "separation_distance");
   if (z.separation_distance <= z.contact_distance) f.fail(sc, "separation_distance", "must be above contact_distance");
+  z.recovery_frames = count(sc, "recovery_frames", 0, 3000);
 
   const KvSection& pl = f.section("planner");
   PlannerParams& q = m.planner;
@@ -370,7 +371,7 @@ void writeSimulation(const Model& m, ByteWriter& w) {
                    physics.max_joint_speed, physics.friction})
     w.f64(v);
   for (double v : {score.hit_speed_min, score.hit_speed_full, score.contact_distance, score.separation_distance}) w.f64(v);
-  for (int v : {score.points_min, score.points_max, score.points_to_win}) w.i32(v);
+  for (int v : {score.points_min, score.points_max, score.points_to_win, score.recovery_frames}) w.i32(v);
 }
 
 void writeControl(const Model& m, ByteWriter& w) {

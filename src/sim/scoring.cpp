@@ -12,6 +12,13 @@ int hitPoints(const ScoreParams& rules, double speed) {
   return std::clamp(static_cast<int>(std::lround(p)), rules.points_min, rules.points_max);
 }
 
+int hitPoints(const ScoreParams& rules, double speed, int frames_since_last) {
+  const int full = hitPoints(rules, speed);
+  if (full == 0 || rules.recovery_frames <= 0 || frames_since_last < 0 || frames_since_last >= rules.recovery_frames) return full;
+  const double share = static_cast<double>(frames_since_last) / rules.recovery_frames;
+  return std::max(rules.points_min, static_cast<int>(std::lround(full * share)));
+}
+
 MatchResult decideResult(const ScoreParams& rules, int score_first, int score_second) {
   const bool a = score_first >= rules.points_to_win;
   const bool b = score_second >= rules.points_to_win;

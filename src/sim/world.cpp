@@ -435,7 +435,8 @@ struct World::Impl {
         const Touch& t = touch[f][h];
         if (!hs.touching && t.touching) {
           hs.touching = true;
-          const int points = hitPoints(model.score, t.closing);
+          const int since = hs.last_hit_frame < 0 ? -1 : static_cast<int>(static_cast<std::int64_t>(book.frame) - hs.last_hit_frame);
+          const int points = hitPoints(model.score, t.closing, since);
           if (points > 0) {
             fs.score += points;
             fs.hits = static_cast<std::uint16_t>(std::min(0xffff, fs.hits + 1));

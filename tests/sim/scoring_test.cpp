@@ -25,6 +25,21 @@ TEST_CASE("hitPoints is 0 below the threshold, rises with speed and is capped", 
   }
 }
 
+TEST_CASE("a hand still recovering from its last hit scores in proportion to the time it had", "[score]") {
+  ScoreParams r = test::builtinModel().score;
+  r.recovery_frames = 60;
+  const double fast = r.hit_speed_full;
+  CHECK(hitPoints(r, fast, -1) == r.points_max);   // its first hit
+  CHECK(hitPoints(r, fast, 60) == r.points_max);   // recovered
+  CHECK(hitPoints(r, fast, 600) == r.points_max);
+  CHECK(hitPoints(r, fast, 30) == 5);               // half recovered: half the points
+  CHECK(hitPoints(r, fast, 12) == 2);
+  CHECK(hitPoints(r, fast, 1) == r.points_min);     // never below the minimum
+  CHECK(hitPoints(r, 0.5, 30) == 0);                // too slow scores nothing, as before
+  r.recovery_frames = 0;                            // off
+  CHECK(hitPoints(r, fast, 1) == r.points_max);
+}
+
 TEST_CASE("decideResult: first to the winning score wins, both on one frame compares, equal draws", "[score]") {
   const ScoreParams& r = test::builtinModel().score;
   const int win = r.points_to_win;

@@ -23,6 +23,7 @@ struct SeenFighter {
   std::array<Eigen::Vector3d, 2> hand_velocity;  ///< their velocities
   Eigen::Vector3d head = Eigen::Vector3d::Zero();   ///< head centre (a head punch's point)
   Eigen::Vector3d chest = Eigen::Vector3d::Zero();  ///< top of the chest capsule (a chest punch's point)
+  std::array<std::int32_t, 2> last_hit_frame{-1, -1};  ///< per hand: frame of its last scoring hit (the HUD shows hits), -1 none
 
   /// The point a punch at `target` aims for (control/costs.h punchPoint, as seen).
   const Eigen::Vector3d& point(HitTarget target) const { return target == HitTarget::Head ? head : chest; }

@@ -105,6 +105,7 @@ struct ScoreParams {
   int points_to_win = 100;
   double contact_distance = 0;     ///< m: closer than this, hand and target touch
   double separation_distance = 0;  ///< m: farther than this, the hand has separated
+  int recovery_frames = 0;         ///< a hand's hit this many frames or fewer after its previous hit scores in proportion (0: off)
 };
 
 /// The planner's own settings: what the paper leaves undefined, chosen and documented in

@@ -12,6 +12,12 @@ namespace kumite {
 /// rising linearly from points_min to points_max at hit_speed_full, rounded, capped.
 int hitPoints(const ScoreParams& rules, double speed);
 
+/// Points for a hit closing at `speed` by a hand whose previous scoring hit was
+/// `frames_since_last` frames ago (negative: none): hitPoints(speed), scaled by
+/// frames_since_last / recovery_frames while the hand is still recovering (at least
+/// points_min). Timing over volume: a hand hitting again at once scores little.
+int hitPoints(const ScoreParams& rules, double speed, int frames_since_last);
+
 /// The result after a frame given both scores: Running until one reaches points_to_win;
 /// if both reach it on one frame, the higher score wins and equal scores draw.
 MatchResult decideResult(const ScoreParams& rules, int score_first, int score_second);
