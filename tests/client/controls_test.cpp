@@ -64,11 +64,11 @@ TEST_CASE("left and right clicks on the head or chest punch with the left and ri
   rig.click(sf::Mouse::Left, rig.visible(1, rig.model.head));
   REQUIRE(rig.session.task_log.size() == 1);
   CHECK(rig.session.task_log[0].first == 0);
-  CHECK(rig.session.task_log[0].second == Task::punch(HitTarget::Head, 42));
+  CHECK(rig.session.task_log[0].second == Task::punch(HitTarget::Head));  // the session, not the client, stamps the start frame
   rig.click(sf::Mouse::Right, rig.visible(1, rig.model.torso));
   REQUIRE(rig.session.task_log.size() == 2);
   CHECK(rig.session.task_log[1].first == 1);
-  CHECK(rig.session.task_log[1].second == Task::punch(HitTarget::Chest, 42));
+  CHECK(rig.session.task_log[1].second == Task::punch(HitTarget::Chest));
 }
 
 TEST_CASE("swapped buttons drive the other hands (--swap-buttons)", "[controls]") {

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "kumite/control/task.h"
+#include "kumite/game/local_session.h"
 #include "../support.h"
 
 using namespace kumite;
@@ -57,4 +58,17 @@ TEST_CASE("a task stamped for a later frame has not ended before it begins", "[t
   CHECK_FALSE(life.ended(t, HandState{}, 30));
   CHECK_FALSE(life.active(t, 30));
   CHECK(life.ended(t, HandState{}, 55));
+}
+
+TEST_CASE("the local session stamps a task's start frame: the frame it first shapes", "[task]") {
+  LocalSessionConfig cfg;
+  cfg.wall_clock_cap = false;
+  cfg.threads = 1;
+  cfg.ai_level = 1;
+  LocalSession session(test::builtinModel(), cfg);
+  REQUIRE(session.stepBlocking());
+  const std::uint32_t now = session.current().frame;
+  session.setTask(0, Task::punch(HitTarget::Head, 999));  // whatever the caller wrote
+  CHECK(session.tasks()[0][0].start_frame == now + 1);      // the frame under way is already being planned
+  CHECK(session.tasks()[0][0].kind == TaskKind::Punch);
 }
