@@ -1,6 +1,11 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
+# No router discovery and no STUN in any test (see no_discovery.cmake): set once, for every
+# test ctest runs from the top build folder or from tests/.
+set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/no_discovery.cmake)
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/no_discovery.cmake)
+
 add_library(kumite_test_support STATIC test_main.cpp support.cpp)
 target_link_libraries(kumite_test_support PUBLIC Catch2::Catch2 kumite_sim)
 
@@ -28,10 +33,17 @@ target_link_libraries(control_tests PRIVATE kumite_test_support kumite_game)
 catch_discover_tests(control_tests TEST_PREFIX "control: " PROPERTIES TIMEOUT 900)
 
 add_test(NAME "app: kumite command line" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_test.sh $<TARGET_FILE:kumite> ${PROJECT_SOURCE_DIR}/data)
+# Installing and packaging (tools/packaging): into a temporary prefix, and the .deb.
+add_test(NAME "app: cmake --install into a prefix, run from elsewhere"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+add_test(NAME "app: the .deb package" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/deb_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties("app: the .deb package" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 add_subdirectory(net)
+add_subdirectory(nat)
 add_subdirectory(game)
 add_subdirectory(stream)
+add_subdirectory(replay)
 add_subdirectory(redis)
 add_test(NAME "netcond: command line" COMMAND bash ${PROJECT_SOURCE_DIR}/tools/netcond/cli_test.sh $<TARGET_FILE:kumite-netcond>)
 add_test(NAME "bench: kumite-bench command line" COMMAND bash ${PROJECT_SOURCE_DIR}/tools/bench/cli_test.sh $<TARGET_FILE:kumite-bench>)

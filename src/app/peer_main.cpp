@@ -6,6 +6,7 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -16,9 +17,12 @@
 #include <thread>
 
 #include "cli.h"
+#include "session_runner.h"
 #include "kumite/game/peer_session.h"
 #include "kumite/sim/hash.h"
 #include "net/endpoint.h"
+#include "net/match_code.h"
+#include "net/stun.h"
 #include "net/transport.h"
 #include "net/wire.h"
 #if KUMITE_HAS_CLIENT
@@ -32,6 +36,7 @@ namespace {
 
 struct PeerOptions {
   PeerSessionConfig config;
+  std::string join_code;  // joiner: the host's match code when joined by one
   bool headless = false;
   bool quiet = false;
   std::string json;
@@ -48,10 +53,16 @@ po::options_description commonOptions(bool host) {
       "delay", po::value<int>()->default_value(0)->value_name("D"),
       "input delay in frames, 1-30 (0: follow the round trip, the planning time and the game speed)")(
       "timeout-ms", po::value<int>()->default_value(5000)->value_name("MS"), "a silent opponent is lost after MS milliseconds")(
-      "frames", po::value<long long>()->value_name("N"), "headless: stop after frame N (both peers stop together)")(
+      "frames", po::value<long long>()->value_name("N"), "stop after frame N (both peers stop together; a window then closes)")(
       "record", po::value<std::string>()->value_name("FILE"), "save the match record to FILE when the match ends, however it ends")(
       "json", po::value<std::string>()->value_name("FILE"), "also write the end-of-run numbers as JSON to FILE")(
       "quiet", "headless: no log lines on stderr")(
+      "stun", po::value<std::string>()->value_name("HOST[:PORT]"),
+      (std::string(host ? "STUN server that tells this host its public address (default: "
+                        : "with --code-out: STUN server that tells this side its public address (default: ") +
+       net::kDefaultStunServer + "; none: skip)")
+          .c_str())(
+      "punch-timeout", po::value<int>()->default_value(120)->value_name("S"), "hole punching gives up after S seconds")(
       "debug-perturb", po::value<long long>()->value_name("F"),
       "debug: add 1e-6 rad/s to one joint velocity on this peer right after frame F (forces one desync)");
   if (host)
@@ -60,7 +71,16 @@ po::options_description commonOptions(bool host) {
         "seed", po::value<unsigned long long>()->default_value(1)->value_name("S"), "seed of the match (planners and AIs)")(
         "distance", po::value<double>()->value_name("M"), "start distance between the fighters in metres (default: params.kv)")(
         "speed", po::value<double>()->value_name("X"), "game speed, 0.12 to 1.0 of real time (default: 0.2 in a window, 1.0 headless)")(
-        "hash-interval", po::value<int>()->default_value(30)->value_name("H"), "frames between hash checks (30 = 1 s of game time)");
+        "hash-interval", po::value<int>()->default_value(30)->value_name("H"), "frames between hash checks (30 = 1 s of game time)")(
+        "spectator-delay", po::value<double>()->default_value(2.0, "2")->value_name("S"),
+        "spectators see each frame S seconds after it was played (anti-ghosting; 0 for friends)")(
+        "max-spectators", po::value<int>()->default_value(32)->value_name("N"), "spectators served at once (0: none); more are refused")(
+
+        "no-port-mapping", "do not ask the router to forward the port (UPnP IGD, NAT-PMP)")(
+        "peer", po::value<std::string>()->value_name("CODE"),
+        "the joiner's match code (from kumite join HOSTCODE --code-out): punch a hole to it through both routers");
+  else
+    o.add_options()("code-out", "joining by the host's match code: print this side's code for the host and punch a hole to it");
   addDataOption(o);
   return o;
 }
@@ -72,37 +92,16 @@ std::string defaultName(bool host) {
   return net::textProblem(name, net::kMaxNameBytes).empty() ? name : (host ? "host" : "joiner");
 }
 
-// The window's own options (client_options.cpp), taken out before this command's parser
-// sees the rest; true for those that take a value.
-const std::map<std::string, bool>& windowOptions() {
-  static const std::map<std::string, bool> options = {{"--size", true},         {"--palette", true}, {"--script", true},
-                                                      {"--swap-buttons", false}, {"--mute", false},   {"--no-hud", false}};
-  return options;
-}
-
 PeerOptions parsePeer(const std::vector<std::string>& args, const po::options_description& opts, bool host, po::variables_map& vm) {
   std::vector<std::string> own, window;
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    const auto it = windowOptions().find(args[i].substr(0, args[i].find('=')));
-    if (it == windowOptions().end()) {
-      own.push_back(args[i]);
-      continue;
-    }
-    window.push_back(args[i]);
-    if (it->second && args[i].find('=') == std::string::npos && i + 1 < args.size()) window.push_back(args[++i]);
-  }
+  splitWindowArgs(std::vector<std::string>(args.begin() + 1, args.end()), own, window);
   po::positional_options_description pos;
   po::options_description all = opts;
   if (!host) {
     pos.add("address", 1);
-    all.add_options()("address", po::value<std::string>(), "HOST[:PORT]");
+    all.add_options()("address", po::value<std::string>(), "HOST[:PORT] or CODE");
   }
-  try {
-    po::store(po::command_line_parser(own).options(all).positional(pos).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    throw UsageError(e.what());
-  }
+  vm = parseArgs(own, all, &pos);
   PeerOptions p;
   PeerSessionConfig& c = p.config;
   c.host = host;
@@ -112,16 +111,59 @@ PeerOptions parsePeer(const std::vector<std::string>& args, const po::options_de
   if (p.headless && !window.empty()) throw UsageError(window.front() + " is a window option; --headless has no window");
   if (vm.count("help")) return p;
 
-  if (!host) {
-    if (!vm.count("address")) throw UsageError("kumite join needs the host's address: kumite join HOST[:PORT]");
+  // The suite's tests set KUMITE_NO_DISCOVERY=1: no router or STUN traffic unless asked for.
+  const char* no_discovery = std::getenv("KUMITE_NO_DISCOVERY");
+  const bool discovery = !(no_discovery && std::string(no_discovery) == "1");
+  const bool code_out = !host && vm.count("code-out");
+  std::string stun = discovery && (host || code_out) ? net::kDefaultStunServer : "";
+  if (vm.count("stun")) stun = vm["stun"].as<std::string>() == "none" ? "" : vm["stun"].as<std::string>();
+  if (!stun.empty()) {
     try {
-      const net::Endpoint e = net::parseEndpoint(vm["address"].as<std::string>());
-      c.join_address = e.host;
-      c.join_port = e.port;
+      net::parseEndpoint(stun, net::kStunPort);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--stun: ") + e.what());
+    }
+  }
+  c.stun_server = stun;
+  const int punch = vm["punch-timeout"].as<int>();
+  if (punch < 1 || punch > 3600) throw UsageError("--punch-timeout must be 1 to 3600 seconds");
+  c.punch_timeout_ms = punch * 1000;
+  if (!host) {
+    if (!vm.count("address")) throw UsageError("kumite join needs the host's address or match code: kumite join HOST[:PORT] | CODE");
+    const std::string address = vm["address"].as<std::string>();
+    try {
+      if (net::looksLikeMatchCode(address)) {
+        const net::MatchCode code = net::parseMatchCode(address);
+        if (code.side != net::CodeSide::Host)
+          throw UsageError("'" + address + "' is a joiner's code: the host uses it, with kumite host --peer " + address);
+        c.join_address = net::ipv4Text(code.ipv4);
+        c.join_port = code.port;
+        p.join_code = net::formatMatchCode(code);
+        if (code_out) c.peer_code = p.join_code;
+      } else {
+        const net::Endpoint e = net::parseEndpoint(address);
+        c.join_address = e.host;
+        c.join_port = e.port;
+      }
     } catch (const std::invalid_argument& e) {
       throw UsageError(e.what());
     }
+    if (code_out && p.join_code.empty()) throw UsageError("--code-out goes with the host's match code: kumite join CODE --code-out");
+    if (code_out && stun.empty())
+      throw UsageError("--code-out needs a STUN server to learn this side's public address (--stun HOST[:PORT], not none)");
   } else {
+    c.port_mapping = discovery && !vm.count("no-port-mapping");
+    if (vm.count("peer")) {
+      try {
+        const net::MatchCode code = net::parseMatchCode(vm["peer"].as<std::string>());
+        if (code.side != net::CodeSide::Joiner)
+          throw UsageError("--peer " + vm["peer"].as<std::string>() +
+                           " is a host's code: the joiner uses it, with kumite join CODE --code-out");
+        c.peer_code = net::formatMatchCode(code);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--peer: ") + e.what());
+      }
+    }
     const int port = vm["port"].as<int>();
     if (port < 0 || port > 65535) throw UsageError("--port must be 0 to 65535");
     c.port = static_cast<std::uint16_t>(port);
@@ -135,6 +177,10 @@ PeerOptions parsePeer(const std::vector<std::string>& args, const po::options_de
     if (!(c.game_speed >= 0.12 - 1e-9 && c.game_speed <= 1.0 + 1e-9)) throw UsageError("--speed must be between 0.12 and 1.0");
     c.hash_interval = vm["hash-interval"].as<int>();
     if (c.hash_interval < 1 || c.hash_interval > 3000) throw UsageError("--hash-interval must be 1 to 3000 frames");
+    c.spectator_delay = vm["spectator-delay"].as<double>();
+    if (!(c.spectator_delay >= 0 && c.spectator_delay <= 600)) throw UsageError("--spectator-delay must be 0 to 600 seconds");
+    c.max_spectators = vm["max-spectators"].as<int>();
+    if (c.max_spectators < 0 || c.max_spectators > 1000) throw UsageError("--max-spectators must be 0 to 1000");
   }
   c.name = vm.count("name") ? vm["name"].as<std::string>() : defaultName(host);
   if (const std::string problem = net::textProblem(c.name, net::kMaxNameBytes); !problem.empty() || c.name.empty())
@@ -155,7 +201,6 @@ PeerOptions parsePeer(const std::vector<std::string>& args, const po::options_de
   c.timeout_ms = vm["timeout-ms"].as<int>();
   if (c.timeout_ms < 200 || c.timeout_ms > 600000) throw UsageError("--timeout-ms must be 200 to 600000");
   if (vm.count("frames")) {
-    if (!p.headless) throw UsageError("--frames is for --headless peers");
     const long long n = vm["frames"].as<long long>();
     if (n < 1 || n > 100'000'000) throw UsageError("--frames must be between 1 and 100000000");
     c.stop_frame = static_cast<std::uint32_t>(n);
@@ -165,6 +210,7 @@ PeerOptions parsePeer(const std::vector<std::string>& args, const po::options_de
     if (c.perturb_frame < 1 || c.perturb_frame > 100'000'000) throw UsageError("--debug-perturb must be a frame from 1 on");
   }
   if (vm.count("record")) c.record_path = vm["record"].as<std::string>();
+  if (!p.quiet) c.late_log = [host](const std::string& line) { std::fprintf(stderr, "kumite %s: %s\n", host ? "host" : "join", line.c_str()); };
   if (vm.count("json")) p.json = vm["json"].as<std::string>();
   return p;
 }
@@ -190,6 +236,19 @@ std::string summaryText(const PeerSummary& s) {
       << fixed(s.correction_frames_mean, 1) << " frames";
   o << "\nplanner: " << s.plans << " frames planned (" << fixed(s.plan_ms_mean, 1) << " ms mean), " << s.skips
     << " sent as the shifted previous plan\n";
+  if (s.spectators_served > 0) {
+    double sum = 0, lo = 1e300, hi = 0;
+    for (const SpectatorServed& v : s.spectators) {
+      sum += v.upload_bytes_per_s;
+      lo = std::min(lo, v.upload_bytes_per_s);
+      hi = std::max(hi, v.upload_bytes_per_s);
+    }
+    const double n = double(std::max<std::size_t>(1, s.spectators.size()));
+    o << "spectators: " << s.spectators_served << " served (" << s.spectators_most << " at once at most), " << s.spectators_dropped
+      << " dropped for falling behind, " << s.spectator_resyncs << " re-snapshotted, " << s.spectator_ignored
+      << " messages ignored; upload per spectator " << fixed(sum / n / 1000, 2) << " kB/s mean (" << fixed(lo / 1000, 2) << " to "
+      << fixed(hi / 1000, 2) << ") of stream payload\n";
+  }
   return o.str();
 }
 
@@ -211,7 +270,16 @@ std::string summaryJson(const PeerSummary& s, const PeerOptions& p, const MatchS
     << ",\n  \"snapshots_received\": " << s.snapshots_received << ",\n  \"correction_latency_ms\": {\"mean\": " << s.correction_ms_mean
     << ", \"max\": " << s.correction_ms_max << "},\n  \"correction_latency_frames\": " << s.correction_frames_mean
     << ",\n  \"planned\": " << s.plans << ",\n  \"skipped\": " << s.skips << ",\n  \"plan_ms_mean\": " << s.plan_ms_mean
-    << ",\n  \"desync_log\": [";
+    << ",\n  \"spectators_served\": " << s.spectators_served << ",\n  \"spectators_most\": " << s.spectators_most
+    << ",\n  \"spectators_dropped\": " << s.spectators_dropped << ",\n  \"spectator_ignored\": " << s.spectator_ignored
+    << ",\n  \"spectator_resyncs\": " << s.spectator_resyncs << ",\n  \"spectators\": [";
+  for (std::size_t i = 0; i < s.spectators.size(); ++i) {
+    const SpectatorServed& v = s.spectators[i];
+    j << (i ? ", " : "") << "{\"name\": " << jsonString(v.name) << ", \"address\": " << jsonString(v.address)
+      << ", \"seconds\": " << v.seconds << ", \"upload_bytes_per_s\": " << v.upload_bytes_per_s << ", \"snapshots\": " << v.snapshots
+      << ", \"ignored\": " << v.ignored << "}";
+  }
+  j << "],\n  \"desync_log\": [";
   for (std::size_t i = 0; i < s.desync_log.size(); ++i) j << (i ? ", " : "") << jsonString(s.desync_log[i]);
   j << "]\n}\n";
   return j.str();
@@ -224,67 +292,53 @@ int exitCode(const PeerSummary& s) {
   return 6;
 }
 
-void printEvents(PeerSession& session, const char* who, bool quiet) {
-  for (const SessionEvent& e : session.pollEvents()) {
-    if (quiet || e.kind == SessionEvent::Kind::Hit) continue;
-    std::fprintf(stderr, "kumite %s: %s\n", who, e.text.c_str());
-  }
+// SIGINT, SIGTERM and SIGHUP are taken by polling, not by a handler: a Ctrl-C (or a closed
+// terminal) still says goodbye, saves the record and removes the router's port mapping.
+// Blocked before any thread starts, so every thread inherits the mask.
+sigset_t blockStopSignals() {
+  sigset_t stop;
+  sigemptyset(&stop);
+  sigaddset(&stop, SIGINT);
+  sigaddset(&stop, SIGTERM);
+  sigaddset(&stop, SIGHUP);
+  pthread_sigmask(SIG_BLOCK, &stop, nullptr);
+  return stop;
 }
 
-#if KUMITE_HAS_CLIENT
-// The window drains the session's events for its notices; this passes them on and copies
-// each line to stderr too, so the terminal keeps the log (the port, refusals, desyncs).
-class LoggedSession final : public Session {
- public:
-  LoggedSession(PeerSession& s, const char* who) : s_(s), who_(who) {}
-  void update(double wall_seconds) override { s_.update(wall_seconds); }
-  std::vector<SessionEvent> pollEvents() override {
-    auto events = s_.pollEvents();
-    for (const SessionEvent& e : events)
-      if (e.kind != SessionEvent::Kind::Hit) std::fprintf(stderr, "kumite %s: %s\n", who_, e.text.c_str());
-    return events;
-  }
-  const Model& model() const override { return s_.model(); }
-  const MatchState& current() const override { return s_.current(); }
-  const MatchState& previous() const override { return s_.previous(); }
-  double blend() const override { return s_.blend(); }
-  int localFighter() const override { return s_.localFighter(); }
-  std::array<FighterTasks, 2> tasks() const override { return s_.tasks(); }
-  SessionStatus status() const override { return s_.status(); }
-  void setTask(int hand, const Task& task) override { s_.setTask(hand, task); }
-  void setRail(double fraction) override { s_.setRail(fraction); }
-  void setPaused(bool paused) override { s_.setPaused(paused); }
-  bool paused() const override { return s_.paused(); }
-  void setGameSpeed(double speed) override { s_.setGameSpeed(speed); }
-  double gameSpeed() const override { return s_.gameSpeed(); }
-  void restart() override { s_.restart(); }
+// True (and the signal consumed) when one of `stop` is pending.
+bool takeStopSignal(const sigset_t& stop) {
+  sigset_t pending;
+  sigpending(&pending);
+  if (!sigismember(&pending, SIGINT) && !sigismember(&pending, SIGTERM) && !sigismember(&pending, SIGHUP)) return false;
+  int sig = 0;
+  sigwait(&stop, &sig);
+  return true;
+}
 
- private:
-  PeerSession& s_;
-  const char* who_;
-};
-#endif
+// A join by match code that got no answer: the host's router may forward nothing, and then
+// only the code exchange gets through.
+void codeHint(const PeerOptions& p, const PeerSummary& s) {
+  if (p.config.host || p.join_code.empty() || !p.config.peer_code.empty() || s.end == "refused" || s.end == "quit") return;
+  std::fprintf(stderr,
+               "kumite join: if the host's router forwards nothing, run  kumite join %s --code-out  and send the host the code it "
+               "prints (README, \"Playing over the internet\")\n",
+               p.join_code.c_str());
+}
+
+// Thrown out of the window's loop by a stop signal, so the window closes and the session ends
+// (goodbye, record, port mapping removed) on the way out.
+struct Interrupted {};
 
 // The headless pump: real time at the game speed, the network serviced every millisecond.
 int runHeadlessPeer(const Model& model, const PeerOptions& p) {
   // SIGINT and SIGTERM are taken by polling, not by a handler: a Ctrl-C still says goodbye and
   // saves the record. Blocked before any thread starts, so every thread inherits the mask.
-  sigset_t stop;
-  sigemptyset(&stop);
-  sigaddset(&stop, SIGINT);
-  sigaddset(&stop, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &stop, nullptr);
+  const sigset_t stop = blockStopSignals();
   const char* who = p.config.host ? "host" : "join";
   PeerSession session(model, p.config);
   auto last = std::chrono::steady_clock::now();
   while (!session.finished()) {
-    sigset_t pending;
-    sigpending(&pending);
-    if (sigismember(&pending, SIGINT) || sigismember(&pending, SIGTERM)) {
-      int sig = 0;
-      sigwait(&stop, &sig);
-      session.quit("interrupted");
-    }
+    if (takeStopSignal(stop)) session.quit("interrupted");
     const auto now = std::chrono::steady_clock::now();
     session.update(std::chrono::duration<double>(now - last).count());
     last = now;
@@ -296,6 +350,7 @@ int runHeadlessPeer(const Model& model, const PeerOptions& p) {
   const MatchState& end = session.current();
   if (!s.started) {
     if (p.quiet) std::fprintf(stderr, "kumite %s: %s\n", who, s.reason.c_str());  // else it was logged already
+    codeHint(p, s);
     return exitCode(s);
   }
   std::cout << summaryText(s);
@@ -314,9 +369,17 @@ int runPeer(const std::vector<std::string>& args) {
   po::variables_map vm;
   const PeerOptions p = parsePeer(args, opts, host, vm);
   if (vm.count("help")) {
-    std::cout << (host ? "usage: kumite host [--port P] [options]\n" : "usage: kumite join HOST[:PORT] [options]\n") << "\n"
+    std::cout << (host ? "usage: kumite host [--port P] [--peer CODE] [options]\n"
+                       : "usage: kumite join HOST[:PORT] [options]\n       kumite join CODE [--code-out] [options]\n")
+              << "\n"
               << opts
-              << "\nIn a window the window's own options also apply (--size, --palette, --swap-buttons, --mute, --no-hud).\n"
+              << "\nIn a window the window's own options also apply (--size, --palette, --swap-buttons, --mute, --no-hud,\n"
+                 "--script FILE, --screenshot PATH: written when the window closes after --frames).\n"
+                 "Behind a home router: the host asks the router to forward its port and prints what to tell the\n"
+                 "friend (an address and a match code); where nothing can be forwarded, the joiner runs\n"
+                 "'kumite join CODE --code-out' and the host 'kumite host --peer THEIR-CODE' (README, \"Playing over\n"
+                 "the internet\"). KUMITE_NO_DISCOVERY=1 in the environment: no port mapping and no STUN unless\n"
+                 "--stun is given (the test suite sets it: both send packets beyond this machine).\n"
                  "Headless peers end with the line: frame=<N> hash=<16 hex digits> score=<a>:<b>\n"
                  "exit codes: 0 match ended in agreement, 2 bad command line, 3 bad data, 4 no display,\n"
                  "            5 handshake failed (refused or unreachable), 6 ended by a fault, 130 interrupted\n";
@@ -326,18 +389,31 @@ int runPeer(const std::vector<std::string>& args) {
   if (p.headless) return runHeadlessPeer(model, p);
 #if KUMITE_HAS_CLIENT
   const char* who = host ? "host" : "join";
+  const sigset_t stop = blockStopSignals();
   std::unique_ptr<PeerSession> session;
   std::unique_ptr<LoggedSession> logged;
-  const int code = client::runSessionWindow(
-      p.window_args,
-      [&]() -> Session& {
-        session = std::make_unique<PeerSession>(model, p.config);
-        logged = std::make_unique<LoggedSession>(*session, who);
-        return *logged;
-      },
-      host ? "the joiner" : "the host");
+  int code = 0;
+  bool interrupted = false;
+  try {
+    code = client::runSessionWindow(
+        p.window_args,
+        [&]() -> Session& {
+          session = std::make_unique<PeerSession>(model, p.config);
+          logged = std::make_unique<LoggedSession>(*session, who, [&stop] {
+            if (takeStopSignal(stop)) throw Interrupted{};
+          });
+          return *logged;
+        },
+        host ? "the joiner" : "the host",
+        // With --frames the window closes once the match has ended (the final state agreed or
+        // given up on) and the goodbye is done, like a headless peer.
+        [&] { return p.config.stop_frame > 0 && session->finished(); });
+  } catch (const Interrupted&) {
+    interrupted = true;
+    code = 130;
+  }
   if (!session) return code;
-  session->quit("the player closed the window");
+  session->quit(interrupted ? "interrupted" : "the player closed the window");
   while (!session->finished()) {
     session->update(0);
     logged->pollEvents();
@@ -345,6 +421,7 @@ int runPeer(const std::vector<std::string>& args) {
   }
   logged->pollEvents();
   const PeerSummary s = session->summary();
+  if (!s.started) codeHint(p, s);
   if (s.started) std::cout << summaryText(s);
   if (!p.json.empty() && s.started) writeFile(p.json, summaryJson(s, p, session->current(), model));
   return code != 0 || s.started ? code : exitCode(s);

@@ -8,6 +8,7 @@
 // run). A --script runs in either, its commands firing when the match reaches their frame.
 
 #include <SFML/Graphics/RenderWindow.hpp>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,6 +23,7 @@
 #include "client/picking.h"
 #include "client/scene_renderer.h"
 #include "client/script.h"
+#include "client/window_mode.h"
 #include "kumite/game/local_session.h"
 
 namespace kumite::client {
@@ -39,14 +41,19 @@ class ClientApp {
   ClientApp(const ClientApp&) = delete;
   ClientApp& operator=(const ClientApp&) = delete;
 
-  /// Plays in real time until the window closes or the player quits; returns the exit code.
-  int play();
+  /// Plays in real time until the window closes, the player quits or `done` (if given) says
+  /// so, in which case the --screenshot is written first; returns the exit code.
+  int play(const std::function<bool()>& done = {});
   /// Steps `frames` frames deterministically (paused or finished frames count without
   /// stepping), runs the script, writes the --screenshot; returns the exit code.
   int runFrames(long long frames);
+  /// Adds a mode (replay timeline, instant replay; it outlives the window), or none.
+  void setMode(WindowMode* mode) { mode_ = mode; }
 
  private:
-  void input(const InputEvent& e);
+  void openWindow(bool fullscreen);  // (re)creates the window: at start and on F11
+  void input(const InputEvent& original);
+  void saveSettings() const;  // what the player changed in the window, to the settings file
   void refreshView(double blend);
   void drainSessionEvents(double wall_now);
   void runScript();
@@ -56,9 +63,11 @@ class ClientApp {
   void render();
   void pollWindow(bool player_input);
   bool screenshot(const std::string& path);
+  void keyScreenshot();  // F12: a timestamped PNG in the pictures folder
 
   Session& session_;
   LocalSession* stepper_;
+  WindowMode* mode_ = nullptr;
   const Model& model_;
   ClientOptions options_;
   Palette palette_;
@@ -83,6 +92,9 @@ class ClientApp {
   double idle_frames_ = 0;                               // frames of time passed while the match stood still
   std::uint32_t script_clock_ = 0;                       // see script.h
   bool failed_ = false;
+  bool fullscreen_ = false;
+  double desync_warning_until_ = -1;  // wall time the "desync corrected" warning shows until
+  WindowSize windowed_size_;  // the size the window has (or will have again) out of fullscreen
 };
 
 }  // namespace kumite::client

@@ -6,22 +6,15 @@
 #include <cmath>
 #include <cstdio>
 
+#include "client/font_lookup.h"
 #include "client/help_text.h"
 
 namespace kumite::client {
 namespace {
 
-const char* const kFontDirs[] = {"/usr/share/fonts/truetype/dejavu/", "/usr/share/fonts/TTF/", "/usr/share/fonts/dejavu/"};
-
-bool loadFont(sf::Font& font, const char* file) {
-  for (const char* dir : kFontDirs) {
-    const std::string path = std::string(dir) + file;
-    if (std::FILE* f = std::fopen(path.c_str(), "rb")) {  // SFML logs missing files; look first
-      std::fclose(f);
-      if (font.loadFromFile(path)) return true;
-    }
-  }
-  return false;
+bool loadFont(sf::Font& font, FontRole role) {
+  const auto file = findFont(role);
+  return file && font.loadFromFile(file->string());
 }
 
 sf::Color sfColour(const Rgb& c, double alpha = 1) {
@@ -55,9 +48,9 @@ std::string taskLabel(const Task& task) {
 }
 
 Hud::Hud() {
-  has_font_ = loadFont(regular_, "DejaVuSans.ttf");
-  has_bold_ = loadFont(bold_, "DejaVuSans-Bold.ttf");
-  has_mono_ = loadFont(mono_, "DejaVuSansMono.ttf");
+  has_font_ = loadFont(regular_, FontRole::Regular);
+  has_bold_ = loadFont(bold_, FontRole::Bold);
+  has_mono_ = loadFont(mono_, FontRole::Mono);
 }
 
 void Hud::text(sf::RenderTarget& t, const std::string& s, float x, float y, unsigned size, const Rgb& c, bool bold, float align,
@@ -87,7 +80,8 @@ void Hud::scorePanel(sf::RenderTarget& t, const HudInput& in, int fighter, bool 
   text(t, std::to_string(score), right ? x + w - pad : x + pad, y + 8 * s, unsigned(44 * s), in.palette.text, true,
        right ? 1.f : 0.f);
   const float lx = right ? x + pad : x + w - pad;
-  text(t, me ? "YOU" : in.opponent_name, lx, y + 12 * s, unsigned(18 * s), c, true, right ? 0.f : 1.f);
+  const std::string name = in.status.spectating ? in.status.names[static_cast<std::size_t>(fighter)] : me ? "YOU" : in.opponent_name;
+  text(t, name, lx, y + 12 * s, unsigned(18 * s), c, true, right ? 0.f : 1.f);
   // Progress towards points_to_win.
   const float bw = 150 * s, bh = 9 * s, by = y + h - 24 * s, bx = right ? x + pad : x + w - pad - bw;
   rect(t, bx, by, bw, bh, sf::Color(255, 255, 255, 40));
@@ -124,7 +118,10 @@ void Hud::matchOverScreen(sf::RenderTarget& t, const HudInput& in) const {
   centrePanel(t, in, 560 * s, 220 * s, x, y);
   const MatchResult r = in.state.result;
   const int winner = r == MatchResult::FirstWins ? 0 : r == MatchResult::SecondWins ? 1 : -1;
-  const std::string title = winner < 0 ? "DRAW" : winner == in.local ? "YOU WIN" : in.opponent_name + " WINS";
+  const std::string title = winner < 0                 ? "DRAW"
+                            : in.status.spectating     ? in.status.names[static_cast<std::size_t>(winner)] + " WINS"
+                            : winner == in.local       ? "YOU WIN"
+                                                       : in.opponent_name + " WINS";
   const Rgb c = winner < 0 ? in.palette.text : winner == in.local ? in.palette.player : in.palette.opponent;
   text(t, title, x + 280 * s, y + 24 * s, unsigned(48 * s), c, true, 0.5f);
   const auto& f = in.state.fighters;
@@ -162,6 +159,22 @@ void Hud::overlay(sf::RenderTarget& t, const HudInput& in) const {
     text(t, lines[i], x + 8 * s, y + 6 * s + lh * float(i), unsigned(14 * s), kGrey, false, 0, 1, true);
 }
 
+void Hud::networkLine(sf::RenderTarget& t, const HudInput& in) const {
+  const float s = std::max(0.6f, float(in.viewport.height) / 720.f);
+  const SessionStatus& st = in.status;
+  const std::string line = "round trip " + (st.rtt_ms > 0 ? fixed(st.rtt_ms, 0) + " ms" : std::string("measuring")) +
+                           "   input delay " + std::to_string(st.input_delay) + (st.input_delay == 1 ? " frame" : " frames");
+  text(t, line, float(in.viewport.width) / 2, 40 * s, unsigned(15 * s), kGrey, false, 0.5f);
+}
+
+void Hud::warning(sf::RenderTarget& t, const HudInput& in, const std::string& s, float y) const {
+  // A band in the hit colour across the middle: seen even while watching the fighters.
+  const float sc = std::max(0.6f, float(in.viewport.height) / 720.f);
+  const float w = 620 * sc, h = 40 * sc, x = (float(in.viewport.width) - w) / 2;
+  rect(t, x, y, w, h, sfColour(in.palette.hit, 0.85));
+  text(t, s, x + w / 2, y + 8 * sc, unsigned(20 * sc), in.palette.text, true, 0.5f);
+}
+
 void Hud::draw(sf::RenderTarget& t, const HudInput& in) const {
   const float s = std::max(0.6f, float(in.viewport.height) / 720.f);
   const float W = float(in.viewport.width), H = float(in.viewport.height);
@@ -179,14 +192,28 @@ void Hud::draw(sf::RenderTarget& t, const HudInput& in) const {
   const float by = H - 36 * s;
   rect(t, 0, by - 8 * s, W, 44 * s, sf::Color(10, 12, 20, 130));
   float x = 18 * s;
-  for (int h = 0; h < 2; ++h) {
-    const Task& task = in.local_tasks[static_cast<std::size_t>(h)];
-    const Rgb c = task.kind == TaskKind::Punch ? in.palette.punch : task.kind == TaskKind::Move ? in.palette.move : kGrey;
-    const std::string label = std::string(h == 0 ? "left hand: " : "right hand: ") + taskLabel(task);
-    text(t, label, x, by, unsigned(17 * s), c, task.kind != TaskKind::Null);
-    x += 250 * s;
+  if (in.status.spectating) {
+    // Both players' hands, each in its fighter's colour.
+    for (int f = 0; f < 2; ++f) {
+      const FighterTasks& ft = in.tasks[static_cast<std::size_t>(f)];
+      const std::string label = in.status.names[static_cast<std::size_t>(f)] + ": " + taskLabel(ft[0]) + " / " + taskLabel(ft[1]);
+      text(t, label, x, by, unsigned(17 * s), f == 0 ? in.palette.player : in.palette.opponent, true);
+      x += 300 * s;
+    }
+    text(t, "watching, " + fixed(in.status.behind_live_s, 1) + " s behind live  \xC2\xB7  " + std::to_string(in.status.spectators) +
+                " watching",
+         W / 2, 40 * s, unsigned(17 * s), in.palette.text, true, 0.5f);
+  } else {
+    for (int h = 0; h < 2; ++h) {
+      const Task& task = in.local_tasks[static_cast<std::size_t>(h)];
+      const Rgb c = task.kind == TaskKind::Punch ? in.palette.punch : task.kind == TaskKind::Move ? in.palette.move : kGrey;
+      const std::string label = std::string(h == 0 ? "left hand: " : "right hand: ") + taskLabel(task);
+      text(t, label, x, by, unsigned(17 * s), c, task.kind != TaskKind::Null);
+      x += 250 * s;
+    }
   }
   std::string right = "speed " + fixed(in.game_speed, 2) + "x";
+  if (!in.status.spectating && in.status.spectators > 0) right = std::to_string(in.status.spectators) + " watching   " + right;
   if (!in.sound)
     right += "   no sound";
   else if (in.muted)
@@ -196,8 +223,14 @@ void Hud::draw(sf::RenderTarget& t, const HudInput& in) const {
 
   for (std::size_t i = 0; i < in.notices.size(); ++i)
     text(t, in.notices[i], W / 2, 110 * s + 24 * s * float(i), unsigned(17 * s), in.palette.move, false, 0.5f);
+  if (in.network) networkLine(t, in);
   if (in.status.waiting)
-    text(t, "waiting for opponent\xE2\x80\xA6", W / 2, H * 0.3f, unsigned(26 * s), in.palette.text, true, 0.5f);
+    warning(t, in,
+            in.status.spectating ? "waiting for the host's stream\xE2\x80\xA6"
+            : in.network         ? "opponent's actions are late: waiting\xE2\x80\xA6"
+                                 : "waiting for opponent\xE2\x80\xA6",
+            H * 0.3f);
+  if (in.desync_corrected) warning(t, in, "desync corrected: the host's state was loaded", H * 0.3f + 48 * s);
   if (in.overlay) overlay(t, in);
 
   if (in.state.result != MatchResult::Running && !in.help)

@@ -1,8 +1,8 @@
 #pragma once
 // The 2D layer over the scene, drawn with SFML: both scores, the hands' tasks, game speed,
 // points popping up at hits, the hit flash, the pause/help and match-over screens, "waiting
-// for opponent", and the F3 overlay. Text uses DejaVu Sans (Debian's fonts-dejavu-core);
-// without it the HUD still draws its panels and score bars, only without words.
+// for opponent", and the F3 overlay. Text uses DejaVu Sans (Debian's fonts-dejavu-core), or
+// whichever sans font fontconfig finds without it (font_lookup.h).
 
 #include <SFML/Graphics/Font.hpp>
 #include <SFML/Graphics/RenderTarget.hpp>
@@ -54,17 +54,25 @@ struct HudInput {
   std::vector<ScreenPopup> popups;
   double flash = 0;
   std::vector<std::string> notices;  ///< recent session messages (desync, peer lost)
+  bool network = false;              ///< a network match: the round trip and input delay are shown
+  bool desync_corrected = false;     ///< a desync was corrected a moment ago: a warning is shown
+  std::array<FighterTasks, 2> tasks{};  ///< spectating: both players' tasks (status.spectating)
 };
 
 /// The HUD's fonts and drawing.
 class Hud {
  public:
-  /// Loads the fonts (missing fonts are not an error).
+  /// Loads the fonts; without any, hasFont() is false and the window refuses to start.
   Hud();
   /// True if text can be drawn.
   bool hasFont() const { return has_font_; }
   /// Draws `in` with SFML onto `target` (its view must map pixels 1:1).
   void draw(sf::RenderTarget& target, const HudInput& in) const;
+  /// Draws one line of text in the HUD's font (`align` 0 left, 0.5 centred, 1 right).
+  void label(sf::RenderTarget& target, const std::string& s, float x, float y, unsigned size, const Rgb& c, bool bold = false,
+             float align = 0) const {
+    text(target, s, x, y, size, c, bold, align);
+  }
 
  private:
   void text(sf::RenderTarget& t, const std::string& s, float x, float y, unsigned size, const Rgb& c, bool bold = false,
@@ -74,6 +82,8 @@ class Hud {
   void helpScreen(sf::RenderTarget& t, const HudInput& in) const;
   void matchOverScreen(sf::RenderTarget& t, const HudInput& in) const;
   void overlay(sf::RenderTarget& t, const HudInput& in) const;
+  void networkLine(sf::RenderTarget& t, const HudInput& in) const;
+  void warning(sf::RenderTarget& t, const HudInput& in, const std::string& s, float y) const;
 
   sf::Font regular_, bold_, mono_;
   bool has_font_ = false, has_bold_ = false, has_mono_ = false;

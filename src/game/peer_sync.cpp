@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "game/hud_tasks.h"
 #include "game/peer_session_impl.h"
 #include "kumite/sim/hash.h"
 
@@ -61,7 +62,10 @@ void PeerMatch::onDesync(const net::HashEvent& ev) {
   else text += "; waiting for the host's snapshot";
   logDesync(ev.frame, text);
   ctx_.event(SessionEvent::Kind::DesyncDetected, text, ev.frame);
-  if (config_.host) sendSnapshot(ev.frame);
+  if (config_.host) {
+    sendSnapshot(ev.frame);
+    ctx_.hub->desync({ev.frame, text.substr(0, kMaxStreamTextBytes)}, ctx_.nowS());
+  }
 }
 
 void PeerMatch::logDesync(std::uint32_t frame, const std::string& text) {
@@ -238,6 +242,7 @@ void PeerMatch::finish(RecordEnd kind, const std::string& reason, bool agreed, S
   fillSummary();
   ctx_.event(event_kind, reason, cur_.frame);
   saveRecord();
+  ctx_.hub->end(endOf(cur_, model_, kind, agreed, reason.substr(0, kMaxStreamTextBytes)), ctx_.nowS());
 }
 
 void PeerMatch::fillSummary() {
@@ -272,7 +277,18 @@ void PeerMatch::saveRecord() {
   r.names = names_;
   r.input_delay = welcome_.input_delay;
   r.hash_interval = welcome_.hash_interval;
-  for (std::uint32_t f = 0; f < cur_.frame && f < finished_.size(); ++f) r.actions.push_back(finished_[f].actions);
+  std::vector<std::array<FighterTasks, 2>> tasks;  // both players' HUD tasks, for the replay's HUDs
+  for (std::uint32_t f = 0; f < cur_.frame && f < finished_.size(); ++f) {
+    r.actions.push_back(finished_[f].actions);
+    auto& t = tasks.emplace_back();
+    for (std::size_t i = 0; i < 2; ++i) {
+      try {
+        t[i] = decodeHudTasks(finished_[f].hud[i]);
+      } catch (const DecodeError&) {
+        t[i] = {};  // the opponent's summary did not decode: shown as guard
+      }
+    }
+  }
   for (const net::HashEvent& ev : hashes_.history())
     r.checks.push_back({ev.frame, ev.own, ev.peer, static_cast<std::uint8_t>(ev.kind)});
   r.desyncs = desyncs_;
@@ -284,7 +300,7 @@ void PeerMatch::saveRecord() {
   r.agreed = ctx_.sum.agreed;
   r.reason = ctx_.sum.reason;
   try {
-    r.save(config_.record_path);
+    kumite::saveRecord(config_.record_path, recordOfNetworkMatch(model_, r, keyframes_, tasks));  // version 2, atomically
     message("match record saved to " + config_.record_path);
   } catch (const std::exception& e) {
     message(std::string("could not save the match record: ") + e.what());

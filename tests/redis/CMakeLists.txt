@@ -8,7 +8,7 @@ target_link_libraries(kumite_redis_fixture PUBLIC kumite_options)
 add_executable(redis_tests
   redis_stream_test.cpp
   redis_url_test.cpp)
-target_link_libraries(redis_tests PRIVATE kumite_test_support kumite_redis kumite_redis_fixture kumite_recorded_match)
+target_link_libraries(redis_tests PRIVATE kumite_test_support kumite_redis kumite_redis_fixture kumite_recorded_match kumite_internal)
 catch_discover_tests(redis_tests TEST_PREFIX "redis: " PROPERTIES TIMEOUT 120)
 
 # `kumite --headless --publish` and `kumite spectate redis://` as real processes.
