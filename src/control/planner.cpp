@@ -45,22 +45,23 @@ struct Planner::Impl {
     timing.dt = m.paper.dt;
     timing.min_interval = m.planner.min_interval;
     timing.max_interval = m.planner.max_interval;
-    horizon_frames = static_cast<int>(std::lround(m.paper.tau_horizon / m.paper.dt));
+    horizon_frames = static_cast<int>(std::lround(m.planner.rollout_horizon / m.paper.dt));  // the paper's τ_Horizon unless [rollouts] says less
     scale.resize(dim);
     for (int k = 0; k < points; ++k) {
       scale.segment(k * kBlock, kActuatedDof).setConstant(m.paper.sigma_pose);
       scale[k * kBlock + kActuatedDof] = m.planner.sigma_time;
     }
     const int track_fighter = m.planner.rollout_opponent_track ? 1 - f : -1;
-    for (int w = 0; w < pool.size(); ++w) worlds.push_back(std::make_unique<World>(rollout_model, track_fighter));
+    const WorldDef def{track_fighter, track_fighter >= 0 && m.planner.rollout_needed_pairs};
+    for (int w = 0; w < pool.size(); ++w) worlds.push_back(std::make_unique<World>(rollout_model, def));
     if (track_fighter >= 0) predictor = std::make_unique<World>(rollout_model);
   }
 
   CmaesParams cmaParams() const {
     CmaesParams p;
-    p.lambda = model.paper.n_population - 1 - model.paper.n_last_best - model.paper.n_default_pose;
+    p.lambda = population() - 1 - model.paper.n_last_best - model.paper.n_default_pose;
     p.diagonal = model.planner.cmaes_diagonal;
-    const CmaesConstants c = cmaesConstants(dim, model.paper.n_population);
+    const CmaesConstants c = cmaesConstants(dim, population());
     if (model.planner.cmaes_rate_scale != 1.0) {
       const double c1 = c.c_1 * model.planner.cmaes_rate_scale;
       p.c_1 = c1;
@@ -69,11 +70,14 @@ struct Planner::Impl {
     return p;
   }
 
+  // Candidates per generation: the paper's n_Population unless the [rollouts] configuration runs fewer.
+  int population() const { return model.planner.rollout_population; }
+
   // CMA-ES sees the whole population (λ = n_population): its own samples plus the
   // injected ones, as Hansen's injection scheme intends.
   Cmaes makeCma(const Eigen::VectorXd& mean_params) const {
     CmaesParams p = cmaParams();
-    p.lambda = model.paper.n_population;
+    p.lambda = population();
     return Cmaes(mean_params.cwiseQuotient(scale), model.planner.cmaes_sigma_null, p);
   }
 
@@ -200,7 +204,7 @@ struct Planner::Impl {
     const Plan::Targets start = startTargets(s);
     const Plan shifted_best = *best;
     const Eigen::VectorXd best_params = shifted_best.params();
-    const int lambda = model.paper.n_population;
+    const int lambda = population();
     PlanResult r;
     double best_cost = kExploded * 10;
     Plan best_plan = shifted_best;

@@ -1,7 +1,10 @@
 // LocalSession: the match clock and the authoritative World live on the caller's thread;
-// both planners run one after the other on a planning thread (each spreading its rollouts
-// over the shared pool). The planning thread works on frame f while the window shows
-// frame f; the step to f + 1 happens when both the clock and the planners are ready.
+// the planning thread works on frame f while the window shows frame f; the step to f + 1
+// happens when both the clock and the planners are ready. With 2+ threads the two planners
+// plan side by side, each with its own half of the threads (their inputs are the same
+// frame's job, so neither waits for the other); otherwise one after the other, each
+// spreading its rollouts over all of them. Either way the actions are the same: a
+// planner's random numbers do not depend on its thread count.
 
 #include "kumite/game/local_session.h"
 
@@ -39,7 +42,8 @@ struct LocalSession::Impl {
   LocalSessionConfig config;
   World world;
   MatchState cur, prev;
-  ThreadPool pool;
+  std::array<std::unique_ptr<ThreadPool>, 2> pools;  // [f]: fighter f's rollout workers (one pool for both one after the other)
+  std::unique_ptr<ThreadPool> side;                  // two workers that run the planners side by side (null: one after the other)
   std::array<std::unique_ptr<Planner>, 2> planners;
   std::array<std::unique_ptr<AiCommander>, 2> ai;
   std::array<FighterTasks, 2> tasks;
@@ -59,9 +63,17 @@ struct LocalSession::Impl {
   Result result;
 
   Impl(const Model& m, const LocalSessionConfig& c)
-      : model(m), config(c), world(m), pool(c.threads), speed(std::clamp(c.game_speed, 0.12, 1.0)) {
+      : model(m), config(c), world(m), speed(std::clamp(c.game_speed, 0.12, 1.0)) {
     task_frames = static_cast<int>(std::lround(m.paper.tau_max_task / m.paper.dt));
+    const int threads = c.threads > 0 ? c.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    if (c.side_by_side && threads >= 2) {
+      side = std::make_unique<ThreadPool>(2);
+      pools = {std::make_unique<ThreadPool>(threads / 2), std::make_unique<ThreadPool>(threads - threads / 2)};
+    } else {
+      pools[0] = std::make_unique<ThreadPool>(threads);
+    }
     for (int f = 0; f < 2; ++f) {
+      ThreadPool& pool = pools[static_cast<std::size_t>(f)] ? *pools[static_cast<std::size_t>(f)] : *pools[0];
       planners[static_cast<std::size_t>(f)] = std::make_unique<Planner>(m, f, pool, mix(c.seed, f));
       if (f != c.local_fighter || c.player_is_ai)
         ai[static_cast<std::size_t>(f)] =
@@ -106,12 +118,14 @@ struct LocalSession::Impl {
         busy = true;
       }
       Result r;
-      for (int f = 0; f < 2; ++f) {
+      auto planOne = [&](int, int f) {
         const auto fi = static_cast<std::size_t>(f);
         r.stats[fi] = planners[fi]->plan(j.state, j.tasks[fi], j.rail[fi], j.opponent[fi], j.budget[fi]);
         r.action[fi] = r.stats[fi].action;
         r.prediction[fi] = planners[fi]->prediction(planners[fi]->opponentFrames(), j.rail[fi]);
-      }
+      };
+      if (side) side->parallelFor(2, planOne);
+      else for (int f = 0; f < 2; ++f) planOne(0, f);
       {
         std::lock_guard lock(mutex);
         result = std::move(r);
@@ -125,8 +139,9 @@ struct LocalSession::Impl {
   PlanBudget budgetFor(int f) const {
     PlanBudget b;
     b.generations = ai[static_cast<std::size_t>(f)] ? ai[static_cast<std::size_t>(f)]->generations() : model.paper.n_cmaes_updates;
-    // Live play: both planners share the frame's wall time; headless runs count generations only.
-    if (config.wall_clock_cap) b.wall_cap_ms = 0.45 * 1000.0 * model.paper.dt / speed;
+    // Live play: the planners share the frame's wall time (side by side each has nearly all
+    // of it); headless runs count generations only.
+    if (config.wall_clock_cap) b.wall_cap_ms = (side ? 0.9 : 0.45) * 1000.0 * model.paper.dt / speed;
     return b;
   }
 

@@ -3,6 +3,7 @@
 #include "kumite/sim/model.h"
 
 #include <cmath>
+#include <stdexcept>
 #include <numbers>
 #include <set>
 
@@ -151,7 +152,7 @@ void loadCharacter(Model& m, const std::filesystem::path& path) {
 void loadParams(Model& m, const std::filesystem::path& path) {
   const KvFile f = KvFile::read(path);
   for (const auto& s : f.sections())
-    if (!s.type.empty() && s.type != "paper" && s.type != "physics" && s.type != "score" && s.type != "planner" && s.type != "ai")
+    if (!s.type.empty() && s.type != "paper" && s.type != "physics" && s.type != "score" && s.type != "planner" && s.type != "ai" && s.type != "rollouts")
       throw DataError(path.string(), s.line, "", "unknown section [" + s.type + "]");
   const KvSection& p = f.section("paper");
   auto positive = [&](const KvSection& s, const char* key) {
@@ -228,11 +229,35 @@ void loadParams(Model& m, const std::filesystem::path& path) {
   if (cov != "full" && cov != "diagonal") f.fail(pl, "cmaes_covariance", "must be full or diagonal, got '" + cov + "'");
   q.cmaes_diagonal = cov == "diagonal";
   q.explode_frames = count(pl, "explode_frames", 1, 100);
-  q.rollout_substeps = count(pl, "rollout_substeps", 1, 64);
-  q.rollout_solver_iterations = count(pl, "rollout_solver_iterations", 1, 200);
-  const std::string opp = f.word(pl, "rollout_opponent");
-  if (opp != "track" && opp != "simulate") f.fail(pl, "rollout_opponent", "must be track or simulate, got '" + opp + "'");
-  q.rollout_opponent_track = opp == "track";
+  for (const auto& s : f.sections()) {
+    if (s.type != "rollouts") continue;
+    if (s.name.empty()) f.fail(s, "", "a [rollouts] section needs a name: [rollouts NAME]");
+    for (const RolloutConfig& c : m.rollout_configs)
+      if (c.name == s.name) f.fail(s, "", "[rollouts " + s.name + "] is given twice");
+    RolloutConfig c;
+    c.name = s.name;
+    c.substeps = count(s, "substeps", 1, 64);
+    c.solver_iterations = count(s, "solver_iterations", 1, 200);
+    const std::string opp = f.word(s, "opponent");
+    if (opp != "track" && opp != "simulate") f.fail(s, "opponent", "must be track or simulate, got '" + opp + "'");
+    c.opponent_track = opp == "track";
+    const std::string pairs = f.word(s, "collisions");
+    if (pairs != "all" && pairs != "needed") f.fail(s, "collisions", "must be all or needed, got '" + pairs + "'");
+    if (pairs == "needed" && !c.opponent_track) f.fail(s, "collisions", "needed works with opponent = track only (the pairs are those against the track)");
+    c.needed_pairs = pairs == "needed";
+    c.population = count(s, "population", a.n_last_best + a.n_default_pose + 2, a.n_population);
+    c.horizon = positive(s, "horizon_s");
+    if (c.horizon > a.tau_horizon + 1e-9) f.fail(s, "horizon_s", "must be at most tau_horizon_s (the plan's span)");
+    if (c.horizon < 2 * a.dt - 1e-9) f.fail(s, "horizon_s", "must cover at least 2 frames");
+    m.rollout_configs.push_back(c);
+  }
+  if (m.rollout_configs.empty()) f.fail(pl, "rollouts", "params.kv needs at least one [rollouts NAME] section");
+  const std::string chosen = f.word(pl, "rollouts");
+  try {
+    m = m.withRollouts(chosen);
+  } catch (const std::invalid_argument&) {
+    f.fail(pl, "rollouts", "no [rollouts " + chosen + "] section");
+  }
 
   for (int level = 1; level <= 3; ++level) {
     const KvSection& s = f.section("ai", "level" + std::to_string(level));
@@ -382,6 +407,9 @@ void writeControl(const Model& m, ByteWriter& w) {
   w.i32(planner.rollout_substeps);
   w.i32(planner.rollout_solver_iterations);
   w.u8(planner.rollout_opponent_track ? 1 : 0);
+  w.u8(planner.rollout_needed_pairs ? 1 : 0);
+  w.i32(planner.rollout_population);
+  w.f64(planner.rollout_horizon);
   for (const AiLevel& l : m.ai) {
     w.i32(l.generations);
     w.i32(l.reaction_frames);
@@ -392,6 +420,22 @@ void writeControl(const Model& m, ByteWriter& w) {
 }
 
 }  // namespace
+
+Model Model::withRollouts(const std::string& name) const {
+  for (const RolloutConfig& c : rollout_configs) {
+    if (c.name != name) continue;
+    Model m = *this;
+    m.planner.rollouts = c.name;
+    m.planner.rollout_substeps = c.substeps;
+    m.planner.rollout_solver_iterations = c.solver_iterations;
+    m.planner.rollout_opponent_track = c.opponent_track;
+    m.planner.rollout_needed_pairs = c.needed_pairs;
+    m.planner.rollout_population = c.population;
+    m.planner.rollout_horizon = c.horizon;
+    return m;
+  }
+  throw std::invalid_argument("no [rollouts " + name + "] configuration");
+}
 
 Model loadModel(const std::filesystem::path& dir) {
   if (!std::filesystem::is_directory(dir)) throw DataError(dir.string(), 0, "", "is not a data folder (no such directory)");

@@ -36,6 +36,12 @@ Eigen::Quaterniond eig(const btQuaternion& q) { return {q.w(), q.x(), q.y(), q.z
 // Collider user index: fighter * kBoneSlots + bone.
 constexpr int kBoneSlots = 64;
 
+// Broadphase groups of WorldDef::needed_pairs_only (Bullet keeps the low bits for its own).
+constexpr int kArmGroup = 1 << 8;
+constexpr int kTrunkGroup = 1 << 9;
+// Ray casts come as DefaultFilter: every mask keeps it, so rayCast sees every shape.
+constexpr int kRayMask = btBroadphaseProxy::DefaultFilter;
+
 // Velocities recorded at the start of a substep, for closing speeds at impact.
 struct BodyVel {
   Eigen::Vector3d com, linear, angular;
@@ -70,8 +76,11 @@ struct World::Impl {
   FighterTrack recorded;
   FighterState coords_scratch;  // a track entry on its way into or out of Bullet
 
-  Impl(const Model& m, int tf)
-      : model(m), joint_space{detail::JointSpace(m), detail::JointSpace(m)}, frames(m.bones.size()), drives(m.bones.size()), track_fighter(tf) {
+  bool needed_pairs_only;
+
+  Impl(const Model& m, const WorldDef& def)
+      : model(m), joint_space{detail::JointSpace(m), detail::JointSpace(m)}, frames(m.bones.size()), drives(m.bones.size()),
+        track_fighter(def.track_fighter), needed_pairs_only(def.needed_pairs_only) {
     world.setGravity(btVector3(0, 0, m.physics.gravity));
     world.getSolverInfo().m_numIterations = m.physics.solver_iterations;
     world.getSolverInfo().m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
@@ -131,7 +140,12 @@ struct World::Impl {
       c->setFriction(model.physics.friction);
       c->setActivationState(DISABLE_DEACTIVATION);
       c->setUserIndex(f * kBoneSlots + i);
-      if (simulated) world.addCollisionObject(c.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+      if (simulated && needed_pairs_only) {
+        const bool arm = isArm(i);
+        world.addCollisionObject(c.get(), arm ? kArmGroup : kTrunkGroup, kRayMask | (arm ? kArmGroup | kTrunkGroup | btBroadphaseProxy::StaticFilter : kArmGroup));
+      } else if (simulated) {
+        world.addCollisionObject(c.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+      }
       mb->getLink(i).m_collider = c.get();
       colliders[fi].push_back(std::move(c));
       if (simulated) continue;
@@ -142,10 +156,19 @@ struct World::Impl {
       o->setCollisionFlags(o->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
       o->setActivationState(DISABLE_DEACTIVATION);
       o->setUserIndex(f * kBoneSlots + i);
-      world.addRigidBody(o.get(), btBroadphaseProxy::StaticFilter, btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+      world.addRigidBody(o.get(), btBroadphaseProxy::StaticFilter,
+                         needed_pairs_only ? kRayMask | kArmGroup : btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
       obstacles.push_back(std::move(o));
     }
     bodies[fi] = std::move(mb);
+  }
+
+  // A bone of an arm: a hand or one of its ancestors below the torso.
+  bool isArm(int bone) const {
+    for (int h : model.hand)
+      for (int b = h; b > 0 && b != model.torso; b = model.bones[static_cast<std::size_t>(b)].parent)
+        if (b == bone) return true;
+    return false;
   }
 
   // Fighter 0 stands at -d/2 facing +x, fighter 1 at +d/2 facing -x.
@@ -452,9 +475,13 @@ struct World::Impl {
   }
 };
 
-World::World(const Model& model, int track_fighter) : model_(model) {
-  if (track_fighter < -1 || track_fighter > 1) throw std::invalid_argument("World: track fighter must be 0, 1 or -1, got " + std::to_string(track_fighter));
-  impl_ = std::make_unique<Impl>(model, track_fighter);
+World::World(const Model& model, int track_fighter) : World(model, WorldDef{track_fighter, false}) {}
+
+World::World(const Model& model, const WorldDef& def) : model_(model) {
+  if (def.track_fighter < -1 || def.track_fighter > 1)
+    throw std::invalid_argument("World: track fighter must be 0, 1 or -1, got " + std::to_string(def.track_fighter));
+  if (def.needed_pairs_only && def.track_fighter < 0) throw std::invalid_argument("World: needed_pairs_only needs a track fighter");
+  impl_ = std::make_unique<Impl>(model, def);
   load(initialState(model));
 }
 

@@ -97,3 +97,23 @@ TEST_CASE("an AI-against-AI headless match of 300 frames scores points for both 
   CHECK(s.fighters[0].score > 0);
   CHECK(s.fighters[1].score > 0);
 }
+
+TEST_CASE("a local match plays the same frames with its planners side by side or one after the other", "[ai]") {
+  const Model& m = test::builtinModel();
+  auto play = [&](bool side_by_side) {
+    LocalSessionConfig cfg;
+    cfg.player_is_ai = true;
+    cfg.ai_level = 3;
+    cfg.seed = 5;
+    cfg.wall_clock_cap = false;
+    cfg.threads = 2;
+    cfg.side_by_side = side_by_side;
+    LocalSession session(m, cfg);
+    for (int f = 0; f < 40 && session.stepBlocking(); ++f) {
+    }
+    return session.current();
+  };
+  const MatchState a = play(true), b = play(false);
+  CHECK(a.frame == 40);
+  CHECK(a.hash(m) == b.hash(m));
+}

@@ -96,9 +96,13 @@ TEST_CASE("a broken data file is refused naming the file, the field and the prob
       {"params.kv", "hit_speed_full = 7.0", "hit_speed_full = 1.0", "score.hit_speed_full", "above hit_speed_min"},
       {"params.kv", "sigma_move_cm = 2", "sigma_move_cm = nan", "paper.sigma_move_cm", "finite number"},
       {"params.kv", "[score]", "[scoring]", "params.kv", "unknown section"},
-      {"params.kv", "rollout_substeps = 2", "rollout_substeps = 0", "planner.rollout_substeps", "must be in [1, 64]"},
-      {"params.kv", "rollout_solver_iterations = 4", "rollout_solver_iterations = -1", "planner.rollout_solver_iterations", "must be in [1, 200]"},
-      {"params.kv", "rollout_opponent = track", "rollout_opponent = ghost", "planner.rollout_opponent", "must be track or simulate"},
+      {"params.kv", "[rollouts baseline]\nsubsteps = 2", "[rollouts baseline]\nsubsteps = 0", "rollouts.baseline.substeps", "must be in [1, 64]"},
+      {"params.kv", "\nsolver_iterations = 4", "\nsolver_iterations = -1", "rollouts.baseline.solver_iterations", "must be in [1, 200]"},
+      {"params.kv", "\nopponent = track", "\nopponent = ghost", "rollouts.baseline.opponent", "must be track or simulate"},
+      {"params.kv", "\ncollisions = all", "\ncollisions = some", "rollouts.baseline.collisions", "must be all or needed"},
+      {"params.kv", "\npopulation = 16", "\npopulation = 17", "rollouts.baseline.population", "must be in [8, 16]"},
+      {"params.kv", "\nrollouts = baseline", "\nrollouts = turbo", "planner.rollouts", "no [rollouts turbo] section"},
+      {"params.kv", "[rollouts baseline]", "[rollouts]", "params.kv", "needs a name"},
       {"params.kv", "cover_chance = 0.6", "cover_chance = 1.5", "ai.level3.cover_chance", "must be in [0, 1]"},
   };
   for (const Case& c : cases) {

@@ -182,3 +182,48 @@ TEST_CASE("followTrack refuses tracks that do not fit the world", "[track]") {
   CHECK_NOTHROW(ok.followTrack(track));
   CHECK_NOTHROW(ok.followTrack(nullptr));
 }
+
+namespace {
+
+// Hits scored in 3 frames from `strike`, with fighter `tracked` following the motion it has
+// there alone (the other fighter 0.8 m back), in a World with or without only the needed pairs.
+std::vector<Hit> hitsWithTrack(const Model& m, const MatchState& strike, int tracked, bool needed_pairs) {
+  MatchState alone = strike;
+  FighterState& other = alone.fighters[static_cast<std::size_t>(1 - tracked)];
+  other.rail_pos -= 0.8;
+  other.rail_vel = 0;
+  other.action.rail = 0;
+  World rec(m);
+  rec.load(alone);
+  rec.recordTrack(tracked);
+  for (int i = 0; i < 3; ++i) {
+    const MatchState s = rec.save();
+    rec.step(s.fighters[0].action, s.fighters[1].action);
+  }
+  World follow(m, WorldDef{tracked, needed_pairs});
+  follow.load(strike);
+  follow.followTrack(std::make_shared<const FighterTrack>(rec.takeTrack()));
+  std::vector<Hit> hits;
+  for (int i = 0; i < 3; ++i) {
+    const MatchState s = follow.save();
+    const FrameEvents ev = follow.step(s.fighters[0].action, s.fighters[1].action);
+    hits.insert(hits.end(), ev.hits.begin(), ev.hits.end());
+  }
+  return hits;
+}
+
+}  // namespace
+
+TEST_CASE("with only the needed pairs the planning fighter's punch still lands on the track, the track's punch on its head no longer", "[track]") {
+  const Model& m = test::builtinModel();
+  const MatchState strike = test::strikeState(m, HitTarget::Head, 5.0);  // fighter 0's right hand 3 cm from fighter 1's head
+  // Fighter 1 on the track, fighter 0 planning: its arm against the track is a needed pair.
+  const std::vector<Hit> all = hitsWithTrack(m, strike, 1, false), needed = hitsWithTrack(m, strike, 1, true);
+  REQUIRE(all.size() == 1);
+  REQUIRE(needed.size() == 1);
+  CHECK(needed[0].speed == all[0].speed);
+  // Fighter 0's punch on the track, fighter 1 planning: the track against its head is not.
+  CHECK(hitsWithTrack(m, strike, 0, false).size() == 1);
+  CHECK(hitsWithTrack(m, strike, 0, true).empty());
+  CHECK_THROWS_AS(World(m, WorldDef{-1, true}), std::invalid_argument);
+}

@@ -1,2 +1,2 @@
-add_executable(kumite-bench main.cpp bench_ai.cpp bench_cmaes.cpp bench_common.cpp bench_physics.cpp bench_planner.cpp bench_quality.cpp)
+add_executable(kumite-bench main.cpp bench_ai.cpp bench_cmaes.cpp bench_common.cpp bench_physics.cpp bench_planner.cpp bench_quality.cpp bench_tradeoff.cpp)
 target_link_libraries(kumite-bench PRIVATE kumite_cli kumite_game kumite_version)

@@ -1,15 +1,52 @@
 #pragma once
-// `kumite-bench planner`, `kumite-bench quality` and `kumite-bench ai`.
+// `kumite-bench planner`, `kumite-bench quality`, `kumite-bench tradeoff` and `kumite-bench ai`.
 
 #include <string>
 #include <vector>
 
+#include <boost/program_options.hpp>
+
+#include "kumite/control/thread_pool.h"
+#include "kumite/sim/model.h"
+
 namespace kumite::bench {
+
+/// Adds --rollouts NAME (a [rollouts NAME] configuration instead of [planner] rollouts).
+void addRolloutsOption(boost::program_options::options_description& opts);
+/// The model from --data, with the --rollouts configuration if given (a UsageError names
+/// the configurations there are if it is not one of them).
+Model loadModelWithRollouts(const boost::program_options::variables_map& vm);
+
+/// Planning times of one planner (a right-hand / left-hand punch sequence against a passive
+/// guard at 0.75 m, the paper's budget): ms per planning frame, and what they were spent on.
+struct PlannerTiming {
+  int threads = 0;
+  std::vector<double> ms;  ///< per planning frame
+  double generations = 0, rollouts_per_s = 0, physics_share = 0;
+  double meanMs() const;
+};
+/// Times `frames` planning frames of one planner on `threads` threads.
+PlannerTiming timePlanner(const Model& m, int threads, int frames);
+/// Wall ms per frame of a headless local match (AI level 3 against level 3, both planners
+/// every frame, generations counted) on `threads` threads, the planners side by side or one
+/// after the other: `frames` frames.
+std::vector<double> timeLocalMatch(const Model& m, int threads, bool side_by_side, int frames);
+
+/// What kumite-bench quality measures, for one model.
+struct QualitySummary {
+  double move_median_cm = 0, move_p90_cm = 0;
+  double passive_rate = 0, blocking_rate = 0;
+  double passive_frames = 0, blocking_frames = 0;  ///< median frames to the hit
+};
+/// Runs `trials` trials of each task (move, punch vs the passive guard, punch vs the blocking AI).
+QualitySummary measureQuality(const Model& m, ThreadPool& pool, int trials);
 
 /// Planning time per frame at the paper's budget on 1 and 2 threads, and what it allows.
 int runPlannerBench(const std::vector<std::string>& args);
 /// Move and Punch quality over seeded trials (passive guard and blocking AI).
 int runQualityBench(const std::vector<std::string>& args);
+/// Speed and quality of every [rollouts] configuration side by side.
+int runTradeoffBench(const std::vector<std::string>& args);
 /// Round robin of the AI levels.
 int runAiBench(const std::vector<std::string>& args);
 

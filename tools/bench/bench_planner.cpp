@@ -8,27 +8,26 @@
 #include "bench_common.h"
 #include "bench_control.h"
 #include "kumite/control/planner.h"
+#include "kumite/game/local_session.h"
 
 namespace po = boost::program_options;
 
 namespace kumite::bench {
 namespace {
 
-struct Timing {
-  int threads = 0;
-  std::vector<double> ms;
-  double generations = 0, rollouts_per_s = 0, physics_share = 0;
-};
+}  // namespace
+
+double PlannerTiming::meanMs() const { return ms.empty() ? 0 : std::accumulate(ms.begin(), ms.end(), 0.0) / static_cast<double>(ms.size()); }
 
 // Plans `frames` frames of a right-hand head punch against a passive guard, restarting the
 // task whenever it ends, and times every planning frame.
-Timing timePlanner(const Model& m, int threads, int frames) {
+PlannerTiming timePlanner(const Model& m, int threads, int frames) {
   ThreadPool pool(threads);
   Planner p(m, 0, pool, 17);
   World w(m);
   w.load(initialState(m, 0.75));
   FighterTasks tasks{};
-  Timing t;
+  PlannerTiming t;
   t.threads = threads;
   double rollouts = 0, physics = 0, total = 0;
   for (int f = 0; f < frames; ++f) {
@@ -48,13 +47,30 @@ Timing timePlanner(const Model& m, int threads, int frames) {
   return t;
 }
 
-}  // namespace
+std::vector<double> timeLocalMatch(const Model& m, int threads, bool side_by_side, int frames) {
+  LocalSessionConfig c;
+  c.player_is_ai = true;
+  c.ai_level = 3;
+  c.seed = 29;
+  c.threads = threads;
+  c.side_by_side = side_by_side;
+  c.wall_clock_cap = false;
+  LocalSession session(m, c);
+  std::vector<double> ms;
+  for (int f = 0; f < frames; ++f) {
+    const double t0 = nowSeconds();
+    if (!session.stepBlocking() && session.current().result != MatchResult::Running) break;
+    ms.push_back(1000 * (nowSeconds() - t0));
+  }
+  return ms;
+}
 
 int runPlannerBench(const std::vector<std::string>& args) {
   po::options_description opts("kumite-bench planner: planning cost at the paper's budget");
   opts.add_options()("help,h", "show this help")("frames", po::value<int>()->default_value(60)->value_name("N"), "planning frames to time per thread count")(
       "repeat", po::value<int>()->default_value(3)->value_name("R"), "runs per thread count; the fastest is reported (the work is identical, the machine is not)")(
       "json", po::value<std::string>()->value_name("FILE"), "also write the numbers as JSON");
+  addRolloutsOption(opts);
   app::addDataOption(opts);
   const auto vm = app::parseArgs(args, opts);
   if (vm.count("help")) {
@@ -65,25 +81,27 @@ int runPlannerBench(const std::vector<std::string>& args) {
   if (frames < 5 || frames > 100000) throw app::UsageError("--frames must be between 5 and 100000");
   const int repeat = vm["repeat"].as<int>();
   if (repeat < 1 || repeat > 100) throw app::UsageError("--repeat must be between 1 and 100");
-  const Model m = app::loadModelFrom(vm);
+  const Model m = loadModelWithRollouts(vm);
   const int horizon = static_cast<int>(std::lround(m.paper.tau_horizon / m.paper.dt));
-  std::printf("planner: fighter 0 punching a passive guard at 0.75 m, %d generations x %d candidates x %d-frame rollouts (%.2f s)\n",
-              m.paper.n_cmaes_updates, m.paper.n_population, horizon, m.paper.tau_horizon);
+  std::printf("planner: rollouts '%s' (%d substeps, %d solver iterations, opponent %s, collisions %s), fighter 0 punching a passive guard at 0.75 m,\n"
+              "  %d generations x %d candidates x %d-frame rollouts (%.2f s)\n",
+              m.planner.rollouts.c_str(), m.planner.rollout_substeps, m.planner.rollout_solver_iterations, m.planner.rollout_opponent_track ? "track" : "simulate",
+              m.planner.rollout_needed_pairs ? "needed" : "all", m.paper.n_cmaes_updates, m.planner.rollout_population, horizon, m.paper.tau_horizon);
   std::printf("  machine: %u hardware threads\n", std::thread::hardware_concurrency());
   const double frame_ms = 1000.0 * m.paper.dt;
   std::ostringstream json;
-  json << "{\"frames\": " << frames << ", \"generations_budget\": " << m.paper.n_cmaes_updates << ", \"population\": " << m.paper.n_population
-       << ", \"horizon_frames\": " << horizon << ", \"repeat\": " << repeat << ", \"runs\": [";
-  app::Progress progress("runs", static_cast<std::uint64_t>(2 * repeat), app::stderrIsTerminal());
-  std::vector<Timing> runs;
+  json << "{\"rollouts\": \"" << m.planner.rollouts << "\", \"frames\": " << frames << ", \"generations_budget\": " << m.paper.n_cmaes_updates
+       << ", \"population\": " << m.planner.rollout_population << ", \"horizon_frames\": " << horizon << ", \"repeat\": " << repeat << ", \"runs\": [";
+  app::Progress progress("runs", static_cast<std::uint64_t>(4 * repeat), app::stderrIsTerminal());
+  std::vector<PlannerTiming> runs;
   std::vector<std::pair<double, double>> spread;  // slowest and fastest mean per thread count
   std::uint64_t done = 0;
   for (int threads : {1, 2}) {
-    Timing best;
+    PlannerTiming best;
     double best_mean = 0, worst_mean = 0;
     for (int r = 0; r < repeat; ++r) {
-      Timing t = timePlanner(m, threads, frames);
-      const double mean = std::accumulate(t.ms.begin(), t.ms.end(), 0.0) / static_cast<double>(t.ms.size());
+      PlannerTiming t = timePlanner(m, threads, frames);
+      const double mean = t.meanMs();
       if (r == 0 || mean < best_mean) {
         best = std::move(t);
         best_mean = mean;
@@ -94,29 +112,53 @@ int runPlannerBench(const std::vector<std::string>& args) {
     runs.push_back(std::move(best));
     spread.emplace_back(worst_mean, best_mean);
   }
+  // The two planners of a local match, as LocalSession schedules them, on 2 threads.
+  std::array<std::vector<double>, 2> match;  // [0] one after the other, [1] side by side: the fastest run's frames
+  std::array<double, 2> match_mean{}, match_worst{};
+  for (int side = 0; side < 2; ++side)
+    for (int r = 0; r < repeat; ++r) {
+      std::vector<double> ms = timeLocalMatch(m, 2, side == 1, frames);
+      const double mean = ms.empty() ? 0 : std::accumulate(ms.begin(), ms.end(), 0.0) / static_cast<double>(ms.size());
+      if (r == 0 || mean < match_mean[side]) {
+        match[side] = std::move(ms);
+        match_mean[side] = mean;
+      }
+      match_worst[side] = std::max(match_worst[side], mean);
+      progress.update(++done);
+    }
   progress.finish();
   std::printf("  fastest of %d runs per thread count\n", repeat);
-  std::printf("%8s %12s %12s %12s %12s %14s %10s %16s %16s\n", "threads", "ms/frame", "frame used", "p95 ms", "gens/frame", "rollouts/s", "physics",
-              "1 planner speed", "2 planners speed");
+  std::printf("one planner:\n%8s %12s %12s %12s %12s %14s %10s %16s\n", "threads", "ms/frame", "frame used", "p95 ms", "gens/frame", "rollouts/s", "physics",
+              "1 planner speed");
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    const Timing& t = runs[i];
-    double mean = 0;
-    for (double v : t.ms) mean += v;
-    mean /= static_cast<double>(t.ms.size());
+    const PlannerTiming& t = runs[i];
+    const double mean = t.meanMs();
     const double p95 = quantile(t.ms, 0.95);
     // The fastest game speed at which the planner keeps up: one frame of game time must
-    // not take less wall time than planning it (two planners plan one after the other).
-    const double one = std::min(1.0, frame_ms / mean), two = std::min(1.0, frame_ms / (2 * mean));
+    // not take less wall time than planning it.
+    const double one = std::min(1.0, frame_ms / mean);
     // Frame used: planning time over one frame of real time (below 100%: headroom at 1.0x).
-    std::printf("%8d %12.1f %11.0f%% %12.1f %12.1f %14.0f %9.0f%% %15.2fx %15.2fx   (slowest run %.1f ms)\n", t.threads, mean, 100 * mean / frame_ms, p95, t.generations,
-                t.rollouts_per_s, 100 * t.physics_share, one, two, spread[i].first);
+    std::printf("%8d %12.1f %11.0f%% %12.1f %12.1f %14.0f %9.0f%% %15.2fx   (slowest run %.1f ms)\n", t.threads, mean, 100 * mean / frame_ms, p95, t.generations,
+                t.rollouts_per_s, 100 * t.physics_share, one, spread[i].first);
     json << (i ? ", " : "") << "{\"threads\": " << t.threads << ", \"ms_per_frame\": " << mean << ", \"p95_ms\": " << p95
          << ", \"frame_used\": " << mean / frame_ms << ", \"generations_per_frame\": " << t.generations << ", \"rollouts_per_s\": " << t.rollouts_per_s
-         << ", \"physics_share\": " << t.physics_share << ", \"speed_one_planner\": " << one << ", \"speed_two_planners\": " << two
-         << ", \"slowest_run_ms_per_frame\": " << spread[i].first << "}";
+         << ", \"physics_share\": " << t.physics_share << ", \"speed_one_planner\": " << one << ", \"slowest_run_ms_per_frame\": " << spread[i].first << "}";
   }
+  json << "], \"local_match\": [";
+  std::printf("two planners of a local match (AI level 3 against level 3, %d frames, 2 threads, generations counted):\n%22s %12s %12s %12s %16s\n", frames,
+              "schedule", "ms/frame", "frame used", "p95 ms", "2 planners speed");
+  for (int side = 0; side < 2; ++side) {
+    const double mean = match_mean[side], p95 = quantile(match[side], 0.95);
+    const double speed = mean > 0 ? std::min(1.0, frame_ms / mean) : 0;
+    const char* name = side ? "side by side" : "one after the other";
+    std::printf("%22s %12.1f %11.0f%% %12.1f %15.2fx   (slowest run %.1f ms)\n", name, mean, 100 * mean / frame_ms, p95, speed, match_worst[side]);
+    json << (side ? ", " : "") << "{\"schedule\": \"" << name << "\", \"ms_per_frame\": " << mean << ", \"p95_ms\": " << p95 << ", \"frame_used\": " << mean / frame_ms
+         << ", \"speed_two_planners\": " << speed << ", \"slowest_run_ms_per_frame\": " << match_worst[side] << "}";
+  }
+  const double two = match_mean[1] > 0 ? std::min(1.0, frame_ms / match_mean[1]) : 0;
+  std::printf("  speed_two_planners = %.2fx (side by side, as a local match runs them; 1.00x: both planners within one real-time frame)\n", two);
   std::printf("  real time allows %.1f ms per frame; the share of planning time inside World::step shows what limits it\n", frame_ms);
-  json << "]}\n";
+  json << "], \"speed_two_planners\": " << two << "}\n";
   if (vm.count("json")) app::writeFile(vm["json"].as<std::string>(), json.str());
   return 0;
 }

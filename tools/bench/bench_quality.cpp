@@ -146,6 +146,22 @@ PunchSummary summarize(const std::vector<PunchTrial>& t) {
 
 }  // namespace
 
+QualitySummary measureQuality(const Model& m, ThreadPool& pool, int trials) {
+  Model blocker = m;  // as in runQualityBench
+  blocker.ai[2].block_chance = 1.0;
+  blocker.ai[2].cover_chance = 1.0;
+  std::vector<double> err;
+  std::vector<PunchTrial> passive, blocking;
+  app::Progress progress("quality trials", static_cast<std::uint64_t>(3 * trials), app::stderrIsTerminal());
+  std::uint64_t done = 0;
+  for (int i = 0; i < trials; ++i, progress.update(++done)) err.push_back(moveTrial(m, pool, i).end_error);
+  for (int i = 0; i < trials; ++i, progress.update(++done)) passive.push_back(punchTrial(m, blocker, pool, i, false));
+  for (int i = 0; i < trials; ++i, progress.update(++done)) blocking.push_back(punchTrial(m, blocker, pool, i, true));
+  progress.finish();
+  const PunchSummary p = summarize(passive), b = summarize(blocking);
+  return {100 * quantile(err, 0.5), 100 * quantile(err, 0.9), p.rate, b.rate, p.median_frames, b.median_frames};
+}
+
 int runQualityBench(const std::vector<std::string>& args) {
   po::options_description opts("kumite-bench quality: how well the planner does the paper's tasks");
   opts.add_options()("help,h", "show this help")("trials", po::value<int>()->default_value(50)->value_name("N"), "trials per task")(

@@ -26,6 +26,7 @@ const std::map<std::string, std::pair<Bench, const char*>>& benches() {
       {"planner", {kumite::bench::runPlannerBench, "planning ms per frame at the paper's budget, 1 and 2 threads"}},
       {"quality", {kumite::bench::runQualityBench, "Move and Punch quality over seeded trials"}},
       {"ai", {kumite::bench::runAiBench, "round robin of the AI levels"}},
+      {"tradeoff", {kumite::bench::runTradeoffBench, "speed and quality of every [rollouts] configuration side by side"}},
   };
   return kBenches;
 }

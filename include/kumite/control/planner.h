@@ -4,7 +4,7 @@
 // scored by simulating the horizon on a private World, with the paper's population
 // seeding. One Planner per fighter; the CMA-ES state carries over from frame to frame.
 // The opponent's motion is simulated once per frame and followed by every candidate's
-// rollout (World's track fighter) unless [planner] rollout_opponent = simulate.
+// rollout (World's track fighter) unless the [rollouts] configuration says opponent = simulate.
 
 #include <cstdint>
 #include <memory>

@@ -21,6 +21,7 @@ struct LocalSessionConfig {
   int threads = 0;                ///< planner worker threads (0: hardware concurrency)
   bool player_is_ai = false;      ///< the local fighter is also driven by an AI commander (demos, tests)
   bool wall_clock_cap = true;     ///< cap planning by wall time (live play); off: generations only (reproducible)
+  bool side_by_side = true;       ///< with 2+ threads the two planners plan at once, each on half of them; off: one after the other on all
 };
 
 /// A match against the AI in this process.

@@ -126,6 +126,23 @@ struct PlannerParams {
   int rollout_substeps = 2;         ///< Bullet steps per frame in the planner's rollouts (its own model of the world)
   int rollout_solver_iterations = 4;  ///< constraint solver iterations in the planner's rollouts
   bool rollout_opponent_track = true;  ///< rollouts move the opponent along one predicted track (World's track fighter) instead of simulating it
+  bool rollout_needed_pairs = false;   ///< rollouts collide only the pairs a planning fighter needs (WorldDef::needed_pairs_only)
+  int rollout_population = 16;         ///< candidates per generation (the paper's n_Population unless a [rollouts] section says less)
+  double rollout_horizon = 0.6;        ///< s simulated per rollout (the paper's τ_Horizon unless a [rollouts] section says less)
+  std::string rollouts = "baseline";      ///< name of the [rollouts NAME] section these rollout_* values came from
+};
+
+/// One named [rollouts NAME] section of params.kv: how the planner's rollouts simulate and
+/// how many it runs. [planner] rollouts = NAME selects the one the game uses; the others stay
+/// for comparison (kumite-bench tradeoff runs them all).
+struct RolloutConfig {
+  std::string name;
+  int substeps = 2;              ///< Bullet steps per frame
+  int solver_iterations = 4;     ///< constraint solver iterations
+  bool opponent_track = true;    ///< opponent = track (true) or simulate
+  bool needed_pairs = false;     ///< collisions = needed (true) or all
+  int population = 16;           ///< candidates per generation
+  double horizon = 0.6;          ///< s simulated per rollout (the plan still spans τ_Horizon)
 };
 
 /// One difficulty level of the AI commander.
@@ -146,6 +163,7 @@ struct Model {
   ScoreParams score;
   PlannerParams planner;
   std::array<AiLevel, 3> ai;  ///< AI levels 1, 2, 3
+  std::vector<RolloutConfig> rollout_configs;  ///< every [rollouts NAME] section, in file order
   std::filesystem::path data_dir;  ///< where it was loaded from (not hashed)
 
   int pelvis = -1, torso = -1, head = -1;  ///< role bone indices
@@ -157,6 +175,9 @@ struct Model {
   int jointCoordCount() const;
   /// The guard pose as actuator targets.
   std::array<double, kActuatedDof> guardTargets() const;
+  /// This model with the rollout configuration `name` in planner.rollout_*; throws
+  /// std::invalid_argument if params.kv has no [rollouts name].
+  Model withRollouts(const std::string& name) const;
   /// 64-bit hash of every parsed value (the network handshake compares it).
   std::uint64_t hash() const;
   /// 64-bit hash of the values the simulation steps on (character, rail, physics, score

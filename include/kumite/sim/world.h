@@ -78,6 +78,18 @@ struct FighterTrack {
   int entries() const { return stride > 0 ? static_cast<int>(coords.size()) / stride : 0; }
 };
 
+/// How a World is built (Box2D's def structs): the defaults are the game's simulation; the
+/// planner's rollout worlds change them. Neither option is used by any World whose states
+/// are canonical.
+struct WorldDef {
+  /// 0 or 1: that fighter follows a track instead of being simulated (see followTrack); -1: none.
+  int track_fighter = -1;
+  /// With a track fighter: collide only the pairs a rollout of the other (planning) fighter
+  /// needs: its arms against everything, its trunk (the bones that are no arm's) against its
+  /// own arms only. Dropped: the track's bones against the planning fighter's trunk.
+  bool needed_pairs_only = false;
+};
+
 /// A simulation of two fighters. Not copyable; make one per thread.
 class World {
  public:
@@ -85,6 +97,9 @@ class World {
   /// With `track_fighter` 0 or 1, that fighter is not simulated: it follows the track given to
   /// followTrack (held still until then), pushes the other fighter and is not pushed back.
   explicit World(const Model& model, int track_fighter = -1);
+  /// Builds the world `def` describes (throws std::invalid_argument for needed_pairs_only
+  /// without a track fighter).
+  World(const Model& model, const WorldDef& def);
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;

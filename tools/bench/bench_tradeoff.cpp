@@ -1,0 +1,140 @@
+// kumite-bench tradeoff: every [rollouts NAME] configuration of params.kv, speed and quality
+// side by side, each as a ratio to the reference configuration (the one params.kv called
+// "baseline": the planner before issue 13). Speed: one planner's ms per frame on 2 threads
+// (kumite-bench planner's scenario) and the two planners of a local match as LocalSession
+// runs them (side by side), as a share of a real-time frame. Quality: kumite-bench quality's
+// trials (Move error, punch hit rates against the passive guard and the blocking AI, median
+// frames to the hit), counted in generations, so they do not depend on the machine's load.
+
+#include <algorithm>
+#include <cstdio>
+#include <functional>
+#include <iostream>
+#include <numeric>
+#include <sstream>
+
+#include "../../src/app/cli.h"
+#include "bench_common.h"
+#include "bench_control.h"
+
+namespace po = boost::program_options;
+
+namespace kumite::bench {
+
+void addRolloutsOption(po::options_description& opts) {
+  opts.add_options()("rollouts", po::value<std::string>()->value_name("NAME"), "use the [rollouts NAME] configuration of params.kv instead of [planner] rollouts");
+}
+
+Model loadModelWithRollouts(const po::variables_map& vm) {
+  Model m = app::loadModelFrom(vm);
+  if (!vm.count("rollouts")) return m;
+  const std::string name = vm["rollouts"].as<std::string>();
+  for (const RolloutConfig& c : m.rollout_configs)
+    if (c.name == name) return m.withRollouts(name);
+  std::string known;
+  for (const RolloutConfig& c : m.rollout_configs) known += (known.empty() ? "" : ", ") + c.name;
+  throw app::UsageError("--rollouts: params.kv has no [rollouts " + name + "] (it has: " + known + ")");
+}
+
+namespace {
+
+struct Row {
+  std::string name;
+  double one_ms = 0, two_ms = 0;  // one planner, 2 threads; the local match's two planners side by side
+  QualitySummary q;
+};
+
+double fastestMean(int repeat, const std::function<std::vector<double>()>& run) {
+  double best = 0;
+  for (int r = 0; r < repeat; ++r) {
+    const std::vector<double> ms = run();
+    const double mean = ms.empty() ? 0 : std::accumulate(ms.begin(), ms.end(), 0.0) / static_cast<double>(ms.size());
+    if (r == 0 || mean < best) best = mean;
+  }
+  return best;
+}
+
+double ratio(double v, double ref) { return ref != 0 ? v / ref : 0; }
+
+}  // namespace
+
+int runTradeoffBench(const std::vector<std::string>& args) {
+  po::options_description opts("kumite-bench tradeoff: speed and quality of every [rollouts] configuration, as ratios to the reference");
+  opts.add_options()("help,h", "show this help")("trials", po::value<int>()->default_value(50)->value_name("N"), "quality trials per task")(
+      "frames", po::value<int>()->default_value(60)->value_name("N"), "planning frames to time")(
+      "repeat", po::value<int>()->default_value(3)->value_name("R"), "timing runs; the fastest is reported")(
+      "reference", po::value<std::string>()->default_value("baseline")->value_name("NAME"), "the configuration the ratios compare with")(
+      "only", po::value<std::string>()->value_name("NAMES"), "comma-separated configurations to run (default: all)")(
+      "no-timing", "skip the timings (quality only: on a loaded machine the timings mean little)")(
+      "json", po::value<std::string>()->value_name("FILE"), "also write the table as JSON");
+  app::addDataOption(opts);
+  const auto vm = app::parseArgs(args, opts);
+  if (vm.count("help")) {
+    std::cout << opts;
+    return 0;
+  }
+  const int trials = vm["trials"].as<int>(), frames = vm["frames"].as<int>(), repeat = vm["repeat"].as<int>();
+  if (trials < 1 || trials > 100000) throw app::UsageError("--trials must be between 1 and 100000");
+  if (frames < 5 || frames > 100000) throw app::UsageError("--frames must be between 5 and 100000");
+  if (repeat < 1 || repeat > 100) throw app::UsageError("--repeat must be between 1 and 100");
+  const bool timing = !vm.count("no-timing");
+  const Model base = app::loadModelFrom(vm);
+  const std::string reference = vm["reference"].as<std::string>();
+  std::vector<std::string> names;
+  if (vm.count("only")) {
+    std::stringstream in(vm["only"].as<std::string>());
+    for (std::string n; std::getline(in, n, ',');) names.push_back(n);
+  } else {
+    for (const RolloutConfig& c : base.rollout_configs) names.push_back(c.name);
+  }
+  if (std::find(names.begin(), names.end(), reference) == names.end()) names.insert(names.begin(), reference);
+  for (const std::string& n : names) {
+    bool known = false;
+    for (const RolloutConfig& c : base.rollout_configs) known |= c.name == n;
+    if (!known) throw app::UsageError("no [rollouts " + n + "] configuration in params.kv");
+  }
+  const double frame_ms = 1000.0 * base.paper.dt;
+  std::printf("tradeoff: %zu rollout configurations, %d quality trials per task%s; ratios to '%s'\n", names.size(), trials,
+              timing ? "" : ", no timings", reference.c_str());
+  std::vector<Row> rows;
+  for (const std::string& n : names) {
+    const Model m = base.withRollouts(n);
+    Row r;
+    r.name = n;
+    std::fprintf(stderr, "tradeoff: %s\n", n.c_str());
+    if (timing) {
+      r.one_ms = fastestMean(repeat, [&] { return timePlanner(m, 2, frames).ms; });
+      r.two_ms = fastestMean(repeat, [&] { return timeLocalMatch(m, 2, true, frames); });
+    }
+    ThreadPool pool(2);
+    r.q = measureQuality(m, pool, trials);
+    rows.push_back(r);
+  }
+  const Row& ref = *std::find_if(rows.begin(), rows.end(), [&](const Row& r) { return r.name == reference; });
+  std::printf("%-12s %9s %9s %10s %9s %9s %8s %8s %8s %8s\n", "rollouts", "1 pl. ms", "2 pl. ms", "2 pl. frame", "move p50", "move p90", "passive", "blocking",
+              "frames p", "frames b");
+  std::ostringstream json;
+  json << "{\"trials\": " << trials << ", \"frames\": " << frames << ", \"repeat\": " << repeat << ", \"reference\": \"" << reference << "\", \"configurations\": [";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Row& r = rows[i];
+    const QualitySummary& q = r.q;
+    std::printf("%-12s %9.1f %9.1f %10.0f%% %6.2f cm %6.2f cm %7.0f%% %7.0f%% %8.0f %8.0f\n", r.name.c_str(), r.one_ms, r.two_ms, 100 * r.two_ms / frame_ms,
+                q.move_median_cm, q.move_p90_cm, 100 * q.passive_rate, 100 * q.blocking_rate, q.passive_frames, q.blocking_frames);
+    std::printf("%-12s %8.2fx %8.2fx %10s %8.2fx %8.2fx %7.2fx %7.2fx %7.2fx %7.2fx\n", "  ratio", ratio(r.one_ms, ref.one_ms), ratio(r.two_ms, ref.two_ms), "",
+                ratio(q.move_median_cm, ref.q.move_median_cm), ratio(q.move_p90_cm, ref.q.move_p90_cm), ratio(q.passive_rate, ref.q.passive_rate),
+                ratio(q.blocking_rate, ref.q.blocking_rate), ratio(q.passive_frames, ref.q.passive_frames), ratio(q.blocking_frames, ref.q.blocking_frames));
+    json << (i ? ", " : "") << "{\"rollouts\": \"" << r.name << "\", \"one_planner_ms\": " << r.one_ms << ", \"two_planners_ms\": " << r.two_ms
+         << ", \"two_planners_frame_share\": " << r.two_ms / frame_ms << ", \"move_median_cm\": " << q.move_median_cm << ", \"move_p90_cm\": " << q.move_p90_cm
+         << ", \"passive_hit_rate\": " << q.passive_rate << ", \"blocking_hit_rate\": " << q.blocking_rate << ", \"passive_median_frames\": " << q.passive_frames
+         << ", \"blocking_median_frames\": " << q.blocking_frames << ", \"two_planners_ms_ratio\": " << ratio(r.two_ms, ref.two_ms) << "}";
+  }
+  std::printf("  1 pl. ms: one planner per frame on 2 threads; 2 pl.: the two planners of a local match side by side on 2 threads (fastest of %d runs,\n"
+              "  %d frames); 2 pl. frame: their share of a %.1f ms real-time frame. Quality: kumite-bench quality's set-ups (median frames to the hit\n"
+              "  against the passive guard and the blocking AI). Timings depend on the machine's load; quality does not.\n",
+              repeat, frames, frame_ms);
+  json << "]}\n";
+  if (vm.count("json")) app::writeFile(vm["json"].as<std::string>(), json.str());
+  return 0;
+}
+
+}  // namespace kumite::bench
