@@ -101,7 +101,7 @@ TEST_CASE("a broken data file is refused naming the file, the field and the prob
       {"params.kv", "\nopponent = track", "\nopponent = ghost", "rollouts.baseline.opponent", "must be track or simulate"},
       {"params.kv", "\ncollisions = all", "\ncollisions = some", "rollouts.baseline.collisions", "must be all or needed"},
       {"params.kv", "\npopulation = 16", "\npopulation = 17", "rollouts.baseline.population", "must be in [8, 16]"},
-      {"params.kv", "\nrollouts = baseline", "\nrollouts = turbo", "planner.rollouts", "no [rollouts turbo] section"},
+      {"params.kv", "\nrollouts = fast", "\nrollouts = turbo", "planner.rollouts", "no [rollouts turbo] section"},
       {"params.kv", "[rollouts baseline]", "[rollouts]", "params.kv", "needs a name"},
       {"params.kv", "cover_chance = 0.6", "cover_chance = 1.5", "ai.level3.cover_chance", "must be in [0, 1]"},
   };

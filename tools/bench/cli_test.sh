@@ -10,7 +10,7 @@ trap 'rm -rf "$DIR"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 
 for args in "nosuch" "planner --repeat 0" "planner --repeat 101" "planner --frames 2" "physics --bogus" \
-            "quality --trials x" "cmaes --function nosuch"; do
+            "quality --trials x" "cmaes --function nosuch" "tradeoff --trials x" "tradeoff --only nosuch" "planner --rollouts nosuch"; do
   "$BENCH" $args >/dev/null 2>"$DIR/err"
   rc=$?
   [ $rc -eq 2 ] || fail "'$args' exited $rc, expected 2"
@@ -26,5 +26,7 @@ grep -Eq '"us_per_frame": [0-9]*[1-9]' "$DIR/physics.json" || fail "physics JSON
 grep -q "fastest of 2 runs" "$DIR/planner.txt" || fail "planner did not say how many runs it kept the fastest of"
 grep -q "slowest run" "$DIR/planner.txt" || fail "planner did not print the slowest run"
 grep -q '"repeat": 2' "$DIR/planner.json" || fail "planner JSON lacks repeat"
-[ "$(grep -o '"slowest_run_ms_per_frame"' "$DIR/planner.json" | wc -l)" -eq 2 ] || fail "planner JSON lacks the slowest run per thread count"
+# 2 thread counts of one planner + the local match's 2 schedules
+[ "$(grep -o '"slowest_run_ms_per_frame"' "$DIR/planner.json" | wc -l)" -eq 4 ] || fail "planner JSON lacks the slowest run per thread count and schedule"
+grep -Eq '"speed_two_planners": [0-9.]*[1-9]' "$DIR/planner.json" || fail "planner JSON has no positive speed_two_planners"
 echo "kumite-bench command line: ok"
