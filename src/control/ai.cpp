@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "kumite/sim/scenario.h"
+#include "kumite/sim/scoring.h"
 
 namespace kumite {
 namespace {
@@ -84,7 +85,8 @@ void AiCommander::decide(const Screen& screen, FighterTasks& tasks, double& rail
   const bool busy = punching(0) || punching(1);
 
   // Block a fist it sees coming with the hand nearer to its path, with the level's chance
-  // (decided once per punch).
+  // (decided once per punch); one it does not block it slips (below).
+  bool slip = false;
   for (int h = 0; h < 2; ++h) {
     const SeenThreat threat = readThreat(opp, h, own, delay_s);
     if (!threat.incoming) continue;
@@ -95,7 +97,10 @@ void AiCommander::decide(const Screen& screen, FighterTasks& tasks, double& rail
       block_count_ += blocking_[uh];
     }
     last_incoming_[uh] = seen.frame;
-    if (!blocking_[uh]) continue;
+    if (!blocking_[uh]) {
+      slip = true;
+      continue;
+    }
     // Intercept: every frame, put a hand on the segment from the target to where the fist
     // must be now, at the point nearest to the hand (at least 8 cm out, short of the fist):
     // the fist has to pass there, and the hand tracks the fist's real path rather than the
@@ -110,21 +115,48 @@ void AiCommander::decide(const Screen& screen, FighterTasks& tasks, double& rail
     // A hand in the middle of its own punch keeps punching; the other one blocks.
     int blocker = (own.hand[0] - onLine(0)).norm() < (own.hand[1] - onLine(1)).norm() ? 0 : 1;
     if (punching(blocker)) blocker = 1 - blocker;
-    if (punching(blocker)) continue;
+    if (punching(blocker)) {
+      slip = true;
+      continue;
+    }
     tasks[static_cast<std::size_t>(blocker)] = Task::move(onLine(blocker), frame);
   }
 
+  // Timing: an attack is due once punch_interval has passed and a hand has recovered from
+  // its last scoring hit ([score] recovery_frames: a hit before then scores less).
+  auto since = [&](int h) {
+    const std::int32_t last = recoveryStart(model_.score, own.last_hit_frame, h);
+    return last < 0 ? std::numeric_limits<std::int64_t>::max() : static_cast<std::int64_t>(frame) - last;
+  };
+  auto recovered = [&](int h) { return since(h) >= model_.score.recovery_frames; };
+  const bool due = !busy && frame >= next_punch_frame_ && (recovered(0) || recovered(1));
+  if (!due) due_since_ = -1;
+  else if (due_since_ < 0) due_since_ = frame;
+  // Counter: a level with counter_wait waits at home up to that long for the opponent to
+  // throw. The moment it sees a fist fly at it (seen reaction_frames late), it steps in to
+  // strike on that side, where the extended arm has left the head open; at home the fist
+  // falls short.
+  if (due && !stepping_in_) {
+    int thrown = -1;
+    for (int h = 0; h < 2 && lv.counter_wait > 0; ++h) {
+      const auto uh = static_cast<std::size_t>(h);
+      const Eigen::Vector3d to = own.head - opp.hand[uh];
+      if (opp.hand_velocity[uh].dot(to.normalized()) >= kThreatSpeed) thrown = h;
+    }
+    if (lv.counter_wait == 0 || thrown >= 0 || static_cast<std::int64_t>(frame) >= due_since_ + lv.counter_wait) {
+      stepping_in_ = true;
+      counter_hand_ = thrown >= 0 ? 1 - thrown : -1;  // its hand on the side of the opponent's extended arm
+    }
+  }
+
   // Footwork: to attack, step in to strike_gap, punch, and step out again to home_gap
-  // (pelvis to pelvis), where a standing opponent's punches fall short. Between attacks hold
-  // the ground (an opponent stepping in comes into its reach), closing in only from farther
-  // than home_gap.
+  // (pelvis to pelvis), where a standing opponent's punches fall short; between attacks it
+  // keeps that range. A fist it sees coming that it does not block, it slips: a step back.
   const auto pelvis = static_cast<std::size_t>(model_.pelvis);
   const double gap = std::abs(opp.center[pelvis].x() - own.center[pelvis].x());
-  if (!busy && frame >= next_punch_frame_) stepping_in_ = true;
-  if (stepping_in_ || busy) stepping_out_ = false;
-  if (stepping_out_ && gap >= lv.home_gap - 0.02) stepping_out_ = false;
-  const double wanted = stepping_in_ || busy ? lv.strike_gap : stepping_out_ || gap > lv.home_gap ? lv.home_gap : gap;
+  const double wanted = stepping_in_ || busy ? lv.strike_gap : lv.home_gap;
   rail = std::clamp((gap - wanted) * 6.0, -1.0, 1.0);
+  if (slip && !stepping_in_ && !busy) rail = -1.0;
 
   // Between punches, hold a cover: a free hand on the line from the own head to the
   // opponent's shoulder on that side, the line its straight punch takes. A punch lands in
@@ -143,25 +175,21 @@ void AiCommander::decide(const Screen& screen, FighterTasks& tasks, double& rail
       t = Task::move(own.head + 0.2 * line, frame);
     }
 
-  // Punch once the step in has brought the opponent into reach, at the more open target.
+  // Punch once the step in has brought the opponent into reach: a counter at the head on
+  // the open side, otherwise at the more open target.
   if (stepping_in_ && !busy && gap < lv.strike_gap + kStrikeLead) {
     double guard_height = 0;
     for (int h = 0; h < 2; ++h) guard_height += opp.hand[static_cast<std::size_t>(h)].z() / 2;
-    const HitTarget target = guard_height < opp.head.z() - 0.12 || roll(21) < 0.5 ? HitTarget::Head : HitTarget::Chest;
-    int hand = next_hand_;
-    // A hand still recovering from its last hit scores less ([score] recovery_frames): take
-    // the other one if it has had longer.
-    auto since = [&](int h) {
-      const std::int32_t last = own.last_hit_frame[static_cast<std::size_t>(h)];
-      return last < 0 ? std::numeric_limits<std::int64_t>::max() : static_cast<std::int64_t>(frame) - last;
-    };
-    if (since(hand) < model_.score.recovery_frames && since(1 - hand) > since(hand)) hand = 1 - hand;
+    const HitTarget target = counter_hand_ >= 0 || guard_height < opp.head.z() - 0.12 || roll(21) < 0.5 ? HitTarget::Head : HitTarget::Chest;
+    int hand = counter_hand_ >= 0 ? counter_hand_ : next_hand_;
+    // A hand still recovering from its last hit scores less: take the other one if it has had longer.
+    if (!recovered(hand) && since(1 - hand) > since(hand)) hand = 1 - hand;
     if (tasks[static_cast<std::size_t>(hand)].kind == TaskKind::Move && active(tasks[static_cast<std::size_t>(hand)])) hand = 1 - hand;
     tasks[static_cast<std::size_t>(hand)] = Task::punch(target, frame);
     next_hand_ = roll(31) < 0.6 ? 1 - hand : hand;
     next_punch_frame_ = frame + static_cast<std::uint32_t>(lv.punch_interval * (0.7 + 0.6 * roll(41)));
     stepping_in_ = false;
-    stepping_out_ = true;
+    counter_hand_ = -1;
   }
 }
 

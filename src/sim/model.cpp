@@ -210,6 +210,9 @@ void loadParams(Model& m, const std::filesystem::path& path) {
   z.separation_distance = positive(sc, "separation_distance");
   if (z.separation_distance <= z.contact_distance) f.fail(sc, "separation_distance", "must be above contact_distance");
   z.recovery_frames = count(sc, "recovery_frames", 0, 3000);
+  const std::string scope = f.word(sc, "recovery_scope");
+  if (scope != "hand" && scope != "fighter") f.fail(sc, "recovery_scope", "must be hand or fighter, got '" + scope + "'");
+  z.recovery_per_fighter = scope == "fighter";
 
   const KvSection& pl = f.section("planner");
   PlannerParams& q = m.planner;
@@ -276,6 +279,7 @@ void loadParams(Model& m, const std::filesystem::path& path) {
     l.home_gap = positive(s, "home_gap");
     l.strike_gap = positive(s, "strike_gap");
     if (l.strike_gap > l.home_gap) f.fail(s, "strike_gap", "must be at most home_gap (it steps in to strike)");
+    l.counter_wait = count(s, "counter_wait", 0, 3000);
   }
   f.rejectUnused();
 }
@@ -397,6 +401,7 @@ void writeSimulation(const Model& m, ByteWriter& w) {
     w.f64(v);
   for (double v : {score.hit_speed_min, score.hit_speed_full, score.contact_distance, score.separation_distance}) w.f64(v);
   for (int v : {score.points_min, score.points_max, score.points_to_win, score.recovery_frames}) w.i32(v);
+  w.u8(score.recovery_per_fighter ? 1 : 0);
 }
 
 void writeControl(const Model& m, ByteWriter& w) {
@@ -426,6 +431,7 @@ void writeControl(const Model& m, ByteWriter& w) {
     w.f64(l.cover_chance);
     w.f64(l.home_gap);
     w.f64(l.strike_gap);
+    w.i32(l.counter_wait);
   }
 }
 

@@ -19,6 +19,11 @@ int hitPoints(const ScoreParams& rules, double speed, int frames_since_last) {
   return std::max(rules.points_min, static_cast<int>(std::lround(full * share)));
 }
 
+std::int32_t recoveryStart(const ScoreParams& rules, const std::array<std::int32_t, 2>& last_hit_frame, int hand) {
+  if (rules.recovery_per_fighter) return std::max(last_hit_frame[0], last_hit_frame[1]);
+  return last_hit_frame[static_cast<std::size_t>(hand)];
+}
+
 MatchResult decideResult(const ScoreParams& rules, int score_first, int score_second) {
   const bool a = score_first >= rules.points_to_win;
   const bool b = score_second >= rules.points_to_win;

@@ -458,7 +458,8 @@ struct World::Impl {
         const Touch& t = touch[f][h];
         if (!hs.touching && t.touching) {
           hs.touching = true;
-          const int since = hs.last_hit_frame < 0 ? -1 : static_cast<int>(static_cast<std::int64_t>(book.frame) - hs.last_hit_frame);
+          const std::int32_t last = recoveryStart(model.score, {fs.hands[0].last_hit_frame, fs.hands[1].last_hit_frame}, static_cast<int>(h));
+          const int since = last < 0 ? -1 : static_cast<int>(static_cast<std::int64_t>(book.frame) - last);
           const int points = hitPoints(model.score, t.closing, since);
           if (points > 0) {
             fs.score += points;

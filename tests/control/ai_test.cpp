@@ -47,6 +47,7 @@ TEST_CASE("the AI commander steps in to striking range and punches", "[ai]") {
 TEST_CASE("the AI commander holds its home range between attacks and steps out after a punch", "[ai]") {
   Model m = test::builtinModel();
   m.ai[2].punch_interval = 1000;  // one attack in this test
+  m.ai[2].counter_wait = 0;       // attacking when due, not waiting for a counter
   const AiLevel& lv = m.ai[2];
   World w(m);
   AiCommander ai(m, 0, 3, 1);
@@ -93,6 +94,59 @@ TEST_CASE("the AI commander blocks a fist it sees coming, after its reaction tim
     CHECK(first_block == flying + reaction);
     CHECK(ai.punchesSeen() == 1);
   }
+}
+
+TEST_CASE("the AI commander waits at home for the opponent to throw, then counters on the side of the extended arm", "[ai]") {
+  Model m = test::builtinModel();
+  for (auto& level : m.ai) level.cover_chance = 0.0, level.block_chance = 0.0, level.counter_wait = 50;
+  const AiLevel& lv = m.ai[2];
+  World w(m);
+  w.load(initialState(m, lv.home_gap));
+  AiCommander ai(m, 1, 3, 9);
+  FighterTasks tasks{};
+  double rail = 0;
+  // A still opponent: it holds its home range, waiting.
+  for (int f = 0; f < 10; ++f) {
+    Screen s = Screen::of(w);
+    s.frame = static_cast<std::uint32_t>(f);
+    ai.decide(s, tasks, rail);
+    CHECK(std::abs(rail) < 0.2);
+  }
+  // The opponent's left fist (hand 0) flies at its head: seen reaction_frames later, it steps in.
+  int stepped_in = -1;
+  for (int f = 10; f < 10 + lv.reaction_frames + 2 && stepped_in < 0; ++f) {
+    Screen s = f == 10 ? punchingScreen(w, 0, 0, 5.0) : Screen::of(w);
+    s.frame = static_cast<std::uint32_t>(f);
+    ai.decide(s, tasks, rail);
+    if (rail > 0.5) stepped_in = f;
+  }
+  CHECK(stepped_in == 10 + lv.reaction_frames);
+  // In reach, the counter: a punch at the head with its hand on that side (its right, hand 1).
+  MatchState s = initialState(m, lv.strike_gap);
+  s.frame = static_cast<std::uint32_t>(stepped_in + 5);  // a jump in frames: it sees this screen at once
+  w.load(s);
+  ai.decide(w, tasks, rail);
+  CHECK(tasks[1].kind == TaskKind::Punch);
+  CHECK(tasks[1].target == HitTarget::Head);
+  CHECK(tasks[0].kind != TaskKind::Punch);
+}
+
+TEST_CASE("the AI commander waits no longer than counter_wait for a counter", "[ai]") {
+  Model m = test::builtinModel();
+  for (auto& level : m.ai) level.cover_chance = 0.0, level.block_chance = 0.0, level.counter_wait = 12;
+  World w(m);
+  w.load(initialState(m, m.ai[2].home_gap));
+  AiCommander ai(m, 1, 3, 9);
+  FighterTasks tasks{};
+  double rail = 0;
+  int stepped_in = -1;
+  for (int f = 0; f < 30 && stepped_in < 0; ++f) {
+    Screen s = Screen::of(w);
+    s.frame = static_cast<std::uint32_t>(f);
+    ai.decide(s, tasks, rail);
+    if (rail > 0.5) stepped_in = f;
+  }
+  CHECK(stepped_in == 12);  // due at frame 0, attacks at 12 without an opening
 }
 
 TEST_CASE("the AI commander ignores fists that are slow or fly elsewhere", "[ai]") {

@@ -40,6 +40,20 @@ TEST_CASE("a hand still recovering from its last hit scores in proportion to the
   CHECK(hitPoints(r, fast, 1) == r.points_max);
 }
 
+TEST_CASE("recovery counts from the same hand's last hit, or with recovery_scope = fighter from either hand's", "[score]") {
+  ScoreParams r = test::builtinModel().score;
+  const std::array<std::int32_t, 2> last{40, 100};  // left hand hit at frame 40, right at 100
+  r.recovery_per_fighter = false;
+  CHECK(recoveryStart(r, last, 0) == 40);
+  CHECK(recoveryStart(r, last, 1) == 100);
+  CHECK(recoveryStart(r, {-1, -1}, 0) == -1);  // never hit
+  r.recovery_per_fighter = true;  // alternating hands no longer dodges the rule
+  CHECK(recoveryStart(r, last, 0) == 100);
+  CHECK(recoveryStart(r, last, 1) == 100);
+  CHECK(recoveryStart(r, {-1, 7}, 0) == 7);
+  CHECK(recoveryStart(r, {-1, -1}, 1) == -1);
+}
+
 TEST_CASE("decideResult: first to the winning score wins, both on one frame compares, equal draws", "[score]") {
   const ScoreParams& r = test::builtinModel().score;
   const int win = r.points_to_win;

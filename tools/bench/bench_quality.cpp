@@ -145,19 +145,27 @@ PunchSummary summarize(const std::vector<PunchTrial>& t) {
   return s;
 }
 
+// The blocking AI's model: level 3 blocking every punch it sees and covering up, never
+// waiting for a counter (the trial takes its punches away: it only defends).
+Model blockingAi(const Model& m) {
+  Model blocker = m;
+  blocker.ai[2].block_chance = 1.0;
+  blocker.ai[2].cover_chance = 1.0;
+  blocker.ai[2].counter_wait = 0;
+  return blocker;
+}
+
 }  // namespace
 
 QualitySummary measureQuality(const Model& m, ThreadPool& pool, int trials) {
-  Model blocker = m;  // as in runQualityBench
-  blocker.ai[2].block_chance = 1.0;
-  blocker.ai[2].cover_chance = 1.0;
+  const Model blocker = blockingAi(m);
   std::vector<double> err;
   std::vector<PunchTrial> passive, blocking;
   app::Progress progress("quality trials", static_cast<std::uint64_t>(3 * trials), app::stderrIsTerminal());
   std::uint64_t done = 0;
   for (int i = 0; i < trials; ++i, progress.update(++done)) err.push_back(moveTrial(m, pool, i).end_error);
-  for (int i = 0; i < trials; ++i, progress.update(++done)) passive.push_back(punchTrial(m, blocker, pool, i, false));
-  for (int i = 0; i < trials; ++i, progress.update(++done)) blocking.push_back(punchTrial(m, blocker, pool, i, true));
+  for (int i = 0; i < trials; ++i, progress.update(++done)) passive.push_back(punchTrial(m, blocker, pool, i, false, kPunchDistance));
+  for (int i = 0; i < trials; ++i, progress.update(++done)) blocking.push_back(punchTrial(m, blocker, pool, i, true, kPunchDistance));
   progress.finish();
   const PunchSummary p = summarize(passive), b = summarize(blocking);
   return {100 * quantile(err, 0.5), 100 * quantile(err, 0.9), p.rate, b.rate, p.median_frames, b.median_frames};
@@ -184,9 +192,7 @@ int runQualityBench(const std::vector<std::string>& args) {
   if (!(distance >= 0.5 && distance <= 2.0)) throw app::UsageError("--distance must be between 0.5 and 2.0 m");
   const Model m = app::loadModelFrom(vm);
   ThreadPool pool(vm["threads"].as<int>());
-  Model blocker = m;  // the blocking AI: level 3, covering up against every punch, never punching
-  blocker.ai[2].block_chance = 1.0;
-  blocker.ai[2].cover_chance = 1.0;
+  const Model blocker = blockingAi(m);
   std::ostringstream json;
   json << "{\"trials\": " << trials << ", \"cmaes\": {\"sigma_punch\": " << m.planner.cmaes_sigma_punch << ", \"sigma_move\": " << m.planner.cmaes_sigma_move << ", \"rate_scale\": " << m.planner.cmaes_rate_scale
        << ", \"covariance\": \"" << (m.planner.cmaes_diagonal ? "diagonal" : "full") << "\"}";

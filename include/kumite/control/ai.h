@@ -64,10 +64,11 @@ class AiCommander {
   std::deque<Screen> history_;  // the last reaction_frames + 1 screens, oldest first
   std::uint32_t next_punch_frame_ = 0;
   bool stepping_in_ = false;   // attacking: closing to strike_gap
-  bool stepping_out_ = false;  // its punch is over: back to home_gap
   std::array<std::int64_t, 2> last_incoming_{-100, -100};  // per opponent hand: last seen frame its fist was incoming
   std::array<bool, 2> blocking_{};                         // per opponent hand: blocking its current punch
   int next_hand_ = 1;
+  std::int64_t due_since_ = -1;  // frame its attack fell due (counter_wait counts from it), -1 not due
+  int counter_hand_ = -1;        // the hand its step in counters with, -1 none
   int seen_count_ = 0, block_count_ = 0;
 };
 

@@ -105,7 +105,8 @@ struct ScoreParams {
   int points_to_win = 100;
   double contact_distance = 0;     ///< m: closer than this, hand and target touch
   double separation_distance = 0;  ///< m: farther than this, the hand has separated
-  int recovery_frames = 0;         ///< a hand's hit this many frames or fewer after its previous hit scores in proportion (0: off)
+  int recovery_frames = 0;         ///< a hit this many frames or fewer after the previous one scores in proportion (0: off)
+  bool recovery_per_fighter = false;  ///< recovery counts from the fighter's last hit with either hand (false: the same hand's)
 };
 
 /// The planner's own settings: what the paper leaves undefined, chosen and documented in
@@ -156,6 +157,7 @@ struct AiLevel {
   double cover_chance = 0.0; ///< probability that a free hand holds a cover over the next 15 frames
   double home_gap = 0.9;     ///< m between the pelvises it holds between attacks
   double strike_gap = 0.76;  ///< m between the pelvises it steps in to when it strikes
+  int counter_wait = 0;      ///< frames it waits at home for the opponent to throw before it attacks anyway (0: attacks when due)
 };
 
 /// Everything constant about a match: character, rail and parameters.

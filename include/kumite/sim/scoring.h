@@ -18,6 +18,11 @@ int hitPoints(const ScoreParams& rules, double speed);
 /// points_min). Timing over volume: a hand hitting again at once scores little.
 int hitPoints(const ScoreParams& rules, double speed, int frames_since_last);
 
+/// The frame hand `hand`'s recovery counts from, given its fighter's last scoring hit per
+/// hand (`last_hit_frame`, -1 none): with ScoreParams::recovery_per_fighter the later of
+/// both hands' (a fighter recovers from any of its hits), otherwise the hand's own; -1 none.
+std::int32_t recoveryStart(const ScoreParams& rules, const std::array<std::int32_t, 2>& last_hit_frame, int hand);
+
 /// The result after a frame given both scores: Running until one reaches points_to_win;
 /// if both reach it on one frame, the higher score wins and equal scores draw.
 MatchResult decideResult(const ScoreParams& rules, int score_first, int score_second);
