@@ -46,6 +46,7 @@ struct LocalSession::Impl {
   std::unique_ptr<ThreadPool> side;                  // two workers that run the planners side by side (null: one after the other)
   std::array<std::unique_ptr<Planner>, 2> planners;
   std::array<std::unique_ptr<AiCommander>, 2> ai;
+  std::unique_ptr<SparringCommander> sparring;  // practice: commands the opponent instead of ai[]
   std::array<FighterTasks, 2> tasks;
   std::array<double, 2> rail{};
   std::array<std::vector<Action>, 2> shared;  // each fighter's last shared prediction
@@ -75,6 +76,7 @@ struct LocalSession::Impl {
     for (int f = 0; f < 2; ++f) {
       ThreadPool& pool = pools[static_cast<std::size_t>(f)] ? *pools[static_cast<std::size_t>(f)] : *pools[0];
       planners[static_cast<std::size_t>(f)] = std::make_unique<Planner>(m, f, pool, mix(c.seed, f));
+      if (c.sparring && f != c.local_fighter) continue;  // start() makes the sparring partner
       if (f != c.local_fighter || c.player_is_ai)
         ai[static_cast<std::size_t>(f)] =
             std::make_unique<AiCommander>(m, f, f != c.local_fighter && c.ai_level_second > 0 ? c.ai_level_second : c.ai_level, aiSeed(c.seed, f));
@@ -102,6 +104,8 @@ struct LocalSession::Impl {
     tasks = {};
     rail = {};
     shared = {};
+    // A new partner for each match: its punch rate counts from the match's start.
+    if (config.sparring) sparring = std::make_unique<SparringCommander>(model, 1 - config.local_fighter, *config.sparring, mix(config.seed, 20));
     accum = 0;
     if (observer) observer->started(cur, speed, is_paused);
     launch();
@@ -140,6 +144,7 @@ struct LocalSession::Impl {
   PlanBudget budgetFor(int f) const {
     PlanBudget b;
     b.generations = ai[static_cast<std::size_t>(f)] ? ai[static_cast<std::size_t>(f)]->generations() : model.paper.n_cmaes_updates;
+    if (sparring && f != config.local_fighter) b.generations = sparring->generations();
     // Live play: the planners share the frame's wall time (side by side each has nearly all
     // of it); headless runs count generations only.
     if (config.wall_clock_cap) b.wall_cap_ms = (side ? 0.9 : 0.45) * 1000.0 * model.paper.dt / speed;
@@ -151,6 +156,7 @@ struct LocalSession::Impl {
     for (int f = 0; f < 2; ++f) {
       const auto fi = static_cast<std::size_t>(f);
       if (ai[fi]) ai[fi]->decide(world, tasks[fi], rail[fi]);  // from the screen alone, never the other's tasks
+      if (sparring && f != config.local_fighter) sparring->decide(world, tasks[fi], rail[fi]);
     }
     Job j;
     j.state = cur;

@@ -7,6 +7,7 @@
 
 #include "game/redis_reader.h"
 #include "game/stream_follower.h"
+#include "game/stream_sink.h"
 
 namespace kumite {
 namespace {
@@ -103,13 +104,18 @@ struct RedisSpectatorSession::Impl {
 
   void update(double wall_seconds) {
     if (ended) return;
+    // The state first: "ended" then means the End is among the entries polled next (the reader
+    // queues it and says so at once), so a stream read whole at once is not taken for a lost one.
+    const RedisReaderStatus rs = reader->status();
     const auto entries = reader->poll();
     if (!entries.empty()) last_progress = Clock::now();
-    for (const auto& e : entries) follower.push(e);
+    for (const auto& e : entries) {
+      follower.push(e);
+      if (config.copy) config.copy->put(e);
+    }
     stepFrames(wall_seconds);
     for (auto& e : follower.pollEvents()) events.push_back(std::move(e));
     drainLog();
-    const RedisReaderStatus rs = reader->status();
     if (rs.state != last_state) {
       if (rs.state == RedisReadState::Stalled) ++sum.stalls;
       if (rs.state == RedisReadState::Down) ++sum.outages;
@@ -118,6 +124,12 @@ struct RedisSpectatorSession::Impl {
     status.waiting = follower.phase() != FollowPhase::Following || rs.state == RedisReadState::Stalled || rs.state == RedisReadState::Down;
     status.stalls = sum.stalls;
     status.desyncs = follower.desyncs();
+    status.spectating = true;
+    status.watching_from = target.url();
+    // The host's delay before it published is not in the stream: this counts from its newest frame.
+    status.behind_live_s = follower.framesBehind() * model.paper.dt / std::max(0.01, follower.gameSpeed()) +
+                           (rs.state == RedisReadState::Ended ? 0.0 : rs.idle_seconds);
+    if (follower.header()) status.names = follower.header()->names;
     if (follower.phase() == FollowPhase::Failed) return end("refused", follower.error());
     if (rs.state == RedisReadState::Failed) return end("refused", rs.last_error);
     if (follower.finished() && follower.end()) {
