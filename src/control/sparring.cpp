@@ -26,10 +26,10 @@ SparringCommander::SparringCommander(const Model& model, int fighter, SparringOp
   next_punch_ = static_cast<std::uint32_t>(std::min(options_.punch_interval, 30));
 }
 
-void SparringCommander::decide(const World& world, const FighterTasks& opponent_tasks, FighterTasks& tasks, double& rail) {
+void SparringCommander::decide(const World& world, FighterTasks& tasks, double& rail) {
   // The AI commander decides as it would; what the partner does not do is taken back out.
   const FighterTasks before = tasks;
-  ai_.decide(world, opponent_tasks, tasks, rail);
+  ai_.decide(world, tasks, rail);  // from the screen alone, as the AI commander
   const std::uint32_t frame = world.frame();
   switch (options_.kind) {
     case SparringKind::Guard: tasks = before; break;  // no task ever given: the default guard

@@ -41,7 +41,7 @@ PeerMatch::PeerMatch(PeerContext& ctx, const net::LinkEvent& started, const Peer
       config_(ctx.config),
       model_(ctx.model),
       me_(ctx.me),
-      task_frames_(static_cast<int>(std::lround(ctx.model.paper.tau_max_task / ctx.model.paper.dt))),
+      lifecycle_(ctx.model),
       link_(*ctx.link),
       welcome_(started.welcome),
       seed_(ctx.config.host ? ctx.config.seed : started.welcome.seed),
@@ -120,7 +120,6 @@ void PeerMatch::publishInputs() {
   net::PlanInputs in;
   in.confirmed = cur_;
   in.opponent = channel_.remote().view(cur_.frame);
-  in.opponent_tasks = opponentTasks();
   in.tasks = tasks_;
   in.rail = rail_;
   in.cap = cur_.frame + static_cast<std::uint32_t>(delay_.frames());
@@ -224,7 +223,7 @@ bool PeerMatch::stepOne() {
   ctx_.hub->played(a, hudTasksOf(finished_[f]), cur_, ctx_.nowS());
   for (const Hit& h : ev.hits) ctx_.events.push_back(SessionEvent::ofHit(h));
   hashFrame(cur_);
-  net::expireTasks(tasks_, cur_, me_, channel_.local().next(), task_frames_);
+  lifecycle_.expire(tasks_, cur_.fighters[static_cast<std::size_t>(me_)], channel_.local().next());
   const net::RttEstimator& rtt = link_.rtt();
   const int needed = net::neededDelay({rtt.smoothed(), rtt.deviation(), ctx_.plan_ms + plan_dev_ms_, ctx_.frameMs(speedNow())});
   delay_.update(needed, std::chrono::duration<double>(Clock::now() - started_at_).count());
@@ -380,10 +379,9 @@ std::array<FighterTasks, 2> PeerMatch::tasks() const {
 
 void PeerMatch::setTask(int hand, const Task& task) {
   if (hand < 0 || hand > 1 || config_.ai_level > 0) return;
-  Task t = task;
-  // The task can first shape the frame the planner takes up next: its τ_MaxTask starts there.
-  t.start_frame = std::max(t.start_frame, channel_.local().next());
-  tasks_[static_cast<std::size_t>(hand)] = t;
+  // The session stamps the start: the task can first shape the frame the planner takes up
+  // next, so its τ_MaxTask starts there.
+  tasks_[static_cast<std::size_t>(hand)] = TaskLifecycle::given(task, channel_.local().next());
   inputs_dirty_ = true;
 }
 

@@ -165,7 +165,7 @@ class PeerMatch {
   const PeerSessionConfig& config_;
   const Model& model_;
   const int me_;
-  const int task_frames_;
+  const TaskLifecycle lifecycle_;
   net::PeerLink& link_;
   PeerSession::Phase phase_ = PeerSession::Phase::Playing;
 

@@ -25,6 +25,35 @@ TEST_CASE("hitPoints is 0 below the threshold, rises with speed and is capped", 
   }
 }
 
+TEST_CASE("a hand still recovering from its last hit scores in proportion to the time it had", "[score]") {
+  ScoreParams r = test::builtinModel().score;
+  r.recovery_frames = 60;
+  const double fast = r.hit_speed_full;
+  CHECK(hitPoints(r, fast, -1) == r.points_max);   // its first hit
+  CHECK(hitPoints(r, fast, 60) == r.points_max);   // recovered
+  CHECK(hitPoints(r, fast, 600) == r.points_max);
+  CHECK(hitPoints(r, fast, 30) == 5);               // half recovered: half the points
+  CHECK(hitPoints(r, fast, 12) == 2);
+  CHECK(hitPoints(r, fast, 1) == r.points_min);     // never below the minimum
+  CHECK(hitPoints(r, 0.5, 30) == 0);                // too slow scores nothing, as before
+  r.recovery_frames = 0;                            // off
+  CHECK(hitPoints(r, fast, 1) == r.points_max);
+}
+
+TEST_CASE("recovery counts from the same hand's last hit, or with recovery_scope = fighter from either hand's", "[score]") {
+  ScoreParams r = test::builtinModel().score;
+  const std::array<std::int32_t, 2> last{40, 100};  // left hand hit at frame 40, right at 100
+  r.recovery_per_fighter = false;
+  CHECK(recoveryStart(r, last, 0) == 40);
+  CHECK(recoveryStart(r, last, 1) == 100);
+  CHECK(recoveryStart(r, {-1, -1}, 0) == -1);  // never hit
+  r.recovery_per_fighter = true;  // alternating hands no longer dodges the rule
+  CHECK(recoveryStart(r, last, 0) == 100);
+  CHECK(recoveryStart(r, last, 1) == 100);
+  CHECK(recoveryStart(r, {-1, 7}, 0) == 7);
+  CHECK(recoveryStart(r, {-1, -1}, 1) == -1);
+}
+
 TEST_CASE("decideResult: first to the winning score wins, both on one frame compares, equal draws", "[score]") {
   const ScoreParams& r = test::builtinModel().score;
   const int win = r.points_to_win;

@@ -28,6 +28,7 @@ const std::map<std::string, std::pair<Bench, const char*>>& benches() {
       {"quality", {kumite::bench::runQualityBench, "Move and Punch quality over seeded trials"}},
       {"ai", {kumite::bench::runAiBench, "round robin of the AI levels"}},
       {"seek", {kumite::bench::runSeekBench, "replay seek ms anywhere in a 100-point match, with and without keyframes"}},
+      {"tradeoff", {kumite::bench::runTradeoffBench, "speed and quality of every [rollouts] configuration side by side"}},
   };
   return kBenches;
 }

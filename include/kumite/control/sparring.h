@@ -34,7 +34,7 @@ class SparringCommander {
   SparringCommander(const Model& model, int fighter, SparringOptions options, std::uint64_t seed);
 
   /// As AiCommander::decide: updates `tasks` and `rail` for the frame `world` is in.
-  void decide(const World& world, const FighterTasks& opponent_tasks, FighterTasks& tasks, double& rail);
+  void decide(const World& world, FighterTasks& tasks, double& rail);
   /// Planner generations per frame (the best AI level's: its blocks and punches land as planned).
   int generations() const { return ai_.generations(); }
   /// The options.

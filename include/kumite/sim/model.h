@@ -105,6 +105,8 @@ struct ScoreParams {
   int points_to_win = 100;
   double contact_distance = 0;     ///< m: closer than this, hand and target touch
   double separation_distance = 0;  ///< m: farther than this, the hand has separated
+  int recovery_frames = 0;         ///< a hit this many frames or fewer after the previous one scores in proportion (0: off)
+  bool recovery_per_fighter = false;  ///< recovery counts from the fighter's last hit with either hand (false: the same hand's)
 };
 
 /// The planner's own settings: what the paper leaves undefined, chosen and documented in
@@ -126,6 +128,24 @@ struct PlannerParams {
   int rollout_substeps = 2;         ///< Bullet steps per frame in the planner's rollouts (its own model of the world)
   int rollout_solver_iterations = 4;  ///< constraint solver iterations in the planner's rollouts
   bool rollout_opponent_track = true;  ///< rollouts move the opponent along one predicted track (World's track fighter) instead of simulating it
+  bool rollout_needed_pairs = false;   ///< rollouts collide only the pairs a planning fighter needs (WorldDef::needed_pairs_only)
+  int rollout_population = 16;         ///< candidates per generation (the paper's n_Population unless a [rollouts] section says less)
+  double rollout_horizon = 0.6;        ///< s simulated per rollout (the paper's τ_Horizon unless a [rollouts] section says less)
+  bool inject_shifted_best_every = false;  ///< the unperturbed shifted best is a candidate in every generation (false: the first only)
+  std::string rollouts = "baseline";      ///< name of the [rollouts NAME] section these rollout_* values came from
+};
+
+/// One named [rollouts NAME] section of params.kv: how the planner's rollouts simulate and
+/// how many it runs. [planner] rollouts = NAME selects the one the game uses; the others stay
+/// for comparison (kumite-bench tradeoff runs them all).
+struct RolloutConfig {
+  std::string name;
+  int substeps = 2;              ///< Bullet steps per frame
+  int solver_iterations = 4;     ///< constraint solver iterations
+  bool opponent_track = true;    ///< opponent = track (true) or simulate
+  bool needed_pairs = false;     ///< collisions = needed (true) or all
+  int population = 16;           ///< candidates per generation
+  double horizon = 0.6;          ///< s simulated per rollout (the plan still spans τ_Horizon)
 };
 
 /// One difficulty level of the AI commander.
@@ -135,6 +155,9 @@ struct AiLevel {
   int punch_interval = 20;   ///< frames between its punches (at least)
   double block_chance = 0.5; ///< probability that it blocks an incoming punch
   double cover_chance = 0.0; ///< probability that a free hand holds a cover over the next 15 frames
+  double home_gap = 0.9;     ///< m between the pelvises it holds between attacks
+  double strike_gap = 0.76;  ///< m between the pelvises it steps in to when it strikes
+  int counter_wait = 0;      ///< frames it waits at home for the opponent to throw before it attacks anyway (0: attacks when due)
 };
 
 /// Everything constant about a match: character, rail and parameters.
@@ -146,6 +169,7 @@ struct Model {
   ScoreParams score;
   PlannerParams planner;
   std::array<AiLevel, 3> ai;  ///< AI levels 1, 2, 3
+  std::vector<RolloutConfig> rollout_configs;  ///< every [rollouts NAME] section, in file order
   std::filesystem::path data_dir;  ///< where it was loaded from (not hashed)
 
   int pelvis = -1, torso = -1, head = -1;  ///< role bone indices
@@ -157,6 +181,9 @@ struct Model {
   int jointCoordCount() const;
   /// The guard pose as actuator targets.
   std::array<double, kActuatedDof> guardTargets() const;
+  /// This model with the rollout configuration `name` in planner.rollout_*; throws
+  /// std::invalid_argument if params.kv has no [rollouts name].
+  Model withRollouts(const std::string& name) const;
   /// 64-bit hash of every parsed value (the network handshake compares it).
   std::uint64_t hash() const;
   /// 64-bit hash of the values the simulation steps on (character, rail, physics, score
