@@ -29,7 +29,8 @@ void addSettingOptions(po::options_description& o, bool command_line) {
       "size", po::value<std::string>()->value_name("WxH"), "window size in pixels (default 1280x720)")(
       "fullscreen", flag(), "start in fullscreen (F11 switches)")(
       "volume", po::value<int>()->value_name("PCT"), "sound volume, 0 to 100 (default 100)")(
-      "mute", flag(), "no sound (the audio device is never opened)");
+      "mute", flag(), "no sound (the audio device is never opened)")(
+      "replay-hits", flag(), "after each of your scoring hits, replay the last 3 s at normal speed (key I does it on demand)");
   // Kept by the menu, not typed: only the file has it.
   if (!command_line)
     o.add_options()("recent-hosts", po::value<std::string>(), "join addresses used last, newest first, separated by spaces");
@@ -72,7 +73,6 @@ ClientOptions parseClientOptions(const std::vector<std::string>& args, const std
       "with --script: the script's frame F is this run's first (the menu hands its script on this way)")(
       "record", po::value<std::string>()->value_name("FILE"),
       "also save the match record to FILE (every match is kept in the replays folder anyway)")(
-      "replay-hits", "after each of your scoring hits, replay the last 3 s at normal speed (key I does it on demand)")(
       "practice", po::value<std::string>()->value_name("KIND"),
       "practice against a sparring partner that only guards, only blocks or only punches (guard, block, punch); the scores "
       "show, nothing ends the round")(
@@ -172,7 +172,7 @@ ClientOptions parseClientOptions(const std::vector<std::string>& args, const std
     o.record = vm["record"].as<std::string>();
     if (o.record.empty()) throw UsageError("--record needs a file name");
   }
-  o.replay_hits = vm.count("replay-hits") > 0;
+  if (vm.count("replay-hits")) o.replay_hits = vm["replay-hits"].as<bool>();
   if (vm.count("practice")) {
     const auto kind = sparringKindOf(vm["practice"].as<std::string>());
     if (!kind) throw UsageError("--practice must be guard, block or punch, got '" + vm["practice"].as<std::string>() + "'");

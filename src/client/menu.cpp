@@ -52,7 +52,8 @@ Menu::Menu(const ClientOptions& o, std::vector<MenuMode> extra, std::vector<std:
       palette_(o.palette),
       swap_(o.swap_buttons),
       volume_(o.volume),
-      fullscreen_(o.fullscreen) {}
+      fullscreen_(o.fullscreen),
+      replay_hits_(o.replay_hits) {}
 
 std::string Menu::title() const {
   switch (page_) {
@@ -101,6 +102,7 @@ std::vector<Menu::Entry> Menu::entries() const {
       e.push_back({"Swap mouse buttons", swap_ ? "on" : "off"});
       e.push_back({"Volume", std::to_string(volume_) + "%"});
       e.push_back({"Fullscreen", fullscreen_ ? "on" : "off"});
+      e.push_back({"Replay my scoring hits", replay_hits_ ? "on" : "off"});
       e.push_back({"Back", ""});
       break;
   }
@@ -179,6 +181,7 @@ void Menu::change(int direction) {
     case 3: swap_ = !swap_; break;
     case 4: volume_ = std::clamp(volume_ + 10 * direction, 0, 100); break;
     case 5: fullscreen_ = !fullscreen_; break;
+    case 6: replay_hits_ = !replay_hits_; break;
     default: break;
   }
   if (selected_ == 1) ai_level_ = setting_ai_;
@@ -277,6 +280,7 @@ std::vector<std::pair<std::string, std::string>> Menu::settingChanges() const {
   if (swap_ != start_.swap_buttons) c.emplace_back("swap-buttons", swap_ ? "true" : "false");
   if (volume_ != start_.volume) c.emplace_back("volume", std::to_string(volume_));
   if (fullscreen_ != start_.fullscreen) c.emplace_back("fullscreen", fullscreen_ ? "true" : "false");
+  if (replay_hits_ != start_.replay_hits) c.emplace_back("replay-hits", replay_hits_ ? "true" : "false");
   if (recent_ != start_.recent_hosts) {
     std::string hosts;
     for (const auto& h : recent_) hosts += (hosts.empty() ? "" : " ") + h;

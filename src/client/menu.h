@@ -94,6 +94,7 @@ class Menu {
   bool swap_;
   int volume_;
   bool fullscreen_;
+  bool replay_hits_;  // the instant replay after each of the player's scoring hits
   bool done_ = false;
   std::optional<std::vector<std::string>> choice_;
 };

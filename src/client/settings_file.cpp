@@ -11,7 +11,7 @@ namespace {
 constexpr const char* kHeader =
     "# Kumite's settings, read at every start; command-line options override them.\n"
     "# Names as on the command line (kumite --help): speed, ai, palette, swap-buttons, volume,\n"
-    "# mute, fullscreen, size. The game writes speed, fullscreen and size back when you change\n"
+    "# mute, fullscreen, size, replay-hits. The game writes speed, fullscreen and size back when you change\n"
     "# them in the window. Key bindings go in a [keys] section, e.g. for AZERTY:\n"
     "#   [keys]\n"
     "#   forward = Z\n"

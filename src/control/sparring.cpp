@@ -32,7 +32,10 @@ void SparringCommander::decide(const World& world, FighterTasks& tasks, double& 
   ai_.decide(world, tasks, rail);  // from the screen alone, as the AI commander
   const std::uint32_t frame = world.frame();
   switch (options_.kind) {
-    case SparringKind::Guard: tasks = before; break;  // no task ever given: the default guard
+    case SparringKind::Guard:  // no task ever given, no step taken: the default guard, a target to punch
+      tasks = before;
+      rail = 0.0;
+      break;
     case SparringKind::Block:
       for (std::size_t h = 0; h < 2; ++h)
         if (tasks[h].kind == TaskKind::Punch && !(before[h].kind == TaskKind::Punch && before[h].start_frame == tasks[h].start_frame))

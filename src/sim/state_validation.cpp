@@ -32,11 +32,6 @@ void validateState(const MatchState& s, const Model& model, const std::string& w
     const int i = model.boneIndex(f.part);
     return i < 0 ? nullptr : &model.bones[static_cast<std::size_t>(i)];
   };
-  // The axis a per-DOF field of a ball joint is about (0 for hinges).
-  auto axisOf = [](const StateField& f) -> std::size_t {
-    const char c = f.key.back();
-    return c == 'y' ? 1 : c == 'z' ? 2 : 0;
-  };
   const double pi = std::numbers::pi;
   const double substeps = std::max(1, model.physics.substeps);
   const double hit_max = 2.0 * substeps * model.score.points_max;
@@ -55,15 +50,16 @@ void validateState(const MatchState& s, const Model& model, const std::string& w
       if (q == "position") within(f, model.rail.lower - 1, model.rail.upper + 1, "m");
       else if (q == "velocity") within(f, -20 * model.rail.speed_max, 20 * model.rail.speed_max, "m/s");
       else if (q == "command") within(f, -Action::kRailScale, Action::kRailScale, "");
+    } else if (q.rfind("target", 0) == 0) {
+      // An action's joint targets may be any int16, as on the wire: the planner's samples reach
+      // past the joint limits (quantized to the int16 ends) and the drives clamp them.
+      continue;
     } else if (q.rfind("quaternion", 0) == 0) {
       within(f, -1 - 1e-6, 1 + 1e-6, "");
     } else if (q == "angle" && bone) {
       within(f, bone->lower[0] - pi, bone->upper[0] + pi, "rad");
     } else if (q.rfind("angular velocity", 0) == 0) {
       within(f, -2 * model.physics.max_joint_speed, 2 * model.physics.max_joint_speed, "rad/s");
-    } else if (q.rfind("target", 0) == 0 && bone) {
-      const std::size_t a = axisOf(f);
-      within(f, (bone->lower[a] - 1) / Action::kTargetQuantum, (bone->upper[a] + 1) / Action::kTargetQuantum, "1e-4 rad");
     } else if (q == "last hit frame") {
       within(f, -1, static_cast<double>(s.frame), "");
     } else if (q == "last hit points") {

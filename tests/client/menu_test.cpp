@@ -105,11 +105,14 @@ TEST_CASE("the settings page changes every setting and reports only the changes"
   m.key(Key::Down);
   m.key(Key::Right);  // fullscreen
   m.key(Key::Down);
+  m.key(Key::Right);  // the instant replay after each scoring hit
+  m.key(Key::Down);
   m.key(Key::Enter);  // Back
   CHECK(m.page() == Menu::Page::Main);
   CHECK(m.entries()[static_cast<std::size_t>(m.selected())].label == "Settings");
   const std::vector<std::pair<std::string, std::string>> want = {{"speed", "0.35"},        {"ai", "1"},      {"palette", "colorblind"},
-                                                                 {"swap-buttons", "true"}, {"volume", "90"}, {"fullscreen", "true"}};
+                                                                 {"swap-buttons", "true"}, {"volume", "90"}, {"fullscreen", "true"},
+                                                                 {"replay-hits", "true"}};
   CHECK(m.settingChanges() == want);
   CHECK(m.entries().front().value == "level 1");  // the new AI level is the one played
 }

@@ -57,7 +57,7 @@ frame 3 press Left
 frame 4 click left $(row 2)
 frame 5 screenshot $scratch/settings.png
 frame 5 report
-frame 6 click left $(row 6)
+frame 6 click left $(row 7)
 frame 7 report
 frame 8 click left $(row 8)
 EOS

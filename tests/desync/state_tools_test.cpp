@@ -214,12 +214,22 @@ TEST_CASE("decoded states refuse out-of-range whole-number fields by name", "[st
   for (const auto& [key, value] : std::vector<std::pair<std::string, double>>{{"f0.score", 1e6},
                                                                              {"f1.left_hand.last_hit_frame", s.frame + 5.0},
                                                                              {"f1.right_hand.last_hit_points", 200},
-                                                                             {"f0.hits", 60000},
-                                                                             {"f0.upper_arm_l.target.x", 32000}}) {
+                                                                             {"f0.hits", 60000}}) {
     MatchState t = s;
     setStateField(t, m, key, value);
     INFO(key);
     CHECK_THROWS_WITH(MatchState::fromBytes(t.toBytes(m), m), Catch::Contains(key));
+  }
+}
+
+TEST_CASE("decoded states take every joint target an action can hold, past the joint limits too", "[state_validation]") {
+  const Model& m = test::builtinModel();
+  for (const double value : {-32767.0, 32767.0}) {
+    MatchState t = midMatch();
+    setStateField(t, m, "f0.torso.target.y", value);
+    setStateField(t, m, "f1.upper_arm_l.target.x", value);
+    INFO(value);
+    CHECK(MatchState::fromBytes(t.toBytes(m), m) == t);
   }
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // A sparring partner for practice: one behaviour of the AI commander at a time, so a player
-// can work on one thing. Guard: it keeps its distance and its guard and does nothing else (a
+// can work on one thing. Guard: it stands where it is, keeps its guard and does nothing else (a
 // target to punch). Block: the AI commander's blocks and covers (at its best level), never a
 // punch (punch past a defence). Punch: a straight punch at a set rate, alternating hands
 // and head/chest, never a block (practise blocking). The distance is the AI's in all three.
