@@ -23,6 +23,9 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(Threads REQUIRED)
+# Every --json file is written through nlohmann-json (Debian's nlohmann-json3-dev, header only):
+# always valid JSON, strings escaped, doubles in their shortest form that reads back exactly.
+find_package(nlohmann_json 3 REQUIRED)
 
 # Flags every Kumite target gets. -ffp-contract=off because fused multiply-adds
 # change the last bits of results and the simulation must be bit-for-bit

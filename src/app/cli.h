@@ -38,10 +38,14 @@ class Progress {
 /// True when stderr is a terminal (progress is shown by default then).
 bool stderrIsTerminal();
 
-/// Escapes `s` as a JSON string literal (with quotes).
-std::string jsonString(const std::string& s);
-
 /// Writes `text` to `path`; throws std::runtime_error with the path on failure.
 void writeFile(const std::filesystem::path& path, const std::string& text);
+
+/// Writes the nlohmann::json (or ordered_json) `j` to `path`, indented, with a final newline;
+/// bytes that are not UTF-8 are replaced rather than thrown on. Throws like writeFile.
+template <class Json>
+void writeJson(const std::filesystem::path& path, const Json& j) {
+  writeFile(path, j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n");
+}
 
 }  // namespace kumite::app

@@ -3,7 +3,8 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "cli.h"
 #include "game/record_keeper.h"
@@ -130,19 +131,23 @@ int runHeadless(const std::vector<std::string>& args) {
                             end.result == MatchResult::Running ? "stopped after frame " + std::to_string(end.frame) : "match over"));
   const std::string hash = hashHex(end.hash(model));
   if (vm.count("json")) {
-    std::ostringstream j;
-    j << "{\n  \"frame\": " << end.frame << ",\n  \"hash\": \"" << hash << "\",\n  \"score\": [" << end.fighters[0].score << ", "
-      << end.fighters[1].score << "],\n  \"result\": \"" << resultName(end.result) << "\",\n  \"seed\": " << seed
-      << ",\n  \"scenario\": " << jsonString(scenarioName(*scenario)) << ",\n  \"distance\": " << distance
-      << ",\n  \"model_hash\": \"" << hashHex(model.hash()) << "\",\n  \"hits\": [";
-    for (std::size_t i = 0; i < hits.size(); ++i) {
-      const Hit& h = hits[i];
-      j << (i ? ",\n" : "\n") << "    {\"frame\": " << h.frame << ", \"fighter\": " << h.fighter << ", \"hand\": \""
-        << (h.hand == 0 ? "left" : "right") << "\", \"target\": \"" << (h.target == HitTarget::Head ? "head" : "chest")
-        << "\", \"speed\": " << h.speed << ", \"points\": " << h.points << "}";
-    }
-    j << (hits.empty() ? "]\n}\n" : "\n  ]\n}\n");
-    writeFile(vm["json"].as<std::string>(), j.str());
+    nlohmann::ordered_json hit_list = nlohmann::ordered_json::array();
+    for (const Hit& h : hits)
+      hit_list.push_back({{"frame", h.frame},
+                          {"fighter", h.fighter},
+                          {"hand", h.hand == 0 ? "left" : "right"},
+                          {"target", h.target == HitTarget::Head ? "head" : "chest"},
+                          {"speed", h.speed},
+                          {"points", h.points}});
+    writeJson(vm["json"].as<std::string>(), nlohmann::ordered_json{{"frame", end.frame},
+                                                                   {"hash", hash},
+                                                                   {"score", {end.fighters[0].score, end.fighters[1].score}},
+                                                                   {"result", resultName(end.result)},
+                                                                   {"seed", seed},
+                                                                   {"scenario", scenarioName(*scenario)},
+                                                                   {"distance", distance},
+                                                                   {"model_hash", hashHex(model.hash())},
+                                                                   {"hits", hit_list}});
   }
   std::printf("frame=%u hash=%s score=%d:%d\n", end.frame, hash.c_str(), end.fighters[0].score, end.fighters[1].score);
   return 0;

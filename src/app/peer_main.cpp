@@ -16,6 +16,8 @@
 #include <sstream>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "cli.h"
 #include "game/replay_folder.h"
 #include "session_runner.h"
@@ -292,37 +294,52 @@ std::string summaryText(const PeerSummary& s) {
   return o.str();
 }
 
-std::string summaryJson(const PeerSummary& s, const PeerOptions& p, const MatchState& end, const Model& model) {
-  std::ostringstream j;
-  j << "{\n  \"role\": \"" << (p.config.host ? "host" : "join") << "\",\n  \"frame\": " << end.frame << ",\n  \"hash\": \""
-    << hashHex(end.hash(model)) << "\",\n  \"score\": [" << end.fighters[0].score << ", " << end.fighters[1].score
-    << "],\n  \"end\": " << jsonString(s.end) << ",\n  \"agreed\": " << (s.agreed ? "true" : "false")
-    << ",\n  \"reason\": " << jsonString(s.reason) << ",\n  \"opponent\": " << jsonString(s.opponent_name)
-    << ",\n  \"opponent_address\": " << jsonString(s.opponent_address) << ",\n  \"model_hash\": \"" << hashHex(model.hash())
-    << "\",\n  \"seconds\": " << s.seconds << ",\n  \"bytes_in\": " << s.bytes_in << ",\n  \"bytes_out\": " << s.bytes_out
-    << ",\n  \"bytes_in_per_s\": " << s.bytes_in_per_s << ",\n  \"bytes_out_per_s\": " << s.bytes_out_per_s
-    << ",\n  \"rtt_ms\": {\"mean\": " << s.rtt_mean_ms << ", \"min\": " << s.rtt_min_ms << ", \"max\": " << s.rtt_max_ms
-    << ", \"smoothed\": " << s.rtt_last_ms << ", \"samples\": " << s.rtt_samples << "}"
-    << ",\n  \"input_delay\": {\"initial\": " << s.input_delay_initial << ", \"final\": " << s.input_delay_final
-    << ", \"min\": " << s.input_delay_min << ", \"max\": " << s.input_delay_max << "}"
-    << ",\n  \"stalls\": " << s.stalls << ",\n  \"stall_ms\": " << s.stall_ms << ",\n  \"desyncs_detected\": " << s.desyncs_detected
-    << ",\n  \"desyncs_corrected\": " << s.desyncs_corrected << ",\n  \"snapshots_sent\": " << s.snapshots_sent
-    << ",\n  \"snapshots_received\": " << s.snapshots_received << ",\n  \"correction_latency_ms\": {\"mean\": " << s.correction_ms_mean
-    << ", \"max\": " << s.correction_ms_max << "},\n  \"correction_latency_frames\": " << s.correction_frames_mean
-    << ",\n  \"planned\": " << s.plans << ",\n  \"skipped\": " << s.skips << ",\n  \"plan_ms_mean\": " << s.plan_ms_mean
-    << ",\n  \"spectators_served\": " << s.spectators_served << ",\n  \"spectators_most\": " << s.spectators_most
-    << ",\n  \"spectators_dropped\": " << s.spectators_dropped << ",\n  \"spectator_ignored\": " << s.spectator_ignored
-    << ",\n  \"spectator_resyncs\": " << s.spectator_resyncs << ",\n  \"spectators\": [";
-  for (std::size_t i = 0; i < s.spectators.size(); ++i) {
-    const SpectatorServed& v = s.spectators[i];
-    j << (i ? ", " : "") << "{\"name\": " << jsonString(v.name) << ", \"address\": " << jsonString(v.address)
-      << ", \"seconds\": " << v.seconds << ", \"upload_bytes_per_s\": " << v.upload_bytes_per_s << ", \"snapshots\": " << v.snapshots
-      << ", \"ignored\": " << v.ignored << "}";
-  }
-  j << "],\n  \"desync_log\": [";
-  for (std::size_t i = 0; i < s.desync_log.size(); ++i) j << (i ? ", " : "") << jsonString(s.desync_log[i]);
-  j << "]\n}\n";
-  return j.str();
+nlohmann::ordered_json summaryJson(const PeerSummary& s, const PeerOptions& p, const MatchState& end, const Model& model) {
+  nlohmann::ordered_json spectators = nlohmann::ordered_json::array();
+  for (const SpectatorServed& v : s.spectators)
+    spectators.push_back({{"name", v.name},
+                          {"address", v.address},
+                          {"seconds", v.seconds},
+                          {"upload_bytes_per_s", v.upload_bytes_per_s},
+                          {"snapshots", v.snapshots},
+                          {"ignored", v.ignored}});
+  return {{"role", p.config.host ? "host" : "join"},
+          {"frame", end.frame},
+          {"hash", hashHex(end.hash(model))},
+          {"score", {end.fighters[0].score, end.fighters[1].score}},
+          {"end", s.end},
+          {"agreed", s.agreed},
+          {"reason", s.reason},
+          {"opponent", s.opponent_name},
+          {"opponent_address", s.opponent_address},
+          {"model_hash", hashHex(model.hash())},
+          {"seconds", s.seconds},
+          {"bytes_in", s.bytes_in},
+          {"bytes_out", s.bytes_out},
+          {"bytes_in_per_s", s.bytes_in_per_s},
+          {"bytes_out_per_s", s.bytes_out_per_s},
+          {"rtt_ms",
+           {{"mean", s.rtt_mean_ms}, {"min", s.rtt_min_ms}, {"max", s.rtt_max_ms}, {"smoothed", s.rtt_last_ms}, {"samples", s.rtt_samples}}},
+          {"input_delay",
+           {{"initial", s.input_delay_initial}, {"final", s.input_delay_final}, {"min", s.input_delay_min}, {"max", s.input_delay_max}}},
+          {"stalls", s.stalls},
+          {"stall_ms", s.stall_ms},
+          {"desyncs_detected", s.desyncs_detected},
+          {"desyncs_corrected", s.desyncs_corrected},
+          {"snapshots_sent", s.snapshots_sent},
+          {"snapshots_received", s.snapshots_received},
+          {"correction_latency_ms", {{"mean", s.correction_ms_mean}, {"max", s.correction_ms_max}}},
+          {"correction_latency_frames", s.correction_frames_mean},
+          {"planned", s.plans},
+          {"skipped", s.skips},
+          {"plan_ms_mean", s.plan_ms_mean},
+          {"spectators_served", s.spectators_served},
+          {"spectators_most", s.spectators_most},
+          {"spectators_dropped", s.spectators_dropped},
+          {"spectator_ignored", s.spectator_ignored},
+          {"spectator_resyncs", s.spectator_resyncs},
+          {"spectators", spectators},
+          {"desync_log", s.desync_log}};
 }
 
 int exitCode(const PeerSummary& s) {
@@ -376,7 +393,7 @@ int runHeadlessPeer(const Model& model, const PeerOptions& p, const PeerSessionC
     return exitCode(s);
   }
   std::cout << summaryText(s);
-  if (!p.json.empty()) writeFile(p.json, summaryJson(s, p, end, model));
+  if (!p.json.empty()) writeJson(p.json, summaryJson(s, p, end, model));
   std::printf("frame=%u hash=%s score=%d:%d\n", end.frame, hashHex(end.hash(model)).c_str(), end.fighters[0].score,
               end.fighters[1].score);
   std::fflush(stdout);
@@ -457,7 +474,7 @@ int runPeer(const std::vector<std::string>& args) {
   const PeerSummary s = session->summary();
   if (!s.started) codeHint(p, s);
   if (s.started) std::cout << summaryText(s);
-  if (!p.json.empty() && s.started) writeFile(p.json, summaryJson(s, p, session->current(), model));
+  if (!p.json.empty() && s.started) writeJson(p.json, summaryJson(s, p, session->current(), model));
   return code != 0 || s.started ? code : exitCode(s);
 #else
   throw UsageError("this build has no window: use --headless --ai LEVEL");

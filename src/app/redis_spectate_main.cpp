@@ -6,6 +6,8 @@
 #include <sstream>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "cli.h"
 #include "game/redis_url.h"
 #include "kumite/game/redis_spectator_session.h"
@@ -57,17 +59,25 @@ std::string summaryText(const RedisSpectatorSummary& s, const std::string& url) 
   return o.str();
 }
 
-std::string summaryJson(const RedisSpectatorSummary& s, const MatchState& end, const Model& model, const std::string& url) {
-  std::ostringstream j;
-  j << "{\n  \"role\": \"spectate\",\n  \"source\": " << jsonString(url) << ",\n  \"frame\": " << end.frame << ",\n  \"hash\": \""
-    << hashHex(end.hash(model)) << "\",\n  \"score\": [" << end.fighters[0].score << ", " << end.fighters[1].score
-    << "],\n  \"end\": " << jsonString(s.end) << ",\n  \"complete\": " << (s.complete ? "true" : "false")
-    << ",\n  \"agreed\": " << (s.agreed ? "true" : "false") << ",\n  \"reason\": " << jsonString(s.reason)
-    << ",\n  \"names\": [" << jsonString(s.names[0]) << ", " << jsonString(s.names[1]) << "],\n  \"first_frame\": " << s.first_frame
-    << ",\n  \"seconds\": " << s.seconds << ",\n  \"entries\": " << s.entries << ",\n  \"refused\": " << s.refused
-    << ",\n  \"stalls\": " << s.stalls << ",\n  \"outages\": " << s.outages << ",\n  \"hashes_checked\": " << s.hashes_checked
-    << ",\n  \"desyncs\": " << s.desyncs << "\n}\n";
-  return j.str();
+nlohmann::ordered_json summaryJson(const RedisSpectatorSummary& s, const MatchState& end, const Model& model, const std::string& url) {
+  return {{"role", "spectate"},
+          {"source", url},
+          {"frame", end.frame},
+          {"hash", hashHex(end.hash(model))},
+          {"score", {end.fighters[0].score, end.fighters[1].score}},
+          {"end", s.end},
+          {"complete", s.complete},
+          {"agreed", s.agreed},
+          {"reason", s.reason},
+          {"names", {s.names[0], s.names[1]}},
+          {"first_frame", s.first_frame},
+          {"seconds", s.seconds},
+          {"entries", s.entries},
+          {"refused", s.refused},
+          {"stalls", s.stalls},
+          {"outages", s.outages},
+          {"hashes_checked", s.hashes_checked},
+          {"desyncs", s.desyncs}};
 }
 
 // Headless: follows the stream, the log on stderr, the summary and the final line on stdout.
@@ -102,7 +112,7 @@ int runHeadless(const Model& model, const RedisSpectateOptions& p, StreamOutputs
     return interrupted ? 130 : 5;
   }
   std::cout << summaryText(s, p.config.url);
-  if (!p.json.empty()) writeFile(p.json, summaryJson(s, end, model, p.config.url));
+  if (!p.json.empty()) writeJson(p.json, summaryJson(s, end, model, p.config.url));
   std::printf("frame=%u hash=%s score=%d:%d\n", end.frame, hashHex(end.hash(model)).c_str(), end.fighters[0].score,
               end.fighters[1].score);
   std::fflush(stdout);
@@ -185,7 +195,7 @@ int runRedisSpectate(const std::vector<std::string>& args) {
   if (!w.session) return w.code;
   const RedisSpectatorSummary s = w.session->summary();
   if (s.started) std::cout << summaryText(s, p.config.url);
-  if (!p.json.empty() && s.started) writeFile(p.json, summaryJson(s, w.session->current(), model, p.config.url));
+  if (!p.json.empty() && s.started) writeJson(p.json, summaryJson(s, w.session->current(), model, p.config.url));
   if (w.code != 0) return w.code;
   if (!s.started) return 5;
   return s.complete || w.stopped || s.end == "quit" ? 0 : 6;

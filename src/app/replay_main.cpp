@@ -87,7 +87,7 @@ int verify(const Model& model, const Record& record, const po::variables_map& vm
   });
   if (bar) bar->finish();
   std::cout << verifyText(rep, model);
-  if (vm.count("json")) writeFile(vm["json"].as<std::string>(), verifyJson(rep, model));
+  if (vm.count("json")) writeJson(vm["json"].as<std::string>(), verifyJson(rep, model));
   const MatchState& s = rep.final_state;
   std::printf("frame=%u hash=%s score=%d:%d\n", s.frame, hashHex(s.hash(model)).c_str(), s.fighters[0].score, s.fighters[1].score);
   std::fflush(stdout);

@@ -12,6 +12,8 @@
 #include <sstream>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "cli.h"
 #include "kumite/game/spectator_session.h"
 #include "kumite/sim/hash.h"
@@ -114,18 +116,27 @@ std::string summaryText(const SpectatorSummary& s) {
   return o.str();
 }
 
-std::string summaryJson(const SpectatorSummary& s, const MatchState& end, const Model& model) {
-  std::ostringstream j;
-  j << "{\n  \"role\": \"spectate\",\n  \"frame\": " << end.frame << ",\n  \"hash\": \"" << hashHex(end.hash(model))
-    << "\",\n  \"score\": [" << end.fighters[0].score << ", " << end.fighters[1].score << "],\n  \"end\": " << jsonString(s.end)
-    << ",\n  \"complete\": " << (s.complete ? "true" : "false") << ",\n  \"agreed\": " << (s.agreed ? "true" : "false")
-    << ",\n  \"reason\": " << jsonString(s.reason) << ",\n  \"names\": [" << jsonString(s.names[0]) << ", "
-    << jsonString(s.names[1]) << "],\n  \"first_frame\": " << s.first_frame << ",\n  \"seconds\": " << s.seconds
-    << ",\n  \"bytes_in\": " << s.bytes_in << ",\n  \"bytes_out\": " << s.bytes_out << ",\n  \"bytes_in_per_s\": " << s.bytes_in_per_s
-    << ",\n  \"bytes_out_per_s\": " << s.bytes_out_per_s << ",\n  \"hashes_checked\": " << s.hashes_checked
-    << ",\n  \"desyncs\": " << s.desyncs << ",\n  \"snapshots\": " << s.snapshots << ",\n  \"behind_s_mean\": " << s.behind_s_mean
-    << ",\n  \"behind_s_max\": " << s.behind_s_max << "\n}\n";
-  return j.str();
+nlohmann::ordered_json summaryJson(const SpectatorSummary& s, const MatchState& end, const Model& model) {
+  return {{"role", "spectate"},
+          {"frame", end.frame},
+          {"hash", hashHex(end.hash(model))},
+          {"score", {end.fighters[0].score, end.fighters[1].score}},
+          {"end", s.end},
+          {"complete", s.complete},
+          {"agreed", s.agreed},
+          {"reason", s.reason},
+          {"names", {s.names[0], s.names[1]}},
+          {"first_frame", s.first_frame},
+          {"seconds", s.seconds},
+          {"bytes_in", s.bytes_in},
+          {"bytes_out", s.bytes_out},
+          {"bytes_in_per_s", s.bytes_in_per_s},
+          {"bytes_out_per_s", s.bytes_out_per_s},
+          {"hashes_checked", s.hashes_checked},
+          {"desyncs", s.desyncs},
+          {"snapshots", s.snapshots},
+          {"behind_s_mean", s.behind_s_mean},
+          {"behind_s_max", s.behind_s_max}};
 }
 
 int exitCode(const SpectatorSummary& s, bool stopped) {
@@ -160,7 +171,7 @@ int runHeadlessSpectator(const Model& model, const SpectateOptions& p, StreamOut
     return exitCode(s, stopped);
   }
   std::cout << summaryText(s);
-  if (!p.json.empty()) writeFile(p.json, summaryJson(s, end, model));
+  if (!p.json.empty()) writeJson(p.json, summaryJson(s, end, model));
   std::printf("frame=%u hash=%s score=%d:%d\n", end.frame, hashHex(end.hash(model)).c_str(), end.fighters[0].score,
               end.fighters[1].score);
   std::fflush(stdout);
@@ -195,7 +206,7 @@ int runSpectate(const std::vector<std::string>& args) {
   if (!w.session) return w.code;
   const SpectatorSummary s = w.session->summary();
   if (s.started) std::cout << summaryText(s);
-  if (!p.json.empty() && s.started) writeFile(p.json, summaryJson(s, w.session->current(), model));
+  if (!p.json.empty() && s.started) writeJson(p.json, summaryJson(s, w.session->current(), model));
   return w.code != 0 || s.started ? w.code : exitCode(s, w.stopped);
 #else
   throw UsageError("this build has no window: use --headless");

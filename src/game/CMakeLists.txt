@@ -39,7 +39,7 @@ add_library(kumite_replay STATIC
   replay_session.cpp
   replay_timeline.cpp
   replay_verify.cpp)
-target_link_libraries(kumite_replay PUBLIC kumite_stream PRIVATE kumite_internal kumite_version)
+target_link_libraries(kumite_replay PUBLIC kumite_stream nlohmann_json::nlohmann_json PRIVATE kumite_internal kumite_version)
 
 # The Redis fan-out of the match stream (issue 10 part 4): redis:// addresses, a publisher
 # and a reader, each on its own thread, over Debian's hiredis.

@@ -6,23 +6,6 @@
 #include "kumite/sim/hash.h"
 
 namespace kumite {
-namespace {
-
-std::string jsonText(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) {
-      o += ' ';
-      continue;
-    }
-    o += c;
-  }
-  return o + "\"";
-}
-
-}  // namespace
-
 VerifyReport verifyStream(const Model& model, std::span<const StreamEntry> entries, const VerifyProgress& progress) {
   VerifyReport rep;
   if (entries.empty() || !std::holds_alternative<StreamHeader>(entries.front())) {
@@ -111,26 +94,25 @@ std::string verifyText(const VerifyReport& r, const Model& model) {
   return o.str();
 }
 
-std::string verifyJson(const VerifyReport& r, const Model& model) {
-  std::ostringstream j;
-  j << "{\n  \"ok\": " << (r.ok() ? "true" : "false") << ",\n  \"frame\": " << r.final_state.frame << ",\n  \"hash\": \""
-    << hashHex(r.final_state.hash(model)) << "\",\n  \"score\": [" << r.final_state.fighters[0].score << ", "
-    << r.final_state.fighters[1].score << "],\n  \"first_frame\": " << r.first_frame << ",\n  \"frames\": " << r.frames
-    << ",\n  \"hashes_checked\": " << r.hashes_checked << ",\n  \"disagreement_count\": " << r.disagreement_count
-    << ",\n  \"disagreements\": [";
-  for (std::size_t i = 0; i < r.disagreements.size(); ++i)
-    j << (i ? ", " : "") << "{\"frame\": " << r.disagreements[i].frame << ", \"text\": " << jsonText(r.disagreements[i].text) << "}";
-  j << "],\n  \"recorded_desyncs\": [";
-  for (std::size_t i = 0; i < r.recorded_desyncs.size(); ++i) j << (i ? ", " : "") << jsonText(r.recorded_desyncs[i]);
-  j << "],\n  \"end\": ";
+nlohmann::ordered_json verifyJson(const VerifyReport& r, const Model& model) {
+  nlohmann::ordered_json disagreements = nlohmann::ordered_json::array();
+  for (const auto& d : r.disagreements) disagreements.push_back({{"frame", d.frame}, {"text", d.text}});
+  nlohmann::ordered_json end;  // null: the record has no end entry
   if (r.end)
-    j << "{\"frame\": " << r.end->final_frame << ", \"hash\": \"" << hashHex(r.end->final_hash) << "\", \"kind\": \""
-      << recordEndName(r.end->end) << "\", \"agreed\": " << (r.end->agreed ? "true" : "false")
-      << ", \"reached\": " << (r.end_matches ? "true" : "false") << "}";
-  else
-    j << "null";
-  j << ",\n  \"error\": " << jsonText(r.error) << "\n}\n";
-  return j.str();
+    end = {{"frame", r.end->final_frame}, {"hash", hashHex(r.end->final_hash)}, {"kind", recordEndName(r.end->end)},
+           {"agreed", r.end->agreed}, {"reached", r.end_matches}};
+  return {{"ok", r.ok()},
+          {"frame", r.final_state.frame},
+          {"hash", hashHex(r.final_state.hash(model))},
+          {"score", {r.final_state.fighters[0].score, r.final_state.fighters[1].score}},
+          {"first_frame", r.first_frame},
+          {"frames", r.frames},
+          {"hashes_checked", r.hashes_checked},
+          {"disagreement_count", r.disagreement_count},
+          {"disagreements", disagreements},
+          {"recorded_desyncs", r.recorded_desyncs},
+          {"end", end},
+          {"error", r.error}};
 }
 
 }  // namespace kumite

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "game/record_file.h"
 #include "kumite/sim/match_state.h"
 #include "kumite/sim/model.h"
@@ -54,7 +56,7 @@ VerifyReport verifyRecord(const Model& model, const Record& record, const Verify
 
 /// The report for a person: one line per finding, the verdict last.
 std::string verifyText(const VerifyReport& report, const Model& model);
-/// The report as a JSON object.
-std::string verifyJson(const VerifyReport& report, const Model& model);
+/// The report as a JSON object (keys in the order written).
+nlohmann::ordered_json verifyJson(const VerifyReport& report, const Model& model);
 
 }  // namespace kumite

@@ -14,6 +14,8 @@
 #include <map>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "../../src/app/cli.h"
 #include "bench_common.h"
 #include "bench_control.h"
@@ -181,8 +183,7 @@ int runAiBench(const std::vector<std::string>& args) {
     levels.push_back(c - '0');
   }
   const Model m = app::loadModelFrom(vm);
-  std::ostringstream json;
-  json << "{\"frames\": " << frames << ", \"matches\": " << matches;
+  nlohmann::ordered_json json = {{"frames", frames}, {"matches", matches}};
   std::array<int, 3> seen{}, stopped{};  // per level, over every match it played
   Watch all;
   auto level_line = [&](int lv) {
@@ -202,7 +203,8 @@ int runAiBench(const std::vector<std::string>& args) {
     int done = 0;
     std::printf("ai versus %s: %d frames per match, %d matches per level (the scripted player is the first fighter)\n", versus.c_str(), frames, matches);
     std::printf("%6s %10s %10s %8s %8s %8s  %s\n", "level", "points ai", "points " , "ai wins", "pl wins", "draws", "result");
-    json << ", \"versus\": \"" << versus << "\", \"levels\": [";
+    json["versus"] = versus;
+    json["levels"] = nlohmann::ordered_json::array();
     for (std::size_t li = 0; li < levels.size(); ++li) {
       const int lv = levels[li];
       Tally t;
@@ -221,12 +223,16 @@ int runAiBench(const std::vector<std::string>& args) {
       const char* result = t.points_a > t.points_b ? "AI ahead" : t.points_a < t.points_b ? "player ahead" : "even";
       std::printf("%6d %10d %10d %8d %8d %8d  %s\n", lv, t.points_a, t.points_b, t.wins_a, t.wins_b, t.draws, result);
       merge(all, t.watch);
-      json << (li ? ", " : "") << "{\"level\": " << lv << ", \"points_ai\": " << t.points_a << ", \"points_player\": " << t.points_b << ", \"wins_ai\": " << t.wins_a
-           << ", \"wins_player\": " << t.wins_b << ", \"draws\": " << t.draws << ", \"seen\": " << seen[static_cast<std::size_t>(lv - 1)]
-           << ", \"stopped\": " << stopped[static_cast<std::size_t>(lv - 1)] << "}";
+      json["levels"].push_back({{"level", lv},
+                                {"points_ai", t.points_a},
+                                {"points_player", t.points_b},
+                                {"wins_ai", t.wins_a},
+                                {"wins_player", t.wins_b},
+                                {"draws", t.draws},
+                                {"seen", seen[static_cast<std::size_t>(lv - 1)]},
+                                {"stopped", stopped[static_cast<std::size_t>(lv - 1)]}});
     }
     progress.finish();
-    json << "]";
     for (int lv : levels) level_line(lv);
   } else {
     const std::pair<int, int> pairs[] = {{2, 1}, {3, 2}, {3, 1}};
@@ -235,7 +241,7 @@ int runAiBench(const std::vector<std::string>& args) {
     int done = 0;
     std::printf("ai round robin: %d frames per match, %d matches per pair and side\n", frames, matches);
     std::printf("%7s %7s %12s %12s %8s %8s %8s\n", "higher", "lower", "points hi", "points lo", "hi wins", "lo wins", "draws");
-    json << ", \"pairs\": [";
+    json["pairs"] = nlohmann::ordered_json::array();
     for (std::size_t pi = 0; pi < 3; ++pi) {
       const auto [hi, lo] = pairs[pi];
       Tally t;
@@ -260,20 +266,26 @@ int runAiBench(const std::vector<std::string>& args) {
         }
       std::printf("%7d %7d %12d %12d %8d %8d %8d\n", hi, lo, t.points_a, t.points_b, t.wins_a, t.wins_b, t.draws);
       merge(all, t.watch);
-      json << (pi ? ", " : "") << "{\"higher\": " << hi << ", \"lower\": " << lo << ", \"points_higher\": " << t.points_a << ", \"points_lower\": " << t.points_b
-           << ", \"wins_higher\": " << t.wins_a << ", \"wins_lower\": " << t.wins_b << ", \"draws\": " << t.draws << "}";
+      json["pairs"].push_back({{"higher", hi},
+                               {"lower", lo},
+                               {"points_higher", t.points_a},
+                               {"points_lower", t.points_b},
+                               {"wins_higher", t.wins_a},
+                               {"wins_lower", t.wins_b},
+                               {"draws", t.draws}});
     }
     progress.finish();
-    json << "]";
     for (int lv : {1, 2, 3}) level_line(lv);
   }
   const double median = quantile(all.chest_distance, 0.5);
   const double clinch = all.frames ? static_cast<double>(all.clinch) / all.frames : 0;
   std::printf("  chest-to-chest distance median %.2f m (p10 %.2f, p90 %.2f); clinch (arms touching, no punch under way) %.1f%% of %d frames\n", median,
               quantile(all.chest_distance, 0.1), quantile(all.chest_distance, 0.9), 100 * clinch, all.frames);
-  json << ", \"chest_distance_median_m\": " << median << ", \"clinch_share\": " << clinch << ", \"seen\": [" << seen[0] << ", " << seen[1] << ", " << seen[2]
-       << "], \"stopped\": [" << stopped[0] << ", " << stopped[1] << ", " << stopped[2] << "]}\n";
-  if (vm.count("json")) app::writeFile(vm["json"].as<std::string>(), json.str());
+  json["chest_distance_median_m"] = median;
+  json["clinch_share"] = clinch;
+  json["seen"] = seen;
+  json["stopped"] = stopped;
+  if (vm.count("json")) app::writeJson(vm["json"].as<std::string>(), json);
   return 0;
 }
 

@@ -14,13 +14,14 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <fstream>
 #include <functional>
 #include <iostream>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
+#include "../../src/app/cli.h"
 #include "kumite/control/cmaes.h"
 #include "kumite/control/test_functions.h"
 
@@ -85,27 +86,24 @@ double median(std::vector<long> v) {
   return v.size() % 2 ? static_cast<double>(v[k]) : 0.5 * static_cast<double>(v[k - 1] + v[k]);
 }
 
-std::string json(const std::string& function, int dim, int lambda, long max_evals, const std::vector<Run>& runs) {
+nlohmann::ordered_json json(const std::string& function, int dim, int lambda, long max_evals, const std::vector<Run>& runs) {
   std::vector<long> ok;
   for (const Run& r : runs)
     if (r.reached) ok.push_back(r.evaluations);
-  std::ostringstream o;
-  o.precision(17);
-  o << "{\n  \"function\": \"" << function << "\",\n  \"dim\": " << dim << ",\n  \"lambda\": " << lambda
-    << ",\n  \"seeds\": " << runs.size() << ",\n  \"target\": " << kTarget << ",\n  \"max_evals\": " << max_evals
-    << ",\n  \"reached\": " << ok.size() << ",\n  \"failed\": " << runs.size() - ok.size();
-  if (!ok.empty())
-    o << ",\n  \"median_evaluations\": " << median(ok) << ",\n  \"min_evaluations\": " << *std::min_element(ok.begin(), ok.end())
-      << ",\n  \"max_evaluations\": " << *std::max_element(ok.begin(), ok.end());
-  o << ",\n  \"runs\": [";
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    o << (i ? ",\n" : "\n") << "    {\"seed\": " << runs[i].seed << ", \"evaluations\": " << runs[i].evaluations
-      << ", \"reached\": " << (runs[i].reached ? "true" : "false") << ", \"best\": ";
-    if (std::isfinite(runs[i].best)) o << runs[i].best << "}";
-    else o << "null}";  // JSON has no inf
+  nlohmann::ordered_json j = {{"function", function}, {"dim", dim},          {"lambda", lambda},   {"seeds", runs.size()},
+                              {"target", kTarget},    {"max_evals", max_evals}, {"reached", ok.size()}, {"failed", runs.size() - ok.size()}};
+  if (!ok.empty()) {
+    j["median_evaluations"] = median(ok);
+    j["min_evaluations"] = *std::min_element(ok.begin(), ok.end());
+    j["max_evaluations"] = *std::max_element(ok.begin(), ok.end());
   }
-  o << "\n  ]\n}\n";
-  return o.str();
+  j["runs"] = nlohmann::ordered_json::array();
+  for (const Run& r : runs)  // JSON has no inf: a best that is not finite is null
+    j["runs"].push_back({{"seed", r.seed},
+                         {"evaluations", r.evaluations},
+                         {"reached", r.reached},
+                         {"best", std::isfinite(r.best) ? nlohmann::ordered_json(r.best) : nlohmann::ordered_json()}});
+  return j;
 }
 
 }  // namespace
@@ -172,10 +170,10 @@ int runCmaesBench(const std::vector<std::string>& args) {
                 *std::max_element(ok.begin(), ok.end()), runs.size() - ok.size(), seeds);
 
   if (!json_path.empty()) {
-    std::ofstream out(json_path, std::ios::binary);
-    out << json(function, dim, lambda, max_evals, runs);
-    if (!out.flush()) {
-      std::fprintf(stderr, "kumite-bench cmaes: cannot write %s\n", json_path.c_str());
+    try {
+      app::writeJson(json_path, json(function, dim, lambda, max_evals, runs));
+    } catch (const std::runtime_error& e) {
+      std::fprintf(stderr, "kumite-bench cmaes: %s\n", e.what());
       return 1;
     }
   }

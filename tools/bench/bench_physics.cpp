@@ -4,6 +4,8 @@
 #include <iostream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "../../src/app/cli.h"
 #include "bench_common.h"
 #include "kumite/sim/scenario.h"
@@ -78,13 +80,14 @@ int runPhysicsBench(const std::vector<std::string>& args) {
               model.physics.substeps, 1000.0 * model.paper.dt / model.physics.substeps, model.physics.solver_iterations);
   std::printf("  us per 1/30 s frame: %8.1f\n  us per substep:      %8.1f\n  us per state load:   %8.1f\n", us_frame, us_sub, us_load);
   std::printf("  real-time factor of one world: %.0fx\n", (1e6 / 30.0) / us_frame);
-  if (vm.count("json")) {
-    std::ostringstream j;
-    j << "{\"us_per_frame\": " << us_frame << ", \"us_per_substep\": " << us_sub << ", \"us_per_load\": " << us_load
-      << ", \"substeps\": " << model.physics.substeps << ", \"solver_iterations\": " << model.physics.solver_iterations
-      << ", \"frames\": " << states.size() << ", \"contact_frames\": " << contact_frames << "}\n";
-    app::writeFile(vm["json"].as<std::string>(), j.str());
-  }
+  if (vm.count("json"))
+    app::writeJson(vm["json"].as<std::string>(), nlohmann::ordered_json{{"us_per_frame", us_frame},
+                                                                        {"us_per_substep", us_sub},
+                                                                        {"us_per_load", us_load},
+                                                                        {"substeps", model.physics.substeps},
+                                                                        {"solver_iterations", model.physics.solver_iterations},
+                                                                        {"frames", states.size()},
+                                                                        {"contact_frames", contact_frames}});
   return 0;
 }
 
@@ -141,8 +144,7 @@ int runSubstepsBench(const std::vector<std::string>& args) {
       ref_hands.push_back(hands);
     }
   }
-  std::ostringstream json;
-  json << "{\"reference\": " << ref_n << ", \"rows\": [";
+  nlohmann::ordered_json json = {{"reference", ref_n}, {"rows", nlohmann::ordered_json::array()}};
   std::printf("substeps vs a %d-substep reference, random scenario at 0.8 m, %d frames, windows of %d frames\n", ref_n, frames, window);
   std::printf("%9s %14s %14s %12s %14s %12s\n", "substeps", "hand err p50", "hand err p95", "saturated", "deepest cm", "us/frame");
   app::Progress progress("substep counts", counts.size(), app::stderrIsTerminal());
@@ -179,13 +181,16 @@ int runSubstepsBench(const std::vector<std::string>& args) {
     const double us = (nowSeconds() - t0) / frames * 1e6;
     const double p50 = quantile(errors, 0.5) * 100, p95 = quantile(errors, 0.95) * 100;
     std::printf("%9d %11.2f cm %11.2f cm %8d/%d %14.2f %12.0f\n", counts[ci], p50, p95, saturated, frames, -deepest * 100, us);
-    json << (ci ? ", " : "") << "{\"substeps\": " << counts[ci] << ", \"hand_error_p50_cm\": " << p50 << ", \"hand_error_p95_cm\": " << p95
-         << ", \"saturated_frames\": " << saturated << ", \"deepest_penetration_cm\": " << -deepest * 100 << ", \"us_per_frame\": " << us << "}";
+    json["rows"].push_back({{"substeps", counts[ci]},
+                            {"hand_error_p50_cm", p50},
+                            {"hand_error_p95_cm", p95},
+                            {"saturated_frames", saturated},
+                            {"deepest_penetration_cm", -deepest * 100},
+                            {"us_per_frame", us}});
     progress.update(ci + 1);
   }
   progress.finish();
-  json << "]}\n";
-  if (vm.count("json")) app::writeFile(vm["json"].as<std::string>(), json.str());
+  if (vm.count("json")) app::writeJson(vm["json"].as<std::string>(), json);
   return 0;
 }
 

@@ -1,8 +1,9 @@
 #include <cstdio>
 #include <iostream>
 #include <numeric>
-#include <sstream>
 #include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include "../../src/app/cli.h"
 #include "bench_common.h"
@@ -89,9 +90,14 @@ int runPlannerBench(const std::vector<std::string>& args) {
               m.planner.rollout_needed_pairs ? "needed" : "all", m.paper.n_cmaes_updates, m.planner.rollout_population, horizon, m.paper.tau_horizon);
   std::printf("  machine: %u hardware threads\n", std::thread::hardware_concurrency());
   const double frame_ms = 1000.0 * m.paper.dt;
-  std::ostringstream json;
-  json << "{\"rollouts\": \"" << m.planner.rollouts << "\", \"frames\": " << frames << ", \"generations_budget\": " << m.paper.n_cmaes_updates
-       << ", \"population\": " << m.planner.rollout_population << ", \"horizon_frames\": " << horizon << ", \"repeat\": " << repeat << ", \"runs\": [";
+  nlohmann::ordered_json json = {{"rollouts", m.planner.rollouts},
+                                 {"frames", frames},
+                                 {"generations_budget", m.paper.n_cmaes_updates},
+                                 {"population", m.planner.rollout_population},
+                                 {"horizon_frames", horizon},
+                                 {"repeat", repeat},
+                                 {"runs", nlohmann::ordered_json::array()},
+                                 {"local_match", nlohmann::ordered_json::array()}};
   app::Progress progress("runs", static_cast<std::uint64_t>(4 * repeat), app::stderrIsTerminal());
   std::vector<PlannerTiming> runs;
   std::vector<std::pair<double, double>> spread;  // slowest and fastest mean per thread count
@@ -140,11 +146,16 @@ int runPlannerBench(const std::vector<std::string>& args) {
     // Frame used: planning time over one frame of real time (below 100%: headroom at 1.0x).
     std::printf("%8d %12.1f %11.0f%% %12.1f %12.1f %14.0f %9.0f%% %15.2fx   (slowest run %.1f ms)\n", t.threads, mean, 100 * mean / frame_ms, p95, t.generations,
                 t.rollouts_per_s, 100 * t.physics_share, one, spread[i].first);
-    json << (i ? ", " : "") << "{\"threads\": " << t.threads << ", \"ms_per_frame\": " << mean << ", \"p95_ms\": " << p95
-         << ", \"frame_used\": " << mean / frame_ms << ", \"generations_per_frame\": " << t.generations << ", \"rollouts_per_s\": " << t.rollouts_per_s
-         << ", \"physics_share\": " << t.physics_share << ", \"speed_one_planner\": " << one << ", \"slowest_run_ms_per_frame\": " << spread[i].first << "}";
+    json["runs"].push_back({{"threads", t.threads},
+                            {"ms_per_frame", mean},
+                            {"p95_ms", p95},
+                            {"frame_used", mean / frame_ms},
+                            {"generations_per_frame", t.generations},
+                            {"rollouts_per_s", t.rollouts_per_s},
+                            {"physics_share", t.physics_share},
+                            {"speed_one_planner", one},
+                            {"slowest_run_ms_per_frame", spread[i].first}});
   }
-  json << "], \"local_match\": [";
   std::printf("two planners of a local match (AI level 3 against level 3, %d frames, 2 threads, generations counted):\n%22s %12s %12s %12s %16s\n", frames,
               "schedule", "ms/frame", "frame used", "p95 ms", "2 planners speed");
   for (int side = 0; side < 2; ++side) {
@@ -152,14 +163,18 @@ int runPlannerBench(const std::vector<std::string>& args) {
     const double speed = mean > 0 ? std::min(1.0, frame_ms / mean) : 0;
     const char* name = side ? "side by side" : "one after the other";
     std::printf("%22s %12.1f %11.0f%% %12.1f %15.2fx   (slowest run %.1f ms)\n", name, mean, 100 * mean / frame_ms, p95, speed, match_worst[side]);
-    json << (side ? ", " : "") << "{\"schedule\": \"" << name << "\", \"ms_per_frame\": " << mean << ", \"p95_ms\": " << p95 << ", \"frame_used\": " << mean / frame_ms
-         << ", \"speed_two_planners\": " << speed << ", \"slowest_run_ms_per_frame\": " << match_worst[side] << "}";
+    json["local_match"].push_back({{"schedule", name},
+                                   {"ms_per_frame", mean},
+                                   {"p95_ms", p95},
+                                   {"frame_used", mean / frame_ms},
+                                   {"speed_two_planners", speed},
+                                   {"slowest_run_ms_per_frame", match_worst[side]}});
   }
   const double two = match_mean[1] > 0 ? std::min(1.0, frame_ms / match_mean[1]) : 0;
   std::printf("  speed_two_planners = %.2fx (side by side, as a local match runs them; 1.00x: both planners within one real-time frame)\n", two);
   std::printf("  real time allows %.1f ms per frame; the share of planning time inside World::step shows what limits it\n", frame_ms);
-  json << "], \"speed_two_planners\": " << two << "}\n";
-  if (vm.count("json")) app::writeFile(vm["json"].as<std::string>(), json.str());
+  json["speed_two_planners"] = two;
+  if (vm.count("json")) app::writeJson(vm["json"].as<std::string>(), json);
   return 0;
 }
 

@@ -22,6 +22,8 @@
 #include <map>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "../../src/app/cli.h"
 #include "bench_common.h"
 #include "bench_control.h"
@@ -193,9 +195,12 @@ int runQualityBench(const std::vector<std::string>& args) {
   const Model m = app::loadModelFrom(vm);
   ThreadPool pool(vm["threads"].as<int>());
   const Model blocker = blockingAi(m);
-  std::ostringstream json;
-  json << "{\"trials\": " << trials << ", \"cmaes\": {\"sigma_punch\": " << m.planner.cmaes_sigma_punch << ", \"sigma_move\": " << m.planner.cmaes_sigma_move << ", \"rate_scale\": " << m.planner.cmaes_rate_scale
-       << ", \"covariance\": \"" << (m.planner.cmaes_diagonal ? "diagonal" : "full") << "\"}";
+  nlohmann::ordered_json json = {{"trials", trials},
+                                 {"cmaes",
+                                  {{"sigma_punch", m.planner.cmaes_sigma_punch},
+                                   {"sigma_move", m.planner.cmaes_sigma_move},
+                                   {"rate_scale", m.planner.cmaes_rate_scale},
+                                   {"covariance", m.planner.cmaes_diagonal ? "diagonal" : "full"}}}};
   std::printf("quality: %d trials per task, CMA-ES sigma punch %.2f move %.2f, rate scale %.2f, %s covariance\n", trials, m.planner.cmaes_sigma_punch, m.planner.cmaes_sigma_move,
               m.planner.cmaes_rate_scale, m.planner.cmaes_diagonal ? "diagonal" : "full");
   if (only.empty() || only == "move") {
@@ -214,8 +219,7 @@ int runQualityBench(const std::vector<std::string>& args) {
     const double t50 = reached.empty() ? -1 : quantile(reached, 0.5);
     std::printf("  move:  hand error at task end median %.2f cm, p90 %.2f cm; within sigma_Move (%.0f cm) in %d/%d trials, median time %.3f s\n",
                 p50, p90, m.paper.sigma_move * 100, trials - never, trials, t50);
-    json << ", \"move\": {\"error_median_cm\": " << p50 << ", \"error_p90_cm\": " << p90 << ", \"reached\": " << trials - never
-         << ", \"time_to_sigma_median_s\": " << t50 << "}";
+    json["move"] = {{"error_median_cm", p50}, {"error_p90_cm", p90}, {"reached", trials - never}, {"time_to_sigma_median_s", t50}};
   }
   for (const bool blocking : {false, true}) {
     if (!only.empty() && only != (blocking ? "block" : "punch")) continue;
@@ -231,12 +235,15 @@ int runQualityBench(const std::vector<std::string>& args) {
                 "median points %.0f, median frames to hit %.0f\n",
                 distance, blocking ? "blocking AI:" : "passive guard:", 100 * s.rate, 100 * s.head_rate, 100 * s.chest_rate, 100 * s.other_rate, s.median_speed,
                 s.median_points, s.median_frames);
-    json << ", \"" << (blocking ? "punch_blocking" : "punch_passive") << "\": {\"hit_rate\": " << s.rate << ", \"median_speed\": " << s.median_speed
-         << ", \"median_points\": " << s.median_points << ", \"median_frames\": " << s.median_frames << ", \"head_rate\": " << s.head_rate
-         << ", \"chest_rate\": " << s.chest_rate << ", \"other_target_rate\": " << s.other_rate << "}";
+    json[blocking ? "punch_blocking" : "punch_passive"] = {{"hit_rate", s.rate},
+                                                          {"median_speed", s.median_speed},
+                                                          {"median_points", s.median_points},
+                                                          {"median_frames", s.median_frames},
+                                                          {"head_rate", s.head_rate},
+                                                          {"chest_rate", s.chest_rate},
+                                                          {"other_target_rate", s.other_rate}};
   }
-  json << "}\n";
-  if (vm.count("json")) app::writeFile(vm["json"].as<std::string>(), json.str());
+  if (vm.count("json")) app::writeJson(vm["json"].as<std::string>(), json);
   return 0;
 }
 

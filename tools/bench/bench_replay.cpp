@@ -4,7 +4,8 @@
 #include <iostream>
 #include <memory>
 #include <random>
-#include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "../../src/app/cli.h"
 #include "bench_common.h"
@@ -104,15 +105,15 @@ int runSeekBench(const std::vector<std::string>& args) {
               keyframes.mean, keyframes.max);
   std::printf("seek: from the start    %d seeks: mean %.2f ms, max %.2f ms; keyframes make seeks %.0fx faster\n", std::max(1, seeks / 10),
               without.mean, without.max, with.mean > 0 ? without.mean / with.mean : 0);
-  if (vm.count("json")) {
-    std::ostringstream j;
-    j << "{\n  \"frames\": " << frames << ",\n  \"keyframes\": " << timeline.keyframes().size() << ",\n  \"seeks\": " << seeks
-      << ",\n  \"ms\": {\"mean\": " << with.mean << ", \"p50\": " << with.p50 << ", \"p95\": " << with.p95 << ", \"max\": " << with.max
-      << "},\n  \"keyframe_ms\": {\"mean\": " << keyframes.mean << ", \"max\": " << keyframes.max
-      << "},\n  \"from_start_ms\": {\"mean\": " << without.mean << ", \"max\": " << without.max
-      << "},\n  \"target_met\": " << (with.max < 200 ? "true" : "false") << "\n}\n";
-    app::writeFile(vm["json"].as<std::string>(), j.str());
-  }
+  if (vm.count("json"))
+    app::writeJson(vm["json"].as<std::string>(),
+                   nlohmann::ordered_json{{"frames", frames},
+                                          {"keyframes", timeline.keyframes().size()},
+                                          {"seeks", seeks},
+                                          {"ms", {{"mean", with.mean}, {"p50", with.p50}, {"p95", with.p95}, {"max", with.max}}},
+                                          {"keyframe_ms", {{"mean", keyframes.mean}, {"max", keyframes.max}}},
+                                          {"from_start_ms", {{"mean", without.mean}, {"max", without.max}}},
+                                          {"target_met", with.max < 200}});
   return 0;
 }
 

@@ -13,6 +13,8 @@
 #include <numeric>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "../../src/app/cli.h"
 #include "bench_common.h"
 #include "bench_control.h"
@@ -113,8 +115,8 @@ int runTradeoffBench(const std::vector<std::string>& args) {
   const Row& ref = *std::find_if(rows.begin(), rows.end(), [&](const Row& r) { return r.name == reference; });
   std::printf("%-12s %9s %9s %10s %9s %9s %8s %8s %8s %8s\n", "rollouts", "1 pl. ms", "2 pl. ms", "2 pl. frame", "move p50", "move p90", "passive", "blocking",
               "frames p", "frames b");
-  std::ostringstream json;
-  json << "{\"trials\": " << trials << ", \"frames\": " << frames << ", \"repeat\": " << repeat << ", \"reference\": \"" << reference << "\", \"configurations\": [";
+  nlohmann::ordered_json json = {
+      {"trials", trials}, {"frames", frames}, {"repeat", repeat}, {"reference", reference}, {"configurations", nlohmann::ordered_json::array()}};
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Row& r = rows[i];
     const QualitySummary& q = r.q;
@@ -123,17 +125,23 @@ int runTradeoffBench(const std::vector<std::string>& args) {
     std::printf("%-12s %8.2fx %8.2fx %10s %8.2fx %8.2fx %7.2fx %7.2fx %7.2fx %7.2fx\n", "  ratio", ratio(r.one_ms, ref.one_ms), ratio(r.two_ms, ref.two_ms), "",
                 ratio(q.move_median_cm, ref.q.move_median_cm), ratio(q.move_p90_cm, ref.q.move_p90_cm), ratio(q.passive_rate, ref.q.passive_rate),
                 ratio(q.blocking_rate, ref.q.blocking_rate), ratio(q.passive_frames, ref.q.passive_frames), ratio(q.blocking_frames, ref.q.blocking_frames));
-    json << (i ? ", " : "") << "{\"rollouts\": \"" << r.name << "\", \"one_planner_ms\": " << r.one_ms << ", \"two_planners_ms\": " << r.two_ms
-         << ", \"two_planners_frame_share\": " << r.two_ms / frame_ms << ", \"move_median_cm\": " << q.move_median_cm << ", \"move_p90_cm\": " << q.move_p90_cm
-         << ", \"passive_hit_rate\": " << q.passive_rate << ", \"blocking_hit_rate\": " << q.blocking_rate << ", \"passive_median_frames\": " << q.passive_frames
-         << ", \"blocking_median_frames\": " << q.blocking_frames << ", \"two_planners_ms_ratio\": " << ratio(r.two_ms, ref.two_ms) << "}";
+    json["configurations"].push_back({{"rollouts", r.name},
+                                      {"one_planner_ms", r.one_ms},
+                                      {"two_planners_ms", r.two_ms},
+                                      {"two_planners_frame_share", r.two_ms / frame_ms},
+                                      {"move_median_cm", q.move_median_cm},
+                                      {"move_p90_cm", q.move_p90_cm},
+                                      {"passive_hit_rate", q.passive_rate},
+                                      {"blocking_hit_rate", q.blocking_rate},
+                                      {"passive_median_frames", q.passive_frames},
+                                      {"blocking_median_frames", q.blocking_frames},
+                                      {"two_planners_ms_ratio", ratio(r.two_ms, ref.two_ms)}});
   }
   std::printf("  1 pl. ms: one planner per frame on 2 threads; 2 pl.: the two planners of a local match side by side on 2 threads (fastest of %d runs,\n"
               "  %d frames); 2 pl. frame: their share of a %.1f ms real-time frame. Quality: kumite-bench quality's set-ups (median frames to the hit\n"
               "  against the passive guard and the blocking AI). Timings depend on the machine's load; quality does not.\n",
               repeat, frames, frame_ms);
-  json << "]}\n";
-  if (vm.count("json")) app::writeFile(vm["json"].as<std::string>(), json.str());
+  if (vm.count("json")) app::writeJson(vm["json"].as<std::string>(), json);
   return 0;
 }
 

@@ -1,7 +1,5 @@
 # kumite-desync: the desync testing harness (issue 12). One file per subcommand; the shared
 # pieces (options, JSON, the fault script, the peers' processes) in files of their own.
-find_package(nlohmann_json 3 REQUIRED)
-
 add_executable(kumite-desync
   main.cpp
   common.cpp

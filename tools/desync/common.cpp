@@ -19,12 +19,12 @@ void addReportOptions(po::options_description& o) {
 
 bool showProgress(const po::variables_map& vm) { return !vm.count("quiet") && (vm.count("progress") || app::stderrIsTerminal()); }
 
-void writeJsonIfAsked(const po::variables_map& vm, const nlohmann::json& j) {
-  if (vm.count("json")) app::writeFile(vm["json"].as<std::string>(), j.dump(2) + "\n");
+void writeJsonIfAsked(const po::variables_map& vm, const nlohmann::ordered_json& j) {
+  if (vm.count("json")) app::writeJson(vm["json"].as<std::string>(), j);
 }
 
-nlohmann::json differencesJson(const MatchState& a, const MatchState& b, const Model& model, std::size_t max) {
-  nlohmann::json out = nlohmann::json::array();
+nlohmann::ordered_json differencesJson(const MatchState& a, const MatchState& b, const Model& model, std::size_t max) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
   for (const FieldDifference& d : stateDifferences(a, b, model)) {
     if (out.size() >= max) break;
     out.push_back({{"key", d.field.key},

@@ -39,11 +39,11 @@ void addReportOptions(boost::program_options::options_description& o);
 /// Whether progress lines are shown (--progress, or stderr a terminal, unless --quiet).
 bool showProgress(const boost::program_options::variables_map& vm);
 /// Writes `j` to --json FILE when given.
-void writeJsonIfAsked(const boost::program_options::variables_map& vm, const nlohmann::json& j);
+void writeJsonIfAsked(const boost::program_options::variables_map& vm, const nlohmann::ordered_json& j);
 
 
 /// The differences of `a` and `b` as JSON (largest first, at most `max` of them).
-nlohmann::json differencesJson(const MatchState& a, const MatchState& b, const Model& model, std::size_t max = 64);
+nlohmann::ordered_json differencesJson(const MatchState& a, const MatchState& b, const Model& model, std::size_t max = 64);
 
 /// Writes both states' text forms as DIR/<stem>-<label>.txt; returns the paths written.
 std::vector<std::string> dumpStates(const std::string& dir, const std::string& stem, const MatchState& a, const std::string& label_a,

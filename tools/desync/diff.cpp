@@ -34,10 +34,10 @@ int runDiff(const std::vector<std::string>& args) {
   const MatchState a = readStateFile(vm["a"].as<std::string>(), model);
   const MatchState b = readStateFile(vm["b"].as<std::string>(), model);
   const auto diffs = stateDifferences(a, b, model);
-  nlohmann::json j = {{"subcommand", "diff"}, {"a", vm["a"].as<std::string>()}, {"b", vm["b"].as<std::string>()}, {"fields", diffs.size()}};
+  nlohmann::ordered_json j = {{"subcommand", "diff"}, {"a", vm["a"].as<std::string>()}, {"b", vm["b"].as<std::string>()}, {"fields", diffs.size()}};
   if (diffs.empty()) {
     std::cout << "identical: every field matches bit for bit (frame " << a.frame << ")\n";
-    j["differences"] = nlohmann::json::array();
+    j["differences"] = nlohmann::ordered_json::array();
     writeJsonIfAsked(vm, j);
     return kPassed;
   }

@@ -354,8 +354,8 @@ class Runner {
   std::vector<bool> ended_;
 };
 
-nlohmann::json runJson(const MatchRun& run, const std::vector<CheckResult>& checks, const DriftReport& drift, bool passed) {
-  nlohmann::json j;
+nlohmann::ordered_json runJson(const MatchRun& run, const std::vector<CheckResult>& checks, const DriftReport& drift, bool passed) {
+  nlohmann::ordered_json j;
   j["subcommand"] = "match";
   j["faults"] = run.script.name;
   j["frames"] = run.frames;
@@ -370,13 +370,13 @@ nlohmann::json runJson(const MatchRun& run, const std::vector<CheckResult>& chec
     j["desyncs"].push_back({{"peer", roleName(d.peer)},
                             {"frame", d.frame},
                             {"detected_s", d.t},
-                            {"corrected_s", d.corrected_t ? nlohmann::json(*d.corrected_t) : nlohmann::json()},
-                            {"correction_ms", d.correction_ms ? nlohmann::json(*d.correction_ms) : nlohmann::json()},
+                            {"corrected_s", d.corrected_t ? nlohmann::ordered_json(*d.corrected_t) : nlohmann::ordered_json()},
+                            {"correction_ms", d.correction_ms ? nlohmann::ordered_json(*d.correction_ms) : nlohmann::ordered_json()},
                             {"text", d.text}});
   for (const FaultEvent& f : run.faults) j["fault_events"].push_back({{"what", f.what}, {"start_s", f.start_t}, {"end_s", f.end_t}, {"done", f.done}});
   for (PeerRole r : {PeerRole::Host, PeerRole::Join}) {
     const PeerEnd& e = run.ends[static_cast<std::size_t>(r)];
-    nlohmann::json p = {{"exit_code", e.exit_code ? nlohmann::json(*e.exit_code) : nlohmann::json()},
+    nlohmann::ordered_json p = {{"exit_code", e.exit_code ? nlohmann::ordered_json(*e.exit_code) : nlohmann::ordered_json()},
                         {"final_line", e.final_line},
                         {"record", e.record_path}};
     for (const StatusSample& s : run.status[static_cast<std::size_t>(r)])

@@ -200,7 +200,7 @@ int runSynctest(const std::vector<std::string>& args) {
   }
   progress.finish();
 
-  nlohmann::json j = {{"subcommand", "synctest"},
+  nlohmann::ordered_json j = {{"subcommand", "synctest"},
                       {"seed", seed},
                       {"frames", done},
                       {"actions", ai ? "ai" : scenarioName(*scenario)},

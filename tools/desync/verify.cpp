@@ -96,14 +96,14 @@ int runVerify(const std::vector<std::string>& args) {
   if (const auto last = text.rfind("\nverify: "); last != std::string::npos && v.report.error.empty()) text.resize(last + 1);
   std::cout << path << ": record version " << record.version << ", " << v.desyncs_recorded << " desyncs logged by the players\n"
             << text << v.summary << "\nverify: " << (v.passed ? "PASSED" : "FAILED") << "\n";
-  nlohmann::json j = nlohmann::json::parse(verifyJson(v.report, model));
+  nlohmann::ordered_json j = verifyJson(v.report, model);
   j["subcommand"] = "verify";
   j["record"] = path;
   j["passed"] = v.passed;
   j["summary"] = v.summary;
   j["desyncs_recorded"] = v.desyncs_recorded;
   j["explained"] = v.explained;
-  j["first_unexplained"] = v.first_unexplained ? nlohmann::json(*v.first_unexplained) : nlohmann::json();
+  j["first_unexplained"] = v.first_unexplained ? nlohmann::ordered_json(*v.first_unexplained) : nlohmann::ordered_json();
   writeJsonIfAsked(vm, j);
   return v.passed ? kPassed : kFailed;
 }

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "../../src/app/cli.h"
 #include "conditioner.h"
 #include "kumite/version.h"
@@ -68,26 +70,37 @@ std::string flowLine(const char* name, const FlowStats& f) {
   return s.str();
 }
 
-std::string flowJson(const FlowStats& f) {
-  std::ostringstream s;
-  s << "{\"in\": " << f.in << ", \"out\": " << f.out << ", \"dropped\": " << f.dropped << ", \"duplicated\": " << f.duplicated
-    << ", \"reordered\": " << f.reordered << ", \"blacked_out\": " << f.blacked_out << ", \"failed\": " << f.failed << ", \"queued\": " << f.queued
-    << ", \"mean_delay_ms\": " << f.meanDelayMs() << "}";
-  return s.str();
+nlohmann::ordered_json flowJson(const FlowStats& f) {
+  return {{"in", f.in},
+          {"out", f.out},
+          {"dropped", f.dropped},
+          {"duplicated", f.duplicated},
+          {"reordered", f.reordered},
+          {"blacked_out", f.blacked_out},
+          {"failed", f.failed},
+          {"queued", f.queued},
+          {"mean_delay_ms", f.meanDelayMs()}};
 }
 
-std::string summaryJson(const ProxyConfig& c, const std::string& forward, const ProxyStats& st, std::uint16_t port,
-                        double seconds, int blackouts) {
-  std::ostringstream s;
-  s << "{\n  \"listen\": " << kumite::app::jsonString(c.listen_address + ":" + std::to_string(port))
-    << ",\n  \"forward\": " << kumite::app::jsonString(forward) << ",\n  \"seconds\": " << seconds
-    << ",\n  \"faults\": {\"latency_ms\": " << c.faults.latency_ms << ", \"jitter_ms\": " << c.faults.jitter_ms
-    << ", \"loss\": " << c.faults.loss << ", \"duplicate\": " << c.faults.duplicate << ", \"reorder\": " << c.faults.reorder
-    << ", \"reorder_delay_ms\": " << c.faults.reorder_delay_ms << ", \"seed\": " << c.faults.seed << "}"
-    << ",\n  \"blackouts\": " << blackouts << ",\n  \"clients\": " << st.clients << ",\n  \"refused_clients\": " << st.refused_clients
-    << ",\n  \"to_server\": " << flowJson(st.to_server) << ",\n  \"to_client\": " << flowJson(st.to_client)
-    << ",\n  \"mean_added_delay_ms\": " << st.meanDelayMs() << "\n}\n";
-  return s.str();
+nlohmann::ordered_json summaryJson(const ProxyConfig& c, const std::string& forward, const ProxyStats& st, std::uint16_t port,
+                                   double seconds, int blackouts) {
+  return {{"listen", c.listen_address + ":" + std::to_string(port)},
+          {"forward", forward},
+          {"seconds", seconds},
+          {"faults",
+           {{"latency_ms", c.faults.latency_ms},
+            {"jitter_ms", c.faults.jitter_ms},
+            {"loss", c.faults.loss},
+            {"duplicate", c.faults.duplicate},
+            {"reorder", c.faults.reorder},
+            {"reorder_delay_ms", c.faults.reorder_delay_ms},
+            {"seed", c.faults.seed}}},
+          {"blackouts", blackouts},
+          {"clients", st.clients},
+          {"refused_clients", st.refused_clients},
+          {"to_server", flowJson(st.to_server)},
+          {"to_client", flowJson(st.to_client)},
+          {"mean_added_delay_ms", st.meanDelayMs()}};
 }
 
 int run(const std::vector<std::string>& args) {
@@ -207,7 +220,7 @@ int run(const std::vector<std::string>& args) {
   std::cout << flowLine("to server", st.to_server) << flowLine("to client", st.to_client)
             << "  mean added delay " << st.meanDelayMs() << " ms\n";
   if (vm.count("json"))
-    kumite::app::writeFile(vm["json"].as<std::string>(), summaryJson(c, forward_text, st, proxy.port(), seconds, blackouts));
+    kumite::app::writeJson(vm["json"].as<std::string>(), summaryJson(c, forward_text, st, proxy.port(), seconds, blackouts));
   return 0;
 }
 
