@@ -47,7 +47,7 @@ add_subdirectory(stream)
 add_subdirectory(replay)
 add_subdirectory(redis)
 add_test(NAME "netcond: command line" COMMAND bash ${PROJECT_SOURCE_DIR}/tools/netcond/cli_test.sh $<TARGET_FILE:kumite-netcond>)
-add_test(NAME "bench: kumite-bench command line" COMMAND bash ${PROJECT_SOURCE_DIR}/tools/bench/cli_test.sh $<TARGET_FILE:kumite-bench>)
+add_test(NAME "bench: kumite-bench command line" COMMAND bash ${PROJECT_SOURCE_DIR}/tools/bench/cli_test.sh $<TARGET_FILE:kumite-bench> $<TARGET_FILE:kumite>)
 # The decoders' libFuzzer targets need clang: the script builds them in their own folder
 # with clang++-14 and runs a fixed number of inputs of each over its seed corpus (the wire
 # format, the match stream entries, the snapshot state bytes, match records, the data files'

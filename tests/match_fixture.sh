@@ -41,7 +41,8 @@ wait_pid() {
   rc=$?
 }
 
-json_number() { grep -Eo "\"$2\": -?[0-9.e+]+" "$1" | head -n1 | grep -Eo -- '-?[0-9.e+]+$'; }
+# json FILE FILTER: FILTER (jq) applied to the JSON FILE, raw; fails on a file that is not JSON.
+json() { jq -r "$2" "$1"; }
 last_line() { tail -n1 "$scratch/$1.out"; }
 
 start_host() {
@@ -78,4 +79,7 @@ same_as_players() {  # NAME WHO: spectator NAME ended with the players' line
   local s
   s=$(last_line "$1")
   [[ $s == "$players" ]] || fail "$2: spectator $1 ended with '$s', the players with '$players': $(tail -n 3 "$scratch/$1.err")"
+  local j=$scratch/$1.json  # its --json summary, when it wrote one, says the same
+  [[ ! -e $j || $(json "$j" '"frame=\(.frame) hash=\(.hash) score=\(.score[0]):\(.score[1])"') == "$players" ]] ||
+    fail "$2: spectator $1's JSON disagrees with the players' line '$players': $(cat "$j")"
 }

@@ -11,6 +11,7 @@ packages=(
   clang-14 libclang-rt-14-dev
   redis-server libhiredis-dev zlib1g-dev
   libfontconfig-dev nlohmann-json3-dev xdg-user-dirs
+  jq  # the tests parse every --json file with it
   help2man dpkg-dev appstream
   libminiupnpc-dev libnatpmp-dev
   # the NAT tests (tests/nat): namespaces, routers that masquerade, a UPnP router, a STUN server

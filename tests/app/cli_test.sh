@@ -63,9 +63,20 @@ d=$("$kumite" --headless --frames 90 --seed 5 --quiet --data "$scratch/data")
 sed -i 's/^substeps = 7/substeps = -1/' "$scratch/data/params.kv"
 expect 3 "params.kv:[0-9]+: physics.substeps: must be in" -- --headless --data "$scratch/data"
 
-# --json writes a readable summary that agrees with the final line.
-"$kumite" --headless --frames 60 --seed 5 --quiet --json "$scratch/out.json" >/dev/null || fail "--json run failed"
-grep -q '"frame": 60' "$scratch/out.json" || fail "JSON lacks the frame"
+# --json writes JSON (parsed with jq) that agrees with the final line; its doubles read back
+# exactly (a distance of 17 significant digits comes back to the last bit).
+out=$("$kumite" --headless --frames 60 --seed 5 --distance 0.70000000000000007 --quiet --json "$scratch/out.json") || fail "--json run failed"
+[[ $(jq -r '"frame=\(.frame) hash=\(.hash) score=\(.score[0]):\(.score[1])"' "$scratch/out.json") == "$out" ]] ||
+  fail "the JSON disagrees with the final line '$out': $(cat "$scratch/out.json")"
+jq -e '.seed == 5 and .distance == 0.70000000000000007 and .distance != 0.7 and .result == "running" and .scenario == "random"' "$scratch/out.json" >/dev/null ||
+  fail "the JSON does not hold the run's settings exactly: $(cat "$scratch/out.json")"
+jq -e '.model_hash | test("^[0-9a-f]{16}$")' "$scratch/out.json" >/dev/null || fail "the JSON has no model hash"
+# The hits of a longer scripted match: each one whole, and as many points as the score.
+"$kumite" --headless --scenario sparring --frames 600 --quiet --json "$scratch/hits.json" >/dev/null || fail "--json sparring run failed"
+jq -e '(.hits | length) > 0 and (.hits | map((.hand | IN("left", "right")) and (.target | IN("head", "chest")) and .speed > 0) | all)' "$scratch/hits.json" >/dev/null ||
+  fail "the JSON's hits are missing or malformed: $(head -c 2000 "$scratch/hits.json")"
+jq -e '([.hits[] | select(.fighter == 0) | .points] | add // 0) == .score[0] and ([.hits[] | select(.fighter == 1) | .points] | add // 0) == .score[1]' "$scratch/hits.json" >/dev/null ||
+  fail "the JSON's hits do not add up to the score: $(head -c 2000 "$scratch/hits.json")"
 expect 1 "cannot write" -- --headless --frames 5 --quiet --json "$scratch/no/such/dir/x.json"
 
 echo "$failures failure(s)"

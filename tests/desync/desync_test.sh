@@ -21,7 +21,8 @@ run() {  # run SECONDS ARGS...: kumite-desync ARGS with stdout in $scratch/out, 
 }
 expect_rc() { [[ $rc -eq $1 ]] || fail "$2: exit $rc, expected $1; stdout: $(head -c 3000 "$scratch/out"); stderr: $(tail -c 1500 "$scratch/err")"; }
 has() { grep -q -- "$1" "$scratch/out" || fail "$2: no '$1' in: $(head -c 3000 "$scratch/out")"; }
-json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$1" "$2"; }
+# json FILE FILTER: FILTER (jq) applied to the JSON FILE, raw; fails on a file that is not JSON.
+json() { jq -r "$2" "$1"; }
 
 # Short forms of the presets: enough frames for every fault and the 3 s after it.
 preset_frames() {
@@ -70,7 +71,7 @@ synctest)
   has "passed: every state matched bit for bit" "synctest"
   has "rollback of 8 frames: 143 frames" "synctest rollback count"
   grep -Eq '^frame=150 hash=[0-9a-f]{16} score=' "$scratch/out" || fail "no final line: $(cat "$scratch/out")"
-  [[ $(json "$scratch/s.json" "d['passed']") == True ]] || fail "JSON: $(cat "$scratch/s.json")"
+  [[ $(json "$scratch/s.json" '.subcommand == "synctest" and .passed') == true ]] || fail "JSON: $(cat "$scratch/s.json")"
   ;;
 ai-synctest)
   run 200 synctest --frames 40 --ai 1,2 --threads 1 --check-distance 4
@@ -84,9 +85,9 @@ inject)
   expect_rc 1 "synctest --inject"
   has "FAILED at frame 42: fresh World: load, then save" "synctest --inject frame"
   has "f1.upper_arm_r.vel.y (fighter 1, upper_arm_r, angular velocity y)" "synctest --inject field"
-  [[ $(json "$scratch/i.json" "d['failure']['frame']") == 42 ]] || fail "JSON failure frame: $(cat "$scratch/i.json")"
-  [[ $(json "$scratch/i.json" "d['failure']['differences'][0]['key']") == f1.upper_arm_r.vel.y ]] || fail "JSON failure field"
-  [[ $(json "$scratch/i.json" "len(d['failure']['differences'])") == 1 ]] || fail "more than the injected field differs"
+  [[ $(json "$scratch/i.json" .failure.frame) == 42 ]] || fail "JSON failure frame: $(cat "$scratch/i.json")"
+  [[ $(json "$scratch/i.json" '.failure.differences[0].key') == f1.upper_arm_r.vel.y ]] || fail "JSON failure field"
+  [[ $(json "$scratch/i.json" '.failure.differences | length') == 1 ]] || fail "more than the injected field differs"
   [[ -f $scratch/dumps/synctest-frame42-expected.txt && -f $scratch/dumps/synctest-frame42-got.txt ]] || fail "no dumps: $(ls "$scratch/dumps")"
   ;;
 dump-diff)
@@ -98,6 +99,9 @@ dump-diff)
   has "1 field differs" "diff count"
   has "f0.rail.pos (fighter 0, rail, position)" "diff names the field"
   has "bodies up to 2 mm apart" "diff measures the drift"
+  # The JSON: the one field, and its values exact (the difference written is b - a to the bit).
+  [[ $(json "$scratch/diff.json" '.fields == 1 and .differences[0].key == "f0.rail.pos" and .differences[0].b - .differences[0].a == .differences[0].diff and .differences[0].diff != 0') == true ]] ||
+    fail "diff JSON: $(cat "$scratch/diff.json")"
   run 20 diff "$a" "$a"
   expect_rc 0 "diff of a state with itself"
   has "identical" "diff of identical states"
@@ -120,10 +124,10 @@ preset-*)
   expect_rc 0 "match --preset $preset"
   has "^passed" "match --preset $preset"
   grep -q "<svg" "$scratch/t.svg" || fail "no timeline picture"
-  [[ $(json "$scratch/m.json" "d['passed']") == True ]] || fail "JSON passed"
-  [[ $(json "$scratch/m.json" "len(d['peers']['host']['timeline']) > 10") == True ]] || fail "JSON holds no timeline"
+  [[ $(json "$scratch/m.json" .passed) == true ]] || fail "JSON passed"
+  [[ $(json "$scratch/m.json" '.peers.host.timeline | length > 10') == true ]] || fail "JSON holds no timeline"
   if [[ $preset == cross-build ]]; then
-    [[ $(json "$scratch/m.json" "d['drift']['desyncs'] > 0") == True ]] || fail "the nudged math library made no drift"
+    [[ $(json "$scratch/m.json" '.drift.desyncs > 0') == true ]] || fail "the nudged math library made no drift"
   fi
   ;;
 no-snapshots)
@@ -133,7 +137,7 @@ no-snapshots)
   has "FAIL  every injected drift is detected at the next hash check and corrected" "no-snapshots check"
   has "never corrected" "no-snapshots figure"
   has "^FAILED" "no-snapshots summary"
-  [[ $(json "$scratch/m.json" "d['passed']") == False ]] || fail "JSON passed"
+  [[ $(json "$scratch/m.json" .passed) == false ]] || fail "JSON passed"
   ;;
 verify)
   run 200 match --preset perturb-every-10s --frames 200 --work-dir "$scratch/w"
@@ -141,12 +145,14 @@ verify)
   run 60 verify "$scratch/w/join.kmr" --json "$scratch/v.json"
   expect_rc 0 "verify of the joiner's record"
   has "verified" "verify"
-  [[ $(json "$scratch/v.json" "d['passed'] and d['hashes_checked'] > 0") == True ]] || fail "verify JSON"
+  [[ $(json "$scratch/v.json" '.passed and .hashes_checked > 0') == true ]] || fail "verify JSON"
   # The host's record holds the drift injected on the host at frame 100: the re-simulation
   # disagrees there, and the players logged that desync.
-  run 60 verify "$scratch/w/host.kmr"
+  run 60 verify "$scratch/w/host.kmr" --json "$scratch/vh.json"
   expect_rc 0 "verify of the host's record"
   has "a desync the players logged" "verify explains the host's drift"
+  [[ $(json "$scratch/vh.json" '.passed and .explained > 0 and .first_unexplained == null and .disagreement_count > 0 and (.disagreements[0].text | length) > 0 and (.recorded_desyncs | length) > 0') == true ]] ||
+    fail "verify JSON of the host's record: $(cat "$scratch/vh.json")"
   head -c 200 "$scratch/w/host.kmr" >"$scratch/cut.kmr"
   run 60 verify "$scratch/cut.kmr"
   expect_rc 3 "verify of a truncated record"
@@ -185,9 +191,11 @@ for c in b[:-8]:
 struct.pack_into('<Q', b, len(b) - 8, h)
 open(sys.argv[2], 'wb').write(b)
 PY
-  run 60 verify "$scratch/bad.kmr"
+  run 60 verify "$scratch/bad.kmr" --json "$scratch/vb.json"
   expect_rc 1 "verify of a tampered record"
   has "FIRST DISAGREES at frame 30" "verify names the first disagreeing check"
+  [[ $(json "$scratch/vb.json" '.passed == false and .first_unexplained == 30 and .disagreements[0].frame == 30') == true ]] ||
+    fail "verify JSON of the tampered record: $(cat "$scratch/vb.json")"
   ;;
 *)
   echo "unknown case $case_name"

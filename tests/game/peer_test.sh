@@ -65,7 +65,8 @@ wait_pid() {
   rc=$?
 }
 
-json_number() { grep -Eo "\"$2\": -?[0-9.e+]+" "$1" | head -n1 | grep -Eo -- '-?[0-9.e+]+$'; }
+# json FILE FILTER: FILTER (jq) applied to the JSON FILE, raw; fails on a file that is not JSON.
+json() { jq -r "$2" "$1"; }
 last_line() { tail -n1 "$scratch/$1.out"; }
 
 # play_pair NAME FRAMES HOST_ARGS JOIN_ARGS: a host and a joiner, both headless with --frames
@@ -89,6 +90,14 @@ play_pair() {
   [[ $h =~ $line ]] || fail "$name: host's final line has the wrong form: '$h'"
   [[ $h == "$j" ]] || fail "$name: final lines differ: host '$h', joiner '$j'"
   [[ $h == frame=$frames\ * ]] || fail "$name: host did not stop at frame $frames: '$h'"
+  # Each side's JSON summary says what its final line says, and both agree on the match.
+  local side
+  for side in host join; do
+    [[ $(json "$scratch/$name-$side.json" '"frame=\(.frame) hash=\(.hash) score=\(.score[0]):\(.score[1])"') == "$h" ]] ||
+      fail "$name: the $side's JSON disagrees with its final line '$h': $(cat "$scratch/$name-$side.json")"
+    [[ $(json "$scratch/$name-$side.json" '.role == "'"$side"'" and .agreed and (.end == "frame_limit" or .end == "match_over")') == true ]] ||
+      fail "$name: the $side's JSON does not say it ended agreed at the frame limit: $(cat "$scratch/$name-$side.json")"
+  done
   echo "$name host:"
   cat "$scratch/$name-host.out"
   echo "$name joiner:"
@@ -98,9 +107,9 @@ play_pair() {
 check_clean() {  # NAME: no desync, no snapshot, on both sides
   local side
   for side in host join; do
-    [[ $(json_number "$scratch/$1-$side.json" desyncs_detected) == 0 ]] || fail "$1: $side detected a desync"
-    [[ $(json_number "$scratch/$1-$side.json" snapshots_sent) == 0 ]] || fail "$1: $side sent a snapshot"
-    [[ $(json_number "$scratch/$1-$side.json" snapshots_received) == 0 ]] || fail "$1: $side received a snapshot"
+    [[ $(json "$scratch/$1-$side.json" .desyncs_detected) == 0 ]] || fail "$1: $side detected a desync"
+    [[ $(json "$scratch/$1-$side.json" .snapshots_sent) == 0 ]] || fail "$1: $side sent a snapshot"
+    [[ $(json "$scratch/$1-$side.json" .snapshots_received) == 0 ]] || fail "$1: $side received a snapshot"
   done
 }
 
@@ -117,11 +126,11 @@ perturb)
   # H = 30 frames, corrected by the host's snapshot; the peers end identical.
   play_pair b 240 "" "--debug-perturb 40"
   for side in host join; do
-    [[ $(json_number "$scratch/b-$side.json" desyncs_detected) == 1 ]] || fail "b: $side did not detect exactly one desync"
-    [[ $(json_number "$scratch/b-$side.json" desyncs_corrected) == 1 ]] || fail "b: $side did not see it corrected"
+    [[ $(json "$scratch/b-$side.json" .desyncs_detected) == 1 ]] || fail "b: $side did not detect exactly one desync"
+    [[ $(json "$scratch/b-$side.json" .desyncs_corrected) == 1 ]] || fail "b: $side did not see it corrected"
   done
-  [[ $(json_number "$scratch/b-host.json" snapshots_sent) == 1 ]] || fail "b: the host did not send one snapshot"
-  [[ $(json_number "$scratch/b-join.json" snapshots_received) == 1 ]] || fail "b: the joiner did not load one snapshot"
+  [[ $(json "$scratch/b-host.json" .snapshots_sent) == 1 ]] || fail "b: the host did not send one snapshot"
+  [[ $(json "$scratch/b-join.json" .snapshots_received) == 1 ]] || fail "b: the joiner did not load one snapshot"
   found=$(grep -Eo 'desync at frame [0-9]+' "$scratch/b-join.err" | head -n1 | grep -Eo '[0-9]+$')
   [[ -n $found && $found -gt 40 && $found -le 70 ]] || fail "b: desync not found within 30 frames of frame 40 (at '$found')"
   grep -Eq 'differences: .*\.vel(\.[xyz])? \(fighter ' "$scratch/b-join.err" || fail "b: the joiner did not log which fields differed"
@@ -147,8 +156,8 @@ netcond)
     fail "c: final lines differ: '$(last_line c-host)' vs '$(last_line c-join)'"
   check_clean c
   for side in host join; do
-    rtt=$(json_number "$scratch/c-$side.json" mean)
-    d=$(grep -Eo '"final": [0-9]+' "$scratch/c-$side.json" | grep -Eo '[0-9]+$')
+    rtt=$(json "$scratch/c-$side.json" .rtt_ms.mean)
+    d=$(json "$scratch/c-$side.json" .input_delay.final)
     awk -v r="$rtt" 'BEGIN { exit !(r >= 180) }' || fail "c: $side measured a round trip of $rtt ms, expected about 200"
     awk -v d="$d" -v r="$rtt" 'BEGIN { exit !(d * 1000 / 30 >= r) }' || fail "c: $side input delay $d frames does not cover $rtt ms"
     echo "c $side: rtt $rtt ms, input delay $d"
@@ -219,8 +228,8 @@ intruders)
     grep -q "ignored $kind from spectator 'intruder'" "$scratch/e-host.err" || fail "e: the host did not log the spectator's $kind once"
   done
   grep -q 'sets the game speed\|pauses the match' "$scratch/e-join.err" && fail "e: the spectator's Control reached the joiner"
-  [[ $(json_number "$scratch/e-host.json" spectator_ignored) -ge 30 ]] ||
-    fail "e: the host counted $(json_number "$scratch/e-host.json" spectator_ignored) ignored spectator messages, wanted 30"
+  [[ $(json "$scratch/e-host.json" .spectator_ignored) -ge 30 ]] ||
+    fail "e: the host counted $(json "$scratch/e-host.json" .spectator_ignored) ignored spectator messages, wanted 30"
   grep -q 'refused .*the match is full' "$scratch/e-host.err" || fail "e: the host did not log the third player"
   grep -q 'dropped .*before its Hello' "$scratch/e-host.err" || fail "e: the host did not log the early sender"
   cat "$scratch/e-host.err" "$scratch/e-third.err" "$scratch/e-garbage.out" "$scratch/e-udp.out" "$scratch/e-spectator.out"

@@ -43,12 +43,12 @@ follow)
     [[ $rc -eq 0 ]] || fail "the $s spectator exited $rc: $(tail -n 3 "$scratch/$s.err")"
     same_as_players "$s" "$s"
   done
-  [[ $(json_number "$scratch/full.json" first_frame) == 0 ]] || fail "the full spectator did not start at frame 0"
-  first=$(json_number "$scratch/late.json" first_frame)
+  [[ $(json "$scratch/full.json" .first_frame) == 0 ]] || fail "the full spectator did not start at frame 0"
+  first=$(json "$scratch/late.json" .first_frame)
   [[ $first -ge 300 ]] || fail "the late spectator started at frame $first, not after frame 300"
   for s in full late; do
-    [[ $(json_number "$scratch/$s.json" desyncs) == 0 ]] || fail "$s: a host hash differed from its state"
-    [[ $(json_number "$scratch/$s.json" hashes_checked) -ge 9 ]] || fail "$s: only $(json_number "$scratch/$s.json" hashes_checked) hash checks"
+    [[ $(json "$scratch/$s.json" .desyncs) == 0 ]] || fail "$s: a host hash differed from its state"
+    [[ $(json "$scratch/$s.json" .hashes_checked) -ge 9 ]] || fail "$s: only $(json "$scratch/$s.json" .hashes_checked) hash checks"
   done
   grep -q "spectator 'late' is watching" "$scratch/a-host.err" || fail "the host did not log the late spectator"
   echo "players: $players"
@@ -82,7 +82,7 @@ many)
   grep 'spectators:' "$scratch/m-host.out" || fail "the host printed no spectator line"
   grep -q 'spectators: 16 served (16 at once at most), 0 dropped' "$scratch/m-host.out" || fail "the host did not serve all 16"
   echo "download per spectator, measured on each spectator's socket (ENet's headers included), kB/s:"
-  for i in $(seq 1 16); do printf ' %s' "$(awk -v b="$(json_number "$scratch/s$i.json" bytes_in_per_s)" 'BEGIN { printf "%.2f", b / 1000 }')"; done
+  for i in $(seq 1 16); do printf ' %s' "$(awk -v b="$(json "$scratch/s$i.json" .bytes_in_per_s)" 'BEGIN { printf "%.2f", b / 1000 }')"; done
   echo
   ;;
 

@@ -72,7 +72,9 @@ replica)
   [[ $(last_line match) =~ $line ]] || fail "the match printed no final line: $(cat "$scratch/match.out")"
   [[ $(last_line early) == "$(last_line match)" ]] || fail "from the start: '$(last_line early)', the match: '$(last_line match)'"
   [[ $(last_line late) == "$(last_line match)" ]] || fail "mid-match: '$(last_line late)', the match: '$(last_line match)'"
-  grep -q '"first_frame": 150' "$scratch/late.json" || fail "the late spectator did not start at the snapshot of frame 150: $(cat "$scratch/late.json")"
+  [[ $(json "$scratch/late.json" .first_frame) == 150 ]] || fail "the late spectator did not start at the snapshot of frame 150: $(cat "$scratch/late.json")"
+  [[ $(json "$scratch/late.json" '.source == "redis://127.0.0.1:'"$replica"'/r1" and .complete and .agreed') == true ]] ||
+    fail "the late spectator's JSON does not name its stream or say it watched to the end: $(cat "$scratch/late.json")"
   grep -q 'watched to the end, the players agreed' "$scratch/late.out" || fail "late summary: $(cat "$scratch/late.out")"
   cat "$scratch/early.out" "$scratch/late.out" "$scratch/late.err"
   ;;
@@ -127,7 +129,7 @@ host)
   wait_pid "$rlate_pid"
   [[ $rc -eq 0 ]] || fail "the mid-match Redis spectator exited $rc: $(tail -n 3 "$scratch/rlate.err")"
   same_as_players rlate "joining the replica mid-match"
-  [[ $(json_number "$scratch/rlate.json" first_frame) -ge 150 ]] || fail "the mid-match spectator started at frame $(json_number "$scratch/rlate.json" first_frame)"
+  [[ $(json "$scratch/rlate.json" .first_frame) -ge 150 ]] || fail "the mid-match spectator started at frame $(json "$scratch/rlate.json" .first_frame)"
   wait_pid "$espec_pid"
   [[ $rc -eq 0 ]] || fail "the ENet spectator exited $rc: $(tail -n 3 "$scratch/espec.err")"
   wait_pid "$rspec_pid"
@@ -135,8 +137,8 @@ host)
   same_as_players espec "ENet, re-publishing"
   same_as_players rspec "on the replica of the host's stream"
   grep -q 'watched to the end, the players agreed' "$scratch/rspec.out" || fail "replica summary: $(cat "$scratch/rspec.out")"
-  [[ $(json_number "$scratch/rspec.json" desyncs) == 0 ]] || fail "the Redis spectator's hashes differed"
-  [[ $(json_number "$scratch/rspec.json" hashes_checked) -ge 9 ]] || fail "the Redis spectator checked too few hashes"
+  [[ $(json "$scratch/rspec.json" .desyncs) == 0 ]] || fail "the Redis spectator's hashes differed"
+  [[ $(json "$scratch/rspec.json" .hashes_checked) -ge 9 ]] || fail "the Redis spectator checked too few hashes"
   grep -q "redis: published [0-9]* entries to redis://127.0.0.1:$primary/h1" "$scratch/h-host.err" ||
     fail "the host did not say it published: $(grep redis "$scratch/h-host.err")"
   n=$(snapshots "$primary" h1)
@@ -204,7 +206,7 @@ window)
   wait_pid "$spec_pid"
   [[ $rc -eq 0 ]] || fail "the spectator window exited $rc: $(tail -n 4 "$scratch/w-spec.err")"
   grep -Eq 'script frame=1[2-4][0-9] ' "$scratch/w-spec.out" || fail "the window did not reach frame 120: $(cat "$scratch/w-spec.out")"
-  grep -q '"names": \["H", "J"\]' "$scratch/w-spec.json" || fail "the window did not learn the players' names: $(cat "$scratch/w-spec.json")"
+  [[ $(json "$scratch/w-spec.json" '.names | join(",")') == H,J ]] || fail "the window did not learn the players' names: $(cat "$scratch/w-spec.json")"
   [[ -s $scratch/redis-spectator.png ]] || fail "the screenshot is missing"
   ls "$XDG_DATA_HOME"/kumite/replays/*.kmr >/dev/null 2>&1 || fail "the window kept no replay: $(grep -i replay "$scratch/w-spec.err")"
   if [[ -n $probe && -s $scratch/redis-spectator.png ]]; then

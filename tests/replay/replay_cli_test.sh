@@ -21,7 +21,11 @@ replays() {
   [[ $rc -eq 0 ]] || fail "$1: replay --headless exited $rc"
   [[ $(tail -n1 <<<"$out") == "$2" ]] || fail "$1: the re-simulation ends '$(tail -n1 <<<"$out")', the match ended '$2'"
   [[ $out == *"every recorded hash and snapshot agrees"* ]] || fail "$1: not every hash agreed"
-  grep -q '"ok": true' "$scratch/$1.json" || fail "$1: the JSON report does not say ok"
+  # The JSON report: ok, the same final state, every hash checked and nothing that disagreed.
+  [[ $(jq -r '"frame=\(.frame) hash=\(.hash) score=\(.score[0]):\(.score[1])"' "$scratch/$1.json") == "$2" ]] ||
+    fail "$1: the JSON report disagrees with the final line: $(cat "$scratch/$1.json")"
+  jq -e '.ok and .hashes_checked > 0 and .disagreement_count == 0 and .disagreements == [] and .error == ""' "$scratch/$1.json" >/dev/null ||
+    fail "$1: the JSON report does not say ok: $(cat "$scratch/$1.json")"
 }
 
 case $case_name in

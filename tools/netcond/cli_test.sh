@@ -28,13 +28,18 @@ listen_port() {
   return 1
 }
 
-"$NETCOND" --listen 0 --forward 127.0.0.1:9 --duration 1.5 --json "$DIR/s.json" >"$DIR/out" 2>&1 &
+"$NETCOND" --listen 0 --forward 127.0.0.1:9 --duration 1.5 --latency 2.5 --loss 0.0123456789012345 --seed 7 --json "$DIR/s.json" >"$DIR/out" 2>&1 &
 PID=$!
 PORT=$(listen_port "$DIR/out") || fail "no listening line: $(cat "$DIR/out")"
 for i in 1 2 3; do echo "datagram $i" >"/dev/udp/127.0.0.1/$PORT"; done
 wait $PID || fail "timed run exited $?"
 grep -q "to server: in 3 " "$DIR/out" || fail "summary does not count 3 datagrams: $(cat "$DIR/out")"
-grep -q '"to_server": {"in": 3' "$DIR/s.json" || fail "JSON summary: $(cat "$DIR/s.json")"
+# The JSON summary (parsed with jq): the same counts, where it listened, and the faults as
+# given, to the last digit.
+jq -e '.to_server.in == 3 and .to_client.in == 0 and .listen == "127.0.0.1:'"$PORT"'" and .forward == "127.0.0.1:9" and .blackouts == 0' "$DIR/s.json" >/dev/null ||
+  fail "JSON summary: $(cat "$DIR/s.json")"
+jq -e '.faults == {"latency_ms": 2.5, "jitter_ms": 0, "loss": 0.0123456789012345, "duplicate": 0, "reorder": 0, "reorder_delay_ms": .faults.reorder_delay_ms, "seed": 7}' "$DIR/s.json" >/dev/null ||
+  fail "JSON faults are not the ones given: $(cat "$DIR/s.json")"
 
 "$NETCOND" --listen 0 --forward 127.0.0.1:9 --latency 20 >"$DIR/out2" 2>&1 &
 PID=$!
@@ -65,7 +70,7 @@ wait $PID || fail "blackout run exited $?"
 grep -q "blackout starts at" "$DIR/out3" || fail "no blackout start line: $(cat "$DIR/out3")"
 grep -q "blackout ends at" "$DIR/out3" || fail "no blackout end line: $(cat "$DIR/out3")"
 grep -q "to server: in 5 out 2 dropped 0 duplicated 0 reordered 0 blacked out 3 " "$DIR/out3" || fail "blackout counts: $(cat "$DIR/out3")"
-grep -q '"blackouts": 1' "$DIR/b.json" || fail "JSON blackouts: $(cat "$DIR/b.json")"
+jq -e '.blackouts == 1 and .to_server.in == 5 and .to_server.out == 2 and .to_server.blacked_out == 3' "$DIR/b.json" >/dev/null || fail "JSON blackouts: $(cat "$DIR/b.json")"
 "$NETCOND" --listen 0 --forward 127.0.0.1:9 >"$DIR/out4" 2>&1 &
 PID=$!
 PORT=$(listen_port "$DIR/out4") || fail "no listening line"
