@@ -78,7 +78,12 @@ const Command& commandNamed(const std::string& word) {
   throw kumite::app::UsageError(message);
 }
 
-int run(const std::vector<std::string>& args) {
+#if KUMITE_HAS_CLIENT
+int fromMenu(const std::vector<std::string>& args);
+#endif
+
+// `menu_started`: the main menu chose this command line (and shows itself again after it).
+int run(const std::vector<std::string>& args, bool menu_started) {
   if (kumite::wantsVersion(args)) {
     std::cout << kumite::versionLine("kumite") << "\n";
     return 0;
@@ -93,20 +98,30 @@ int run(const std::vector<std::string>& args) {
   if (help) printOverview();
 #if KUMITE_HAS_CLIENT
   // No mode named: the main menu, which hands back a mode's command line to run here.
-  if (kumite::client::menuFirst(args)) return kumite::client::runMenuLoop(args, run);
+  if (kumite::client::menuFirst(args)) return kumite::client::runMenuLoop(args, fromMenu);
   if (help) std::cout << "\n";
-  return kumite::client::runClient(args);  // the main job: a local match against the AI in a window
+  const kumite::client::WindowEnd end = kumite::client::runClient(args);  // the main job: a local match against the AI in a window
+  // Menu on the summary of a match started from the command line: the main menu, as it is
+  // after a match the menu started (where the menu loop shows itself again).
+  if (end.menu && !menu_started) return kumite::client::runMenuAfter(args, end, fromMenu);
+  return end.code;
 #else
+  (void)menu_started;
   if (help) return 0;
   throw kumite::app::UsageError("this build has no window: use --headless, or a command with --headless");
 #endif
 }
 
+#if KUMITE_HAS_CLIENT
+// The dispatcher the main menu runs its choice with.
+int fromMenu(const std::vector<std::string>& args) { return run(args, true); }
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
   try {
-    return run(std::vector<std::string>(argv + 1, argv + argc));
+    return run(std::vector<std::string>(argv + 1, argv + argc), false);
   } catch (const kumite::app::UsageError& e) {
     std::fprintf(stderr, "kumite: %s\nTry 'kumite --help'.\n", e.what());
     return 2;

@@ -196,7 +196,10 @@ bool ClientApp::summaryInput(const InputEvent& e) {
       std::printf("summary: %s\n", summary_->message().c_str());
       std::fflush(stdout);
       break;
-    case SummaryAction::Menu: controls_.ui().quit = true; break;
+    case SummaryAction::Menu:
+      menu_chosen_ = true;
+      controls_.ui().quit = true;
+      break;
     case SummaryAction::WatchHit:
       // The instant replay's key for that hit (F5-F7).
       if (mode_) mode_->handle(InputEvent::keyEvent(InputKind::KeyDown, static_cast<sf::Keyboard::Key>(sf::Keyboard::F5 + index)), controls_.viewport());

@@ -61,6 +61,10 @@ class ClientApp {
   /// Runs `tutorial` (which outlives the window) over the match: its panel shows the step, and
   /// each frame it checks whether the step was done.
   void setTutorial(Tutorial* tutorial) { tutorial_ = tutorial; }
+  /// True when the window ended because the player chose Menu on the match summary.
+  bool menuChosen() const { return menu_chosen_; }
+  /// The script clock the window reached (see script.h), in this run's script frames.
+  std::uint32_t scriptClock() const { return script_clock_; }
 
  private:
   void openWindow(bool fullscreen);  // (re)creates the window: at start and on F11
@@ -119,6 +123,7 @@ class ClientApp {
   std::unique_ptr<MatchSummary> summary_;  // null: no summary (a replay's window)
   MatchTally tally_;
   std::int64_t ended_frame_ = -1;  // the frame the match ended at (-1: not over)
+  bool menu_chosen_ = false;        // Menu on the match summary ended the window
   int restarts_seen_ = 0;
   std::string round_label_;
   Tutorial* tutorial_ = nullptr;

@@ -100,11 +100,11 @@ int runSessionWindow(const std::vector<std::string>& window_args, const std::fun
   return app.play(done);
 }
 
-int runClient(const std::vector<std::string>& args) {
+WindowEnd runClient(const std::vector<std::string>& args) {
   const ClientOptions o = parseClientOptions(args, settingsPath());
   if (o.help) {
     printHelp(o);
-    return 0;
+    return {};
   }
   Model model = loadModel(o.data ? std::filesystem::path(*o.data) : defaultDataDir());
   // Practice: nothing ends the round (the score rule's target is out of reach); not kept as a
@@ -114,7 +114,7 @@ int runClient(const std::vector<std::string>& args) {
   // SFML 2.5 aborts when it cannot open a display: ask Xlib first.
   if (const auto problem = displayProblem()) {
     std::fprintf(stderr, "kumite: no display available (%s); try 'kumite --headless'\n", problem->c_str());
-    return 4;
+    return {4};
   }
   HitSounds sounds(!o.mute && o.volume > 0);
   LocalSessionConfig config;
@@ -165,10 +165,13 @@ int runClient(const std::vector<std::string>& args) {
       return path;
     };
   app.setSummary(std::move(hooks));
-  const int code = o.frames ? app.runFrames(*o.frames) : app.play();
+  WindowEnd end;
+  end.code = o.frames ? app.runFrames(*o.frames) : app.play();
+  end.menu = app.menuChosen();
+  if (!o.script.empty()) end.script_next = o.script_start + app.scriptClock() + 1;
   keeper.keep(RecordEnd::Quit, "the player closed the window");
   session.setObserver(nullptr);
-  return code;
+  return end;
 }
 
 }  // namespace kumite::client
@@ -187,11 +190,19 @@ int runMenuLoop(const std::vector<std::string>& args, const std::function<int(co
     const MenuResult r = runMenu(o, script, menuModes());
     if (!r.mode) return 0;
     std::vector<std::string> mode = *r.mode;
-    mode.insert(mode.end(), args.begin(), args.end());  // the window's options and the script go along
+    const std::vector<std::string> window = windowArgs(args);
+    mode.insert(mode.end(), window.begin(), window.end());  // the window's options and the script go along
     if (!o.script.empty()) mode.insert(mode.end(), {"--script-start", std::to_string(o.script_start + r.script_frames)});
     const int code = run_mode(mode);
     if (!o.script.empty() || code == 4) return code;  // a scripted run is one pass through the menu
   }
+}
+
+int runMenuAfter(const std::vector<std::string>& args, const WindowEnd& end,
+                 const std::function<int(const std::vector<std::string>&)>& run_mode) {
+  std::vector<std::string> menu = windowArgs(args);
+  if (end.script_next > 0) menu.insert(menu.end(), {"--script-start", std::to_string(end.script_next)});
+  return runMenuLoop(menu, run_mode);
 }
 
 std::vector<MenuMode> menuModes() {

@@ -1,6 +1,7 @@
 #pragma once
 // `kumite` with no subcommand: a local match against the AI in a window.
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -11,11 +12,17 @@
 
 namespace kumite::client {
 
-/// Runs the client with `args` (the command line without the program name) and returns the
-/// exit code: 0 done, 1 a screenshot could not be written, 4 no display. Throws
-/// UsageError for a bad command line or script and DataError for bad data, for main()
-/// to report as it does for every mode.
-int runClient(const std::vector<std::string>& args);
+/// How a local match's window ended.
+struct WindowEnd {
+  int code = 0;                   ///< the exit code: 0 done, 1 a screenshot could not be written, 4 no display
+  bool menu = false;              ///< the player chose Menu on the match summary
+  std::uint32_t script_next = 0;  ///< with --script: the script's frame after the window's last one (else 0)
+};
+
+/// Runs the client with `args` (the command line without the program name) and says how its
+/// window ended. Throws UsageError for a bad command line or script and DataError for bad
+/// data, for main() to report as it does for every mode.
+WindowEnd runClient(const std::vector<std::string>& args);
 
 /// Shows a session made elsewhere (network play, spectating) in a window until it closes.
 /// `window_args` are the window's own options (--size, --palette, --swap-buttons, --mute,
@@ -34,6 +41,12 @@ int runSessionWindow(const std::vector<std::string>& window_args, const std::fun
 /// ends; with --script, one pass (the mode gets the rest of the script). Returns 0 when the
 /// player quits, else the mode's exit code of a scripted run, or 4 without a display.
 int runMenuLoop(const std::vector<std::string>& args, const std::function<int(const std::vector<std::string>&)>& run_mode);
+
+/// Menu on the match summary of a window started from the command line (`kumite --ai 2`):
+/// the main menu with the window's own options (windowArgs), the script going on where the
+/// window left it, then as runMenuLoop.
+int runMenuAfter(const std::vector<std::string>& args, const WindowEnd& end,
+                 const std::function<int(const std::vector<std::string>&)>& run_mode);
 
 /// The modes other parts of the game add to the main menu (spectate, replays).
 std::vector<MenuMode> menuModes();

@@ -310,15 +310,45 @@ std::vector<std::filesystem::path> replayList(const std::filesystem::path& folde
   return out;
 }
 
+namespace {
+
+// The options that name a mode (so no menu first); `value`: the next word is its value.
+struct ModeOption {
+  const char* name;
+  bool value;
+};
+constexpr ModeOption kModeOptions[] = {{"--headless", false}, {"--help", false},    {"-h", false},       {"--ai", true},
+                                       {"--seed", true},      {"--distance", true}, {"--speed", true},   {"--frames", true},
+                                       {"--screenshot", true}, {"--practice", true}, {"--tutorial", false}};
+
+// The local match's own options that name no mode, and the menu's hand-over of the script.
+constexpr ModeOption kMatchOptions[] = {{"--record", true}, {"--punch-every", true}, {"--script-start", true}};
+
+template <std::size_t N>
+const ModeOption* optionIn(const ModeOption (&list)[N], const std::string& arg) {
+  const std::string name = arg.substr(0, arg.find('='));
+  for (const ModeOption& m : list)
+    if (name == m.name) return &m;
+  return nullptr;
+}
+
+}  // namespace
+
 bool menuFirst(const std::vector<std::string>& args) {
-  static const char* const kModeOptions[] = {"--headless", "--help", "-h", "--ai", "--seed", "--distance", "--speed", "--frames",
-                                             "--screenshot", "--practice", "--tutorial"};
-  for (const auto& a : args) {
-    const std::string name = a.substr(0, a.find('='));
-    for (const char* m : kModeOptions)
-      if (name == m) return false;
+  return std::none_of(args.begin(), args.end(), [](const std::string& a) { return optionIn(kModeOptions, a) != nullptr; });
+}
+
+std::vector<std::string> windowArgs(const std::vector<std::string>& args) {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const ModeOption* m = optionIn(kModeOptions, args[i]);
+    if (!m) m = optionIn(kMatchOptions, args[i]);
+    if (!m)
+      out.push_back(args[i]);
+    else if (m->value && args[i].find('=') == std::string::npos)
+      ++i;  // its value goes too
   }
-  return true;
+  return out;
 }
 
 }  // namespace kumite::client

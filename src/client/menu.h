@@ -107,4 +107,10 @@ std::vector<std::filesystem::path> replayList(const std::filesystem::path& folde
 /// --distance, --speed, --frames, --screenshot, --practice or --tutorial. Then `kumite` opens the main menu.
 bool menuFirst(const std::vector<std::string>& args);
 
+/// `args` without the options that name a mode (those menuFirst looks for) or belong to the
+/// local match (--record, --punch-every), with their values, and without --script-start: the
+/// window's own options (--size, --mute, --data, --script...), for the main menu that a match
+/// started from the command line goes back to.
+std::vector<std::string> windowArgs(const std::vector<std::string>& args);
+
 }  // namespace kumite::client

@@ -51,13 +51,13 @@ if(KUMITE_SANITIZE)
                APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
   set_property(TEST "client: the main menu reaches the modes and saves settings" APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
-add_test(NAME "client: the match summary appears at the end, replays a hit, saves the record, Rematch starts anew"
+add_test(NAME "client: the match summary appears at the end, replays a hit, saves the record, Rematch starts anew, Menu opens the main menu"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/summary_window_test.sh ${KUMITE_CLIENT_BINARY} $<TARGET_FILE:png_probe>
                  ${CMAKE_CURRENT_SOURCE_DIR}/../../data)
-set_tests_properties("client: the match summary appears at the end, replays a hit, saves the record, Rematch starts anew"
+set_tests_properties("client: the match summary appears at the end, replays a hit, saves the record, Rematch starts anew, Menu opens the main menu"
                      PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 if(KUMITE_SANITIZE)
-  set_property(TEST "client: the match summary appears at the end, replays a hit, saves the record, Rematch starts anew"
+  set_property(TEST "client: the match summary appears at the end, replays a hit, saves the record, Rematch starts anew, Menu opens the main menu"
                APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
 add_test(NAME "client: practice partners only guard, block or punch and nothing ends the round; a script completes the tutorial, a skipped step holds it"

@@ -142,6 +142,16 @@ TEST_CASE("kumite opens the menu only when no mode is named", "[menu]") {
   CHECK_FALSE(menuFirst({"--speed", "1"}));
 }
 
+TEST_CASE("the menu after a command-line match keeps the window's options and drops the mode's", "[menu]") {
+  using Args = std::vector<std::string>;
+  CHECK(windowArgs({"--ai", "2", "--mute", "--frames=400", "--size", "800x600", "--tutorial", "--script", "s.txt", "--script-start", "9"}) ==
+        Args{"--mute", "--size", "800x600", "--script", "s.txt"});
+  CHECK(windowArgs({"--practice", "punch", "--punch-every", "2", "--seed=3", "--data", "d", "--screenshot", "x.png", "--record", "r.kmr"}) ==
+        Args{"--data", "d"});
+  CHECK(windowArgs({"--script-start=4", "--palette", "colorblind"}) == Args{"--palette", "colorblind"});
+  CHECK(menuFirst(windowArgs({"--ai", "3", "--distance", "0.7", "--speed", "1", "--mute"})));
+}
+
 TEST_CASE("the main page lists every mode", "[menu]") {
   Menu m{ClientOptions{}};
   for (const char* label : {"Play against the AI", "Practice", "Tutorial", "Host a match", "Join a match", "Watch a match", "Replays", "Settings", "Quit"})

@@ -3,7 +3,7 @@
 # ends (first to 3 in a copied data folder), counts the hits the score has, draws its chart,
 # plays one of the hardest hits again at 1.0x without touching the match, saves the record
 # under a typed name (a record `kumite replay --headless` verifies), and Rematch starts a new
-# match; Menu closes the window.
+# match; Menu opens the main menu, also after a match started from the command line.
 # Usage: summary_window_test.sh KUMITE_BINARY PNG_PROBE_BINARY DATA_DIR
 set -u
 kumite=$1
@@ -89,10 +89,21 @@ re=${scripts[5]}
 [[ $(field "$re" frame) -le 10 && $(field "$re" score) == 0:0 && $(field "$re" result) == running ]] || fail "Rematch did not start a new match: $re"
 [[ $(field "${sums[5]}" summary) == 0 && $(field "${sums[5]}" summary_hits) == 0 ]] || fail "the summary stayed after Rematch: ${sums[5]}"
 
-# Menu closes the window (from the main menu, the menu shows again).
-printf 'frame 1 click left head\nframe 40 click left %s\nframe 41 report\n' "$menu" >"$scratch/m.txt"
+# Menu on the summary of a match started from the command line (not from the main menu):
+# the main menu opens, the script going on in it, and what it chooses starts a new match.
+cat >"$scratch/m.txt" <<EOS
+frame 1 click left head
+frame 40 click left $menu
+frame 41 report
+frame 42 press Enter
+frame 45 report
+frame 46 quit
+EOS
 run m --frames 400 --script "$scratch/m.txt" || fail "menu-button run failed: $(cat "$scratch/m.err")"
-grep -q '^script ' "$scratch/m.out" && fail "the window stayed open after Menu: $(cat "$scratch/m.out")"
+grep -q '^menu page=main selected=0 entry=Play_against_the_AI ' "$scratch/m.out" || fail "Menu did not open the main menu: $(cat "$scratch/m.out")"
+grep -q '^menu: kumite --ai [123]$' "$scratch/m.out" || fail "the main menu after Menu did not start a match: $(cat "$scratch/m.out")"
+[[ $(grep -c '^script ' "$scratch/m.out") -eq 1 ]] && grep '^script ' "$scratch/m.out" | grep -q ' score=0:0 ' ||
+  fail "the menu's match did not run the rest of the script from a new match: $(cat "$scratch/m.out")"
 
 echo "$failures failure(s)"
 [[ $failures -eq 0 ]]
