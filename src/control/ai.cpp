@@ -83,6 +83,13 @@ void AiCommander::decide(const Screen& screen, FighterTasks& tasks, double& rail
   const double delay_s = static_cast<double>(frame - seen.frame) * model_.paper.dt;
   auto punching = [&](int hand) { return tasks[static_cast<std::size_t>(hand)].kind == TaskKind::Punch && active(tasks[static_cast<std::size_t>(hand)]); };
   const bool busy = punching(0) || punching(1);
+  // A cover for own hand h: on the line from its head to the opponent's shoulder facing it,
+  // the line the opponent's straight punch from that side takes.
+  auto cover = [&](int h) {
+    const int their_hand = model_.hand[static_cast<std::size_t>(1 - h)];
+    const auto shoulder = static_cast<std::size_t>(model_.bones[static_cast<std::size_t>(model_.bones[static_cast<std::size_t>(their_hand)].parent)].parent);
+    return Task::move(own.head + 0.2 * (opp.pivot[shoulder] - own.head).normalized(), frame);
+  };
 
   // Block a fist it sees coming with the hand nearer to its path, with the level's chance
   // (decided once per punch); one it does not block it slips (below).
@@ -146,6 +153,7 @@ void AiCommander::decide(const Screen& screen, FighterTasks& tasks, double& rail
     if (lv.counter_wait == 0 || thrown >= 0 || static_cast<std::int64_t>(frame) >= due_since_ + lv.counter_wait) {
       stepping_in_ = true;
       counter_hand_ = thrown >= 0 ? 1 - thrown : -1;  // its hand on the side of the opponent's extended arm
+      strike_cover_ = roll(51) < lv.strike_cover;
     }
   }
 
@@ -169,10 +177,7 @@ void AiCommander::decide(const Screen& screen, FighterTasks& tasks, double& rail
       if (active(t) && !(t.kind == TaskKind::Move && frame >= t.start_frame + 10)) continue;
       const std::uint64_t segment = frame / 15;
       if (unit(mix64(seed_ ^ mix64(segment * 0x51ull + 61 + static_cast<std::uint64_t>(h)))) >= lv.cover_chance) continue;
-      const int their_hand = model_.hand[static_cast<std::size_t>(1 - h)];
-      const auto shoulder = static_cast<std::size_t>(model_.bones[static_cast<std::size_t>(model_.bones[static_cast<std::size_t>(their_hand)].parent)].parent);
-      const Eigen::Vector3d line = (opp.pivot[shoulder] - own.head).normalized();
-      t = Task::move(own.head + 0.2 * line, frame);
+      t = cover(h);
     }
 
   // Punch once the step in has brought the opponent into reach: a counter at the head on
@@ -186,6 +191,10 @@ void AiCommander::decide(const Screen& screen, FighterTasks& tasks, double& rail
     if (!recovered(hand) && since(1 - hand) > since(hand)) hand = 1 - hand;
     if (tasks[static_cast<std::size_t>(hand)].kind == TaskKind::Move && active(tasks[static_cast<std::size_t>(hand)])) hand = 1 - hand;
     tasks[static_cast<std::size_t>(hand)] = Task::punch(target, frame);
+    // A fighter strikes with one hand and keeps the other up: it covers the line of the
+    // opponent's punch on that side while its own arm is out (strike_cover, per attack).
+    Task& other = tasks[static_cast<std::size_t>(1 - hand)];
+    if (strike_cover_ && !(other.kind == TaskKind::Move && active(other) && frame < other.start_frame + 10)) other = cover(1 - hand);
     next_hand_ = roll(31) < 0.6 ? 1 - hand : hand;
     next_punch_frame_ = frame + static_cast<std::uint32_t>(lv.punch_interval * (0.7 + 0.6 * roll(41)));
     stepping_in_ = false;

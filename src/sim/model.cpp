@@ -213,6 +213,7 @@ void loadParams(Model& m, const std::filesystem::path& path) {
   const std::string scope = f.word(sc, "recovery_scope");
   if (scope != "hand" && scope != "fighter") f.fail(sc, "recovery_scope", "must be hand or fighter, got '" + scope + "'");
   z.recovery_per_fighter = scope == "fighter";
+  z.recovery_power = positive(sc, "recovery_power");
 
   const KvSection& pl = f.section("planner");
   PlannerParams& q = m.planner;
@@ -280,6 +281,8 @@ void loadParams(Model& m, const std::filesystem::path& path) {
     l.strike_gap = positive(s, "strike_gap");
     if (l.strike_gap > l.home_gap) f.fail(s, "strike_gap", "must be at most home_gap (it steps in to strike)");
     l.counter_wait = count(s, "counter_wait", 0, 3000);
+    l.strike_cover = f.number(s, "strike_cover");
+    if (l.strike_cover < 0 || l.strike_cover > 1) f.fail(s, "strike_cover", "must be in [0, 1]");
   }
   f.rejectUnused();
 }
@@ -402,6 +405,7 @@ void writeSimulation(const Model& m, ByteWriter& w) {
   for (double v : {score.hit_speed_min, score.hit_speed_full, score.contact_distance, score.separation_distance}) w.f64(v);
   for (int v : {score.points_min, score.points_max, score.points_to_win, score.recovery_frames}) w.i32(v);
   w.u8(score.recovery_per_fighter ? 1 : 0);
+  w.f64(score.recovery_power);
 }
 
 void writeControl(const Model& m, ByteWriter& w) {
@@ -432,6 +436,7 @@ void writeControl(const Model& m, ByteWriter& w) {
     w.f64(l.home_gap);
     w.f64(l.strike_gap);
     w.i32(l.counter_wait);
+    w.f64(l.strike_cover);
   }
 }
 

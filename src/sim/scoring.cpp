@@ -15,7 +15,7 @@ int hitPoints(const ScoreParams& rules, double speed) {
 int hitPoints(const ScoreParams& rules, double speed, int frames_since_last) {
   const int full = hitPoints(rules, speed);
   if (full == 0 || rules.recovery_frames <= 0 || frames_since_last < 0 || frames_since_last >= rules.recovery_frames) return full;
-  const double share = static_cast<double>(frames_since_last) / rules.recovery_frames;
+  const double share = std::pow(static_cast<double>(frames_since_last) / rules.recovery_frames, rules.recovery_power);
   return std::max(rules.points_min, static_cast<int>(std::lround(full * share)));
 }
 

@@ -131,6 +131,36 @@ TEST_CASE("the AI commander waits at home for the opponent to throw, then counte
   CHECK(tasks[0].kind != TaskKind::Punch);
 }
 
+TEST_CASE("the AI commander strikes with one hand and covers with the other (strike_cover)", "[ai]") {
+  Model m = test::builtinModel();
+  for (auto& level : m.ai) level.cover_chance = 0.0, level.block_chance = 0.0, level.counter_wait = 0;
+  for (double chance : {0.0, 1.0}) {
+    INFO("strike_cover " << chance);
+    m.ai[2].strike_cover = chance;
+    World w(m);
+    w.load(initialState(m, m.ai[2].strike_gap));  // in reach: it punches at once
+    AiCommander ai(m, 1, 3, 9);
+    FighterTasks tasks{};
+    double rail = 0;
+    ai.decide(w, tasks, rail);
+    const int puncher = tasks[0].kind == TaskKind::Punch ? 0 : 1;
+    REQUIRE(tasks[static_cast<std::size_t>(puncher)].kind == TaskKind::Punch);
+    const Task& other = tasks[static_cast<std::size_t>(1 - puncher)];
+    if (chance == 0.0) {
+      CHECK(other.kind == TaskKind::Null);
+      continue;
+    }
+    // The cover: 20 cm out from its head on the line to the opponent's shoulder facing that hand.
+    REQUIRE(other.kind == TaskKind::Move);
+    const Screen sc = Screen::of(w);
+    const Eigen::Vector3d head = sc.fighters[1].head;
+    const int their_hand = m.hand[static_cast<std::size_t>(puncher)];
+    const auto shoulder = static_cast<std::size_t>(m.bones[static_cast<std::size_t>(m.bones[static_cast<std::size_t>(their_hand)].parent)].parent);
+    const Eigen::Vector3d want = head + 0.2 * (sc.fighters[0].pivot[shoulder] - head).normalized();
+    CHECK((other.position - want).norm() < 1e-9);
+  }
+}
+
 TEST_CASE("the AI commander waits no longer than counter_wait for a counter", "[ai]") {
   Model m = test::builtinModel();
   for (auto& level : m.ai) level.cover_chance = 0.0, level.block_chance = 0.0, level.counter_wait = 12;

@@ -40,6 +40,20 @@ TEST_CASE("a hand still recovering from its last hit scores in proportion to the
   CHECK(hitPoints(r, fast, 1) == r.points_max);
 }
 
+TEST_CASE("with recovery_power 2 quick hits score less in total than one well-timed hit", "[score]") {
+  ScoreParams r = test::builtinModel().score;
+  r.recovery_frames = 60;
+  r.recovery_power = 2;
+  const double fast = r.hit_speed_full;
+  CHECK(hitPoints(r, fast, 60) == r.points_max);  // recovered: full points, as with power 1
+  CHECK(hitPoints(r, fast, -1) == r.points_max);
+  CHECK(hitPoints(r, fast, 30) == 3);             // half recovered: 10 * 0.5^2 = 2.5, rounded
+  CHECK(hitPoints(r, fast, 12) == r.points_min);  // 10 * 0.2^2 = 0.4: the minimum
+  CHECK(5 * hitPoints(r, fast, 12) < hitPoints(r, fast, 60));  // five hits in 60 frames against one
+  r.recovery_power = 1;
+  CHECK(5 * hitPoints(r, fast, 12) == hitPoints(r, fast, 60));  // power 1: volume costs nothing
+}
+
 TEST_CASE("recovery counts from the same hand's last hit, or with recovery_scope = fighter from either hand's", "[score]") {
   ScoreParams r = test::builtinModel().score;
   const std::array<std::int32_t, 2> last{40, 100};  // left hand hit at frame 40, right at 100

@@ -129,11 +129,14 @@ MatchState play(const Model& m, LocalSessionConfig cfg, const std::string& scrip
 }
 
 struct Tally {
-  int points_a = 0, points_b = 0, wins_a = 0, wins_b = 0, draws = 0;
+  int points_a = 0, points_b = 0, wins_a = 0, wins_b = 0, draws = 0, hits_a = 0, hits_b = 0;
   Watch watch;
-  void add(int a, int b) {
+  void add(const FighterState& fa, const FighterState& fb) {
+    const int a = fa.score, b = fb.score;
     points_a += a;
     points_b += b;
+    hits_a += fa.hits;
+    hits_b += fb.hits;
     wins_a += a > b;
     wins_b += b > a;
     draws += a == b;
@@ -161,6 +164,7 @@ int runAiBench(const std::vector<std::string>& args) {
       "matches", po::value<int>()->default_value(2)->value_name("K"), "matches per pair and side (per level with --versus)")(
       "versus", po::value<std::string>()->value_name("PLAYER"), "play each level against a scripted player: spam, steady, turtle or idle")(
       "levels", po::value<std::string>()->default_value("123")->value_name("DIGITS"), "with --versus: the levels to play, e.g. 3 or 23")(
+      "pairs", po::value<std::string>()->default_value("21,32,31")->value_name("LIST"), "round robin: the pairs to play, higher level first, e.g. 32 or 21,31")(
       "threads", po::value<int>()->default_value(0)->value_name("N"), "planner threads (0: all cores)")(
       "json", po::value<std::string>()->value_name("FILE"), "also write the results as JSON");
   app::addDataOption(opts);
@@ -179,6 +183,14 @@ int runAiBench(const std::vector<std::string>& args) {
   for (char c : vm["levels"].as<std::string>()) {
     if (c < '1' || c > '3') throw app::UsageError("--levels takes digits 1 to 3, e.g. 123");
     levels.push_back(c - '0');
+  }
+  std::vector<std::pair<int, int>> pairs;
+  {
+    std::stringstream list(vm["pairs"].as<std::string>());
+    for (std::string p; std::getline(list, p, ',');) {
+      if (p.size() != 2 || p[0] < '1' || p[0] > '3' || p[1] < '1' || p[1] >= p[0]) throw app::UsageError("--pairs takes pairs of levels, higher first, e.g. 21,32,31; got '" + p + "'");
+      pairs.emplace_back(p[0] - '0', p[1] - '0');
+    }
   }
   const Model m = app::loadModelFrom(vm);
   std::ostringstream json;
@@ -201,7 +213,7 @@ int runAiBench(const std::vector<std::string>& args) {
     app::Progress progress("matches", static_cast<std::uint64_t>(total), app::stderrIsTerminal());
     int done = 0;
     std::printf("ai versus %s: %d frames per match, %d matches per level (the scripted player is the first fighter)\n", versus.c_str(), frames, matches);
-    std::printf("%6s %10s %10s %8s %8s %8s  %s\n", "level", "points ai", "points " , "ai wins", "pl wins", "draws", "result");
+    std::printf("%6s %10s %10s %8s %8s %8s %8s %8s  %s\n", "level", "points ai", "points pl", "hits ai", "hits pl", "ai wins", "pl wins", "draws", "result");
     json << ", \"versus\": \"" << versus << "\", \"levels\": [";
     for (std::size_t li = 0; li < levels.size(); ++li) {
       const int lv = levels[li];
@@ -212,16 +224,16 @@ int runAiBench(const std::vector<std::string>& args) {
         cfg.ai_level = lv;
         Watch w;
         const MatchState s = play(m, cfg, versus, frames, w);
-        t.add(s.fighters[1].score, s.fighters[0].score);
+        t.add(s.fighters[1], s.fighters[0]);
         seen[static_cast<std::size_t>(lv - 1)] += w.seen[1];
         stopped[static_cast<std::size_t>(lv - 1)] += w.stopped[1];
         merge(t.watch, w);
         progress.update(static_cast<std::uint64_t>(++done));
       }
       const char* result = t.points_a > t.points_b ? "AI ahead" : t.points_a < t.points_b ? "player ahead" : "even";
-      std::printf("%6d %10d %10d %8d %8d %8d  %s\n", lv, t.points_a, t.points_b, t.wins_a, t.wins_b, t.draws, result);
+      std::printf("%6d %10d %10d %8d %8d %8d %8d %8d  %s\n", lv, t.points_a, t.points_b, t.hits_a, t.hits_b, t.wins_a, t.wins_b, t.draws, result);
       merge(all, t.watch);
-      json << (li ? ", " : "") << "{\"level\": " << lv << ", \"points_ai\": " << t.points_a << ", \"points_player\": " << t.points_b << ", \"wins_ai\": " << t.wins_a
+      json << (li ? ", " : "") << "{\"level\": " << lv << ", \"points_ai\": " << t.points_a << ", \"points_player\": " << t.points_b << ", \"hits_ai\": " << t.hits_a << ", \"hits_player\": " << t.hits_b << ", \"wins_ai\": " << t.wins_a
            << ", \"wins_player\": " << t.wins_b << ", \"draws\": " << t.draws << ", \"seen\": " << seen[static_cast<std::size_t>(lv - 1)]
            << ", \"stopped\": " << stopped[static_cast<std::size_t>(lv - 1)] << "}";
     }
@@ -229,19 +241,19 @@ int runAiBench(const std::vector<std::string>& args) {
     json << "]";
     for (int lv : levels) level_line(lv);
   } else {
-    const std::pair<int, int> pairs[] = {{2, 1}, {3, 2}, {3, 1}};
-    const int total = 3 * 2 * matches;
+    const int total = static_cast<int>(pairs.size()) * 2 * matches;
     app::Progress progress("matches", static_cast<std::uint64_t>(total), app::stderrIsTerminal());
     int done = 0;
     std::printf("ai round robin: %d frames per match, %d matches per pair and side\n", frames, matches);
-    std::printf("%7s %7s %12s %12s %8s %8s %8s\n", "higher", "lower", "points hi", "points lo", "hi wins", "lo wins", "draws");
+    std::printf("%7s %7s %12s %12s %8s %8s %8s %8s %8s\n", "higher", "lower", "points hi", "points lo", "hits hi", "hits lo", "hi wins", "lo wins", "draws");
     json << ", \"pairs\": [";
-    for (std::size_t pi = 0; pi < 3; ++pi) {
+    for (std::size_t pi = 0; pi < pairs.size(); ++pi) {
       const auto [hi, lo] = pairs[pi];
+      const std::uint64_t pair_seed = hi == 2 ? 0 : lo == 2 ? 1 : 2;  // the seeds of the full round robin's order 21, 32, 31
       Tally t;
       for (int side = 0; side < 2; ++side)
         for (int k = 0; k < matches; ++k) {
-          LocalSessionConfig cfg = base(100 + static_cast<std::uint64_t>(k) * 7 + pi * 1000 + static_cast<std::uint64_t>(side) * 31);
+          LocalSessionConfig cfg = base(100 + static_cast<std::uint64_t>(k) * 7 + pair_seed * 1000 + static_cast<std::uint64_t>(side) * 31);
           cfg.player_is_ai = true;
           cfg.local_fighter = 0;
           cfg.ai_level = side == 0 ? hi : lo;
@@ -249,7 +261,7 @@ int runAiBench(const std::vector<std::string>& args) {
           Watch w;
           const MatchState s = play(m, cfg, "", frames, w);
           const auto us = static_cast<std::size_t>(side);
-          t.add(s.fighters[us].score, s.fighters[1 - us].score);
+          t.add(s.fighters[us], s.fighters[1 - us]);
           for (int f = 0; f < 2; ++f) {
             const int lv = f == 0 ? cfg.ai_level : cfg.ai_level_second;
             seen[static_cast<std::size_t>(lv - 1)] += w.seen[static_cast<std::size_t>(f)];
@@ -258,9 +270,9 @@ int runAiBench(const std::vector<std::string>& args) {
           merge(t.watch, w);
           progress.update(static_cast<std::uint64_t>(++done));
         }
-      std::printf("%7d %7d %12d %12d %8d %8d %8d\n", hi, lo, t.points_a, t.points_b, t.wins_a, t.wins_b, t.draws);
+      std::printf("%7d %7d %12d %12d %8d %8d %8d %8d %8d\n", hi, lo, t.points_a, t.points_b, t.hits_a, t.hits_b, t.wins_a, t.wins_b, t.draws);
       merge(all, t.watch);
-      json << (pi ? ", " : "") << "{\"higher\": " << hi << ", \"lower\": " << lo << ", \"points_higher\": " << t.points_a << ", \"points_lower\": " << t.points_b
+      json << (pi ? ", " : "") << "{\"higher\": " << hi << ", \"lower\": " << lo << ", \"points_higher\": " << t.points_a << ", \"points_lower\": " << t.points_b << ", \"hits_higher\": " << t.hits_a << ", \"hits_lower\": " << t.hits_b
            << ", \"wins_higher\": " << t.wins_a << ", \"wins_lower\": " << t.wins_b << ", \"draws\": " << t.draws << "}";
     }
     progress.finish();

@@ -69,6 +69,7 @@ class AiCommander {
   int next_hand_ = 1;
   std::int64_t due_since_ = -1;  // frame its attack fell due (counter_wait counts from it), -1 not due
   int counter_hand_ = -1;        // the hand its step in counters with, -1 none
+  bool strike_cover_ = false;    // this attack: the free hand covers while the other strikes
   int seen_count_ = 0, block_count_ = 0;
 };
 

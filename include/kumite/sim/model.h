@@ -107,6 +107,7 @@ struct ScoreParams {
   double separation_distance = 0;  ///< m: farther than this, the hand has separated
   int recovery_frames = 0;         ///< a hit this many frames or fewer after the previous one scores in proportion (0: off)
   bool recovery_per_fighter = false;  ///< recovery counts from the fighter's last hit with either hand (false: the same hand's)
+  double recovery_power = 1;          ///< a recovering hit scores points * (frames since / recovery_frames)^recovery_power
 };
 
 /// The planner's own settings: what the paper leaves undefined, chosen and documented in
@@ -158,6 +159,7 @@ struct AiLevel {
   double home_gap = 0.9;     ///< m between the pelvises it holds between attacks
   double strike_gap = 0.76;  ///< m between the pelvises it steps in to when it strikes
   int counter_wait = 0;      ///< frames it waits at home for the opponent to throw before it attacks anyway (0: attacks when due)
+  double strike_cover = 0;   ///< probability that, per attack, its free hand covers while the other strikes
 };
 
 /// Everything constant about a match: character, rail and parameters.

@@ -14,8 +14,9 @@ int hitPoints(const ScoreParams& rules, double speed);
 
 /// Points for a hit closing at `speed` by a hand whose previous scoring hit was
 /// `frames_since_last` frames ago (negative: none): hitPoints(speed), scaled by
-/// frames_since_last / recovery_frames while the hand is still recovering (at least
-/// points_min). Timing over volume: a hand hitting again at once scores little.
+/// (frames_since_last / recovery_frames)^recovery_power while the hand is still recovering
+/// (at least points_min). Timing over volume: a hand hitting again at once scores little,
+/// and with a power above 1 quick hits score less in total than one well-timed hit.
 int hitPoints(const ScoreParams& rules, double speed, int frames_since_last);
 
 /// The frame hand `hand`'s recovery counts from, given its fighter's last scoring hit per
