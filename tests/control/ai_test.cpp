@@ -72,7 +72,7 @@ TEST_CASE("the AI commander holds its home range between attacks and steps out a
 
 TEST_CASE("the AI commander blocks a fist it sees coming, after its reaction time", "[ai]") {
   Model m = test::builtinModel();
-  for (auto& level : m.ai) level.cover_chance = 0.0, level.block_chance = 1.0;  // a Move here is a block
+  for (auto& level : m.ai) level.cover_chance = 0.0, level.strike_cover = 0.0, level.block_chance = 1.0;  // a Move here is a block
   World w(m);
   w.load(initialState(m, 0.76));
   for (int level : {1, 2, 3}) {
@@ -181,7 +181,7 @@ TEST_CASE("the AI commander waits no longer than counter_wait for a counter", "[
 
 TEST_CASE("the AI commander ignores fists that are slow or fly elsewhere", "[ai]") {
   Model m = test::builtinModel();
-  for (auto& level : m.ai) level.cover_chance = 0.0, level.block_chance = 1.0;
+  for (auto& level : m.ai) level.cover_chance = 0.0, level.strike_cover = 0.0, level.block_chance = 1.0;  // a Move here is a block
   World w(m);
   w.load(initialState(m, 0.76));
   AiCommander ai(m, 1, 3, 9);
@@ -256,7 +256,7 @@ TEST_CASE("the AI commander holds a cover on the opponent's punch lines between 
   CHECK(tasks[0].kind == TaskKind::Punch);
 
   // With no chance of covering, the free hands stay free.
-  for (auto& level : m.ai) level.cover_chance = 0.0;
+  for (auto& level : m.ai) level.cover_chance = 0.0, level.strike_cover = 0.0;
   AiCommander idle(m, 1, 3, 5);
   FighterTasks none{};
   idle.decide(w, none, rail);
