@@ -104,6 +104,8 @@ TEST_CASE("a broken data file is refused naming the file, the field and the prob
       {"params.kv", "\nrollouts = fast", "\nrollouts = turbo", "planner.rollouts", "no [rollouts turbo] section"},
       {"params.kv", "[rollouts baseline]", "[rollouts]", "params.kv", "needs a name"},
       {"params.kv", "cover_chance = 0.6", "cover_chance = 1.5", "ai.level3.cover_chance", "must be in [0, 1]"},
+      {"params.kv", "recovery_power = 2", "recovery_power = 0", "score.recovery_power", "must be > 0"},
+      {"params.kv", "strike_cover = 1", "strike_cover = 1.5", "ai.level3.strike_cover", "must be in [0, 1]"},
   };
   for (const Case& c : cases) {
     const std::string msg = loadWithEdit(c.file, c.from, c.to);

@@ -28,6 +28,7 @@ TEST_CASE("hitPoints is 0 below the threshold, rises with speed and is capped", 
 TEST_CASE("a hand still recovering from its last hit scores in proportion to the time it had", "[score]") {
   ScoreParams r = test::builtinModel().score;
   r.recovery_frames = 60;
+  r.recovery_power = 1;  // in proportion (the default, 2, is tested below)
   const double fast = r.hit_speed_full;
   CHECK(hitPoints(r, fast, -1) == r.points_max);   // its first hit
   CHECK(hitPoints(r, fast, 60) == r.points_max);   // recovered
