@@ -72,7 +72,7 @@ TEST_CASE("the AI commander holds its home range between attacks and steps out a
 
 TEST_CASE("the AI commander blocks a fist it sees coming, after its reaction time", "[ai]") {
   Model m = test::builtinModel();
-  for (auto& level : m.ai) level.cover_chance = 0.0, level.block_chance = 1.0;  // a Move here is a block
+  for (auto& level : m.ai) level.cover_chance = 0.0, level.strike_cover = 0.0, level.block_chance = 1.0;  // a Move here is a block
   World w(m);
   w.load(initialState(m, 0.76));
   for (int level : {1, 2, 3}) {
@@ -131,6 +131,36 @@ TEST_CASE("the AI commander waits at home for the opponent to throw, then counte
   CHECK(tasks[0].kind != TaskKind::Punch);
 }
 
+TEST_CASE("the AI commander strikes with one hand and covers with the other (strike_cover)", "[ai]") {
+  Model m = test::builtinModel();
+  for (auto& level : m.ai) level.cover_chance = 0.0, level.block_chance = 0.0, level.counter_wait = 0;
+  for (double chance : {0.0, 1.0}) {
+    INFO("strike_cover " << chance);
+    m.ai[2].strike_cover = chance;
+    World w(m);
+    w.load(initialState(m, m.ai[2].strike_gap));  // in reach: it punches at once
+    AiCommander ai(m, 1, 3, 9);
+    FighterTasks tasks{};
+    double rail = 0;
+    ai.decide(w, tasks, rail);
+    const int puncher = tasks[0].kind == TaskKind::Punch ? 0 : 1;
+    REQUIRE(tasks[static_cast<std::size_t>(puncher)].kind == TaskKind::Punch);
+    const Task& other = tasks[static_cast<std::size_t>(1 - puncher)];
+    if (chance == 0.0) {
+      CHECK(other.kind == TaskKind::Null);
+      continue;
+    }
+    // The cover: 20 cm out from its head on the line to the opponent's shoulder facing that hand.
+    REQUIRE(other.kind == TaskKind::Move);
+    const Screen sc = Screen::of(w);
+    const Eigen::Vector3d head = sc.fighters[1].head;
+    const int their_hand = m.hand[static_cast<std::size_t>(puncher)];
+    const auto shoulder = static_cast<std::size_t>(m.bones[static_cast<std::size_t>(m.bones[static_cast<std::size_t>(their_hand)].parent)].parent);
+    const Eigen::Vector3d want = head + 0.2 * (sc.fighters[0].pivot[shoulder] - head).normalized();
+    CHECK((other.position - want).norm() < 1e-9);
+  }
+}
+
 TEST_CASE("the AI commander waits no longer than counter_wait for a counter", "[ai]") {
   Model m = test::builtinModel();
   for (auto& level : m.ai) level.cover_chance = 0.0, level.block_chance = 0.0, level.counter_wait = 12;
@@ -151,7 +181,7 @@ TEST_CASE("the AI commander waits no longer than counter_wait for a counter", "[
 
 TEST_CASE("the AI commander ignores fists that are slow or fly elsewhere", "[ai]") {
   Model m = test::builtinModel();
-  for (auto& level : m.ai) level.cover_chance = 0.0, level.block_chance = 1.0;
+  for (auto& level : m.ai) level.cover_chance = 0.0, level.strike_cover = 0.0, level.block_chance = 1.0;  // a Move here is a block
   World w(m);
   w.load(initialState(m, 0.76));
   AiCommander ai(m, 1, 3, 9);
@@ -226,7 +256,7 @@ TEST_CASE("the AI commander holds a cover on the opponent's punch lines between 
   CHECK(tasks[0].kind == TaskKind::Punch);
 
   // With no chance of covering, the free hands stay free.
-  for (auto& level : m.ai) level.cover_chance = 0.0;
+  for (auto& level : m.ai) level.cover_chance = 0.0, level.strike_cover = 0.0;
   AiCommander idle(m, 1, 3, 5);
   FighterTasks none{};
   idle.decide(w, none, rail);
