@@ -13,6 +13,7 @@ add_executable(sim_tests
   sim/determinism_test.cpp
   sim/joint_space_test.cpp
   sim/match_state_test.cpp
+  sim/arm_hit_test.cpp
   sim/model_test.cpp
   sim/scoring_test.cpp
   sim/track_test.cpp

@@ -2,6 +2,7 @@ add_library(kumite_sim STATIC
   action.cpp
   action_bytes.cpp
   actuators.cpp
+  arm_hits.cpp
   joint_space.cpp
   bytes.cpp
   data_dir.cpp

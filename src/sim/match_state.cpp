@@ -58,6 +58,7 @@ std::vector<std::uint8_t> MatchState::toBytes(const Model& model) const {
     }
     w.i32(f.score);
     w.u16(f.hits);
+    for (std::int32_t u : f.arm_weak_until) w.i32(u);
   }
   return w.take();
 }
@@ -66,7 +67,8 @@ MatchState MatchState::fromBytes(std::span<const std::uint8_t> bytes, const Mode
   ByteReader r(bytes, "match state");
   if (r.u32() != kMagic) r.fail("not a match state (bad magic)");
   const auto version = r.u16();
-  if (version != kVersion) r.fail("version " + std::to_string(version) + ", this build reads version " + std::to_string(kVersion));
+  if (version != kVersion) r.fail("state version " + std::to_string(version) + ", this build reads " + std::to_string(kVersion) +
+           (version < kVersion ? " (written by an older build of Kumite)" : " (written by a newer build of Kumite)"));
   if (r.u64() != model.simulationHash()) r.fail("written for a different character model or parameters (model hash mismatch)");
   MatchState s;
   s.frame = r.u32();
@@ -111,6 +113,7 @@ MatchState MatchState::fromBytes(std::span<const std::uint8_t> bytes, const Mode
     f.score = r.i32();
     if (f.score < 0) r.fail("negative score");
     f.hits = r.u16();
+    for (auto& u : f.arm_weak_until) u = r.i32();
   }
   r.expectEnd();
   validateState(s, model, "match state");  // every field's range (state_validation.h)

@@ -152,7 +152,7 @@ void loadCharacter(Model& m, const std::filesystem::path& path) {
 void loadParams(Model& m, const std::filesystem::path& path) {
   const KvFile f = KvFile::read(path);
   for (const auto& s : f.sections())
-    if (!s.type.empty() && s.type != "paper" && s.type != "physics" && s.type != "score" && s.type != "planner" && s.type != "ai" && s.type != "rollouts")
+    if (!s.type.empty() && s.type != "paper" && s.type != "physics" && s.type != "score" && s.type != "arm_hit" && s.type != "planner" && s.type != "ai" && s.type != "rollouts")
       throw DataError(path.string(), s.line, "", "unknown section [" + s.type + "]");
   const KvSection& p = f.section("paper");
   auto positive = [&](const KvSection& s, const char* key) {
@@ -213,6 +213,13 @@ void loadParams(Model& m, const std::filesystem::path& path) {
   const std::string scope = f.word(sc, "recovery_scope");
   if (scope != "hand" && scope != "fighter") f.fail(sc, "recovery_scope", "must be hand or fighter, got '" + scope + "'");
   z.recovery_per_fighter = scope == "fighter";
+
+  const KvSection& ah = f.section("arm_hit");
+  ArmHitParams& arm = m.arm_hit;
+  arm.speed_min = positive(ah, "hit_speed_min");
+  arm.torque_factor = f.number(ah, "torque_factor");
+  if (!(arm.torque_factor >= 0 && arm.torque_factor <= 1)) f.fail(ah, "torque_factor", "must be in [0, 1]");
+  arm.frames = count(ah, "weak_frames", 0, 3000);
 
   const KvSection& pl = f.section("planner");
   PlannerParams& q = m.planner;
@@ -402,6 +409,9 @@ void writeSimulation(const Model& m, ByteWriter& w) {
   for (double v : {score.hit_speed_min, score.hit_speed_full, score.contact_distance, score.separation_distance}) w.f64(v);
   for (int v : {score.points_min, score.points_max, score.points_to_win, score.recovery_frames}) w.i32(v);
   w.u8(score.recovery_per_fighter ? 1 : 0);
+  w.f64(m.arm_hit.speed_min);
+  w.f64(m.arm_hit.torque_factor);
+  w.i32(m.arm_hit.frames);
 }
 
 void writeControl(const Model& m, ByteWriter& w) {

@@ -149,6 +149,11 @@ void walkState(MatchState& s, const Model* model, F&& f) {
     }
     add(k + "score", p + "score", fi, "", "score", "points", &fs.score);
     add(k + "hits", p + "hits", fi, "", "hits", "", &fs.hits);
+    for (std::size_t a = 0; a < 2; ++a) {
+      const std::string part = a == 0 ? "left_arm" : "right_arm";
+      add(k + part + ".weak_until", p + "arm_weak_until[" + std::to_string(a) + "]", fi, part, "weak until frame", "",
+          &fs.arm_weak_until[a]);
+    }
   }
 }
 

@@ -68,6 +68,9 @@ void validateState(const MatchState& s, const Model& model, const std::string& w
       within(f, 0, model.score.points_to_win + hit_max, "points");
     } else if (q == "hits") {
       within(f, 0, hit_max * (static_cast<double>(s.frame) + 1), "");
+    } else if (q == "weak until frame") {
+      // Set during a frame to at most that frame + 1 + weak_frames (arm_hits.h).
+      within(f, 0, static_cast<double>(s.frame) + model.arm_hit.frames, "");
     }
   }
   // Unit quaternions: the components were checked one by one above, the norm here.

@@ -24,6 +24,7 @@
 
 #include "actuators.h"
 #include "joint_space.h"
+#include "kumite/sim/arm_hits.h"
 #include "kumite/sim/scoring.h"
 
 namespace kumite {
@@ -77,10 +78,17 @@ struct World::Impl {
   FighterState coords_scratch;  // a track entry on its way into or out of Bullet
 
   bool needed_pairs_only;
+  // The bones that take arm hits (upper arms, forearms), and their velocities at the start
+  // of the substep per fighter (scratch, in the order of arm_bones).
+  std::vector<int> arm_bones;
+  std::array<std::vector<BodyVel>, 2> arm_pre;
 
   Impl(const Model& m, const WorldDef& def)
       : model(m), joint_space{detail::JointSpace(m), detail::JointSpace(m)}, frames(m.bones.size()), drives(m.bones.size()),
         track_fighter(def.track_fighter), needed_pairs_only(def.needed_pairs_only) {
+    for (int i = 0; i < static_cast<int>(m.bones.size()); ++i)
+      if (takesArmHits(m, i)) arm_bones.push_back(i);
+    for (auto& p : arm_pre) p.resize(arm_bones.size());
     world.setGravity(btVector3(0, 0, m.physics.gravity));
     world.getSolverInfo().m_numIterations = m.physics.solver_iterations;
     world.getSolverInfo().m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
@@ -338,6 +346,8 @@ struct World::Impl {
       } else {
         drives[i] = detail::hingeDrive(b, model.physics, mb.getJointPos(link), mb.getJointVel(link), a.targetRadians(b.first_dof), h);
       }
+      // A weakened arm's muscles give less (arm_hits.h); the joint limits stay as they are.
+      if (b.joint != JointType::Rail) drives[i].muscle_max *= torqueScale(model, book.fighters[fi], link, book.frame);
     }
     detail::JointSpace& js = joint_space[fi];
     const detail::CoordVector& tau = js.solve(drives);
@@ -401,6 +411,53 @@ struct World::Impl {
     if (bone == model.hand[0]) return 0;
     if (bone == model.hand[1]) return 1;
     return -1;
+  }
+
+  // The velocities of the bones that take arm hits, before a substep, from the last
+  // computeLinkVelocities(f).
+  void recordArmVelocities(int f) {
+    auto& p = arm_pre[static_cast<std::size_t>(f)];
+    for (std::size_t i = 0; i < arm_bones.size(); ++i) p[i] = linkVelocity(f, arm_bones[i]);
+  }
+
+  // After a substep: a hand of one fighter touching an upper arm or forearm of the other,
+  // closing at ArmHitParams::speed_min or faster, weakens that arm (arm_hits.h). No points,
+  // no events: the state's arm_weak_until is the whole effect. `pre` as in scoreContacts.
+  void weakenHitArms(const std::array<std::array<BodyVel, 4>, 2>& pre) {
+    if (model.arm_hit.frames <= 0) return;
+    const int nm = dispatcher.getNumManifolds();
+    for (int m = 0; m < nm; ++m) {
+      const btPersistentManifold* man = dispatcher.getManifoldByIndexInternal(m);
+      int f0, b0, f1, b1;
+      decode(man->getBody0(), f0, b0);
+      decode(man->getBody1(), f1, b1);
+      if (f0 == f1) continue;
+      // Orient as (hand of f, arm bone of the other).
+      bool hand_is_0 = true;
+      int f = f0, hb = b0, ab = b1;
+      if (handOf(b0) < 0 || !takesArmHits(model, b1)) {
+        hand_is_0 = false;
+        f = f1;
+        hb = b1;
+        ab = b0;
+      }
+      const int hand = handOf(hb);
+      if (hand < 0 || !takesArmHits(model, ab)) continue;
+      const auto slot = static_cast<std::size_t>(std::find(arm_bones.begin(), arm_bones.end(), ab) - arm_bones.begin());
+      const BodyVel& vh = pre[static_cast<std::size_t>(f)][static_cast<std::size_t>(hand)];
+      const BodyVel& va = arm_pre[static_cast<std::size_t>(1 - f)][slot];
+      double closing = 0;
+      for (int p = 0; p < man->getNumContacts(); ++p) {
+        const btManifoldPoint& pt = man->getContactPoint(p);
+        if (pt.getDistance() > model.score.contact_distance) continue;
+        const Eigen::Vector3d point = eig(hand_is_0 ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
+        const Eigen::Vector3d v_hand = vh.linear + vh.angular.cross(point - vh.com);
+        const Eigen::Vector3d v_arm = va.linear + va.angular.cross(point - va.com);
+        const Eigen::Vector3d towards_arm = hand_is_0 ? -eig(pt.m_normalWorldOnB) : eig(pt.m_normalWorldOnB);
+        closing = std::max(closing, (v_hand - v_arm).dot(towards_arm));
+      }
+      if (hardArmHit(model.arm_hit, closing)) weakenArm(model.arm_hit, book.fighters[static_cast<std::size_t>(1 - f)], armOf(model, ab), book.frame);
+    }
   }
 
   // After a substep: start and end hand contacts, score hits. `pre` holds each fighter's
@@ -523,11 +580,13 @@ FrameEvents World::step(const Action& a, const Action& b) {
       p[1] = w.linkVelocity(f, model_.hand[1]);
       p[2] = w.linkVelocity(f, model_.head);
       p[3] = w.linkVelocity(f, model_.torso);
+      w.recordArmVelocities(f);
     }
     if (tf != 0) w.applyActuators(0, a, h);
     if (tf != 1) w.applyActuators(1, b, h);
     w.world.stepSimulation(h, 0, h);
     w.scoreContacts(pre, ev);
+    w.weakenHitArms(pre);
     if (w.recording >= 0) w.recordEntry(w.recording);
   }
   if (tf >= 0) w.followEntry(n);

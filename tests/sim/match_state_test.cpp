@@ -24,6 +24,7 @@ MatchState busyState() {
   s.fighters[1].hands[1].last_hit_frame = 42;
   s.fighters[1].hands[1].last_hit_points = 7;
   s.fighters[1].hands[1].last_hit_target = HitTarget::Head;
+  s.fighters[0].arm_weak_until[1] = static_cast<std::int32_t>(s.frame) + 3;
   return s;
 }
 
@@ -71,6 +72,8 @@ TEST_CASE("changing any single field of a state changes its hash", "[state]") {
     }
     edits.push_back({p + "score", [f](MatchState& s) { s.fighters[f].score += 1; }});
     edits.push_back({p + "hits", [f](MatchState& s) { s.fighters[f].hits += 1; }});
+    for (std::size_t a = 0; a < 2; ++a)
+      edits.push_back({p + "arm_weak_until[" + std::to_string(a) + "]", [f, a](MatchState& s) { s.fighters[f].arm_weak_until[a] += 1; }});
   }
   for (const auto& [name, edit] : edits) {
     MatchState s = base;
@@ -122,6 +125,11 @@ TEST_CASE("wrong magic, version or model hash is refused with the reason", "[sta
   bad = bytes;
   bad[4] = static_cast<std::uint8_t>(MatchState::kVersion + 1);
   CHECK_THROWS_WITH(MatchState::fromBytes(bad, m), Catch::Contains("version"));
+  // A state of the layout before arm hits (version 1) names both versions.
+  bad = bytes;
+  bad[4] = 1;
+  CHECK_THROWS_WITH(MatchState::fromBytes(bad, m),
+                    Catch::Contains("state version 1, this build reads " + std::to_string(MatchState::kVersion)) && Catch::Contains("older build"));
   bad = bytes;
   bad[6] ^= 0x10;
   CHECK_THROWS_WITH(MatchState::fromBytes(bad, m), Catch::Contains("model hash"));

@@ -104,6 +104,8 @@ TEST_CASE("a broken data file is refused naming the file, the field and the prob
       {"params.kv", "\nrollouts = fast", "\nrollouts = turbo", "planner.rollouts", "no [rollouts turbo] section"},
       {"params.kv", "[rollouts baseline]", "[rollouts]", "params.kv", "needs a name"},
       {"params.kv", "cover_chance = 0.6", "cover_chance = 1.5", "ai.level3.cover_chance", "must be in [0, 1]"},
+      {"params.kv", "torque_factor = 0.35", "torque_factor = 1.5", "arm_hit.torque_factor", "must be in [0, 1]"},
+      {"params.kv", "weak_frames = 45", "weak_frames = -1", "arm_hit.weak_frames", "must be in [0, 3000]"},
   };
   for (const Case& c : cases) {
     const std::string msg = loadWithEdit(c.file, c.from, c.to);

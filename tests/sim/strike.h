@@ -22,11 +22,12 @@ inline std::array<double, kActuatedDof> armsDown(const Model& m) {
   return t;
 }
 
-/// A state in which fighter 0's right hand is `gap` metres from fighter 1's `target`
-/// (head or chest), arm straight and aimed at its centre, fighter 0 moving in at `speed`.
-inline MatchState strikeState(const Model& m, HitTarget target, double speed, double gap = 0.03) {
+/// A state in which fighter 0's right hand is `gap` metres from fighter 1's bone
+/// `target_bone` (fighter 1 in `defender`'s pose), arm straight and aimed at its centre,
+/// fighter 0 moving in at `speed`.
+inline MatchState strikeBoneState(const Model& m, int target_bone, double speed, double gap,
+                                  const std::array<double, kActuatedDof>& defender) {
   const int shoulder = m.boneIndex("upper_arm_r");
-  const int target_bone = target == HitTarget::Head ? m.head : m.torso;
   const Bone& hand = m.bones[static_cast<std::size_t>(m.hand[1])];
   const double r_target = m.bones[static_cast<std::size_t>(target_bone)].radius;
   double distance = 0.9;
@@ -34,7 +35,7 @@ inline MatchState strikeState(const Model& m, HitTarget target, double speed, do
   World w(m);
   for (int iter = 0; iter < 8; ++iter) {
     s = initialState(m, distance);
-    setFighterPose(m, s.fighters[1], armsDown(m));
+    setFighterPose(m, s.fighters[1], defender);
     auto pose = armsDown(m);
     setFighterPose(m, s.fighters[0], pose);
     w.load(s);
@@ -57,6 +58,11 @@ inline MatchState strikeState(const Model& m, HitTarget target, double speed, do
   s.fighters[0].rail_vel = speed;
   s.fighters[0].action.rail = Action::kRailScale;
   return s;
+}
+
+/// strikeBoneState on fighter 1's head or chest.
+inline MatchState strikeState(const Model& m, HitTarget target, double speed, double gap = 0.03) {
+  return strikeBoneState(m, target == HitTarget::Head ? m.head : m.torso, speed, gap, armsDown(m));
 }
 
 /// Steps up to `frames` frames with both fighters holding their state's action; returns all hits.

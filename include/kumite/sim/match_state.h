@@ -40,6 +40,9 @@ struct FighterState {
   std::vector<double> joint_vel;  ///< kActuatedDof values: ball angular velocity in the child frame, hinge rate
   Action action;                  ///< the action applied in the last frame (actuator targets)
   std::array<HandState, 2> hands; ///< [0] left, [1] right
+  /// Per arm ([0] left, [1] right): the first frame at which the arm has its full torque
+  /// again after a hard hit on it (arm_hits.h); frames before it are stepped weakened. 0: never hit.
+  std::array<std::int32_t, 2> arm_weak_until{0, 0};
   std::int32_t score = 0;
   std::uint16_t hits = 0;  ///< scoring hits so far
 
@@ -48,8 +51,8 @@ struct FighterState {
 
 /// The whole match at the start of frame `frame`.
 struct MatchState {
-  /// Version of the byte layout; bump it whenever the layout changes.
-  static constexpr std::uint16_t kVersion = 1;
+  /// Version of the byte layout; bump it whenever the layout changes. 2: arm_weak_until.
+  static constexpr std::uint16_t kVersion = 2;
 
   std::uint32_t frame = 0;
   double start_distance = 1.0;  ///< m between the pelvises at rail position 0

@@ -109,6 +109,14 @@ struct ScoreParams {
   bool recovery_per_fighter = false;  ///< recovery counts from the fighter's last hit with either hand (false: the same hand's)
 };
 
+/// Hits on arms (ours, from the paper's "Further suggestions"): a hard hit on an upper arm or
+/// forearm weakens that whole arm (shoulder, elbow and wrist) for a while. No points.
+struct ArmHitParams {
+  double speed_min = 0;      ///< m/s closing speed of the opponent's hand at which an arm hit is hard
+  double torque_factor = 1;  ///< the weakened arm's torque limits are multiplied by this
+  int frames = 0;            ///< frames the arm stays weakened after the hit (0: the rule is off)
+};
+
 /// The planner's own settings: what the paper leaves undefined, chosen and documented in
 /// data/params.kv [planner].
 struct PlannerParams {
@@ -167,6 +175,7 @@ struct Model {
   PaperParams paper;
   PhysicsParams physics;
   ScoreParams score;
+  ArmHitParams arm_hit;
   PlannerParams planner;
   std::array<AiLevel, 3> ai;  ///< AI levels 1, 2, 3
   std::vector<RolloutConfig> rollout_configs;  ///< every [rollouts NAME] section, in file order

@@ -1,0 +1,157 @@
+// The arm-hit rule: a hard hit of a hand on an upper arm or forearm weakens that arm's
+// torque limits for [arm_hit] weak_frames frames, then they come back; a soft hit does
+// nothing; arm hits never score.
+
+#include <catch2/catch.hpp>
+
+#include "../support.h"
+#include "kumite/sim/arm_hits.h"
+#include "kumite/sim/world.h"
+#include "strike.h"
+
+using namespace kumite;
+
+namespace {
+
+int bone(const Model& m, const char* name) { return m.boneIndex(name); }
+
+// From the guard at frame 10, fighter 1's left arm weakened until `until`, both fighters
+// swing the left shoulder forward as hard as it goes for `frames` frames. Returns the state after.
+MatchState swingLeftShoulder(const Model& m, std::int32_t until, int frames) {
+  MatchState s = initialState(m);
+  s.frame = 10;
+  s.fighters[1].arm_weak_until[0] = until;
+  World w(m);
+  w.load(s);
+  auto targets = m.guardTargets();
+  const Bone& sh = m.bones[static_cast<std::size_t>(bone(m, "upper_arm_l"))];
+  targets[static_cast<std::size_t>(sh.first_dof + 1)] = sh.lower[1];  // raise the arm forward, far past where it is
+  const Action a = Action::fromTargets(targets, 0.0);
+  for (int i = 0; i < frames; ++i) w.step(a, a);
+  return w.save();
+}
+
+}  // namespace
+
+TEST_CASE("arm hits: only upper arms and forearms take them, each belongs to its side", "[arm_hit]") {
+  const Model& m = test::builtinModel();
+  CHECK(armOf(m, bone(m, "upper_arm_l")) == 0);
+  CHECK(armOf(m, bone(m, "forearm_l")) == 0);
+  CHECK(armOf(m, bone(m, "hand_l")) == 0);
+  CHECK(armOf(m, bone(m, "forearm_r")) == 1);
+  CHECK(armOf(m, m.torso) == -1);
+  CHECK(armOf(m, m.head) == -1);
+  CHECK(armOf(m, m.pelvis) == -1);
+  CHECK(takesArmHits(m, bone(m, "upper_arm_r")));
+  CHECK(takesArmHits(m, bone(m, "forearm_l")));
+  CHECK_FALSE(takesArmHits(m, m.hand[0]));
+  CHECK_FALSE(takesArmHits(m, m.torso));
+}
+
+TEST_CASE("arm hits: a hard hit weakens the arm for weak_frames frames, a new hit never shortens it", "[arm_hit]") {
+  const Model& m = test::builtinModel();
+  const ArmHitParams& r = m.arm_hit;
+  REQUIRE(r.frames > 0);
+  REQUIRE(r.torque_factor < 1);
+  CHECK_FALSE(hardArmHit(r, r.speed_min * 0.99));
+  CHECK(hardArmHit(r, r.speed_min));
+  ArmHitParams off = r;
+  off.frames = 0;
+  CHECK_FALSE(hardArmHit(off, 100.0));
+
+  FighterState f = initialState(m).fighters[0];
+  const int forearm = bone(m, "forearm_r");
+  CHECK(torqueScale(m, f, forearm, 0) == 1.0);
+  weakenArm(r, f, 1, 10);  // hit during frame 10
+  CHECK(f.arm_weak_until[0] == 0);
+  CHECK(f.arm_weak_until[1] == 11 + r.frames);
+  CHECK(armWeak(f, 1, 10));  // the rest of the frame of the hit
+  CHECK(armWeakFramesLeft(f, 1, 11) == r.frames);
+  CHECK(torqueScale(m, f, forearm, 11) == r.torque_factor);
+  CHECK(torqueScale(m, f, bone(m, "upper_arm_r"), 11) == r.torque_factor);
+  CHECK(torqueScale(m, f, m.hand[1], 11) == r.torque_factor);
+  CHECK(torqueScale(m, f, bone(m, "forearm_l"), 11) == 1.0);  // the other arm keeps its strength
+  CHECK(torqueScale(m, f, m.torso, 11) == 1.0);
+  CHECK(armWeak(f, 1, static_cast<std::uint32_t>(10 + r.frames)));
+  CHECK_FALSE(armWeak(f, 1, static_cast<std::uint32_t>(11 + r.frames)));  // recovered
+  CHECK(torqueScale(m, f, forearm, static_cast<std::uint32_t>(11 + r.frames)) == 1.0);
+  CHECK(armWeakFramesLeft(f, 1, static_cast<std::uint32_t>(11 + r.frames)) == 0);
+  weakenArm(r, f, 1, 20);
+  CHECK(f.arm_weak_until[1] == 21 + r.frames);
+  weakenArm(r, f, 1, 15);  // an earlier frame (never happens in a match) keeps the later end
+  CHECK(f.arm_weak_until[1] == 21 + r.frames);
+}
+
+TEST_CASE("arm hits: a weakened arm's muscles give less torque, and stepping is unchanged once it recovered", "[arm_hit]") {
+  const Model& m = test::builtinModel();
+  const Bone& sh = m.bones[static_cast<std::size_t>(bone(m, "upper_arm_l"))];
+  const auto d = static_cast<std::size_t>(sh.first_dof + 1);
+  const MatchState strong = swingLeftShoulder(m, 0, 1);
+  const MatchState weak = swingLeftShoulder(m, 1000, 1);
+  const double v_strong = std::abs(strong.fighters[1].joint_vel[d]);
+  const double v_weak = std::abs(weak.fighters[1].joint_vel[d]);
+  INFO("left shoulder speed after a frame at its torque limit: full " << v_strong << " rad/s, weakened " << v_weak);
+  CHECK(v_weak < 0.6 * v_strong);
+  // Fighter 0's arms were never weak: its swing is fighter 1's at full strength.
+  CHECK(std::abs(weak.fighters[0].joint_vel[d]) == Approx(v_strong).epsilon(1e-6));
+
+  // Weak until frame 10, the state's own frame: recovered, bit for bit the never-weakened swing.
+  const MatchState recovered = swingLeftShoulder(m, 10, 3);
+  const MatchState never = swingLeftShoulder(m, 0, 3);
+  CHECK(recovered.fighters[1].joint_pos == never.fighters[1].joint_pos);
+  CHECK(recovered.fighters[1].joint_vel == never.fighters[1].joint_vel);
+
+  // Weak until frame 11: the first frame weak (as weak throughout), then full strength again.
+  CHECK(swingLeftShoulder(m, 11, 1).fighters[1].joint_vel == weak.fighters[1].joint_vel);
+  const MatchState partly = swingLeftShoulder(m, 11, 2);
+  CHECK(partly.fighters[1].joint_vel != swingLeftShoulder(m, 1000, 2).fighters[1].joint_vel);
+  CHECK(partly.fighters[1].joint_vel != swingLeftShoulder(m, 0, 2).fighters[1].joint_vel);
+}
+
+TEST_CASE("arm hits: a hard hand hit on a forearm weakens that arm in the World and scores nothing", "[arm_hit]") {
+  const Model& m = test::builtinModel();
+  // Fighter 0's right hand at 5 m/s (closing at 4.8 m/s) towards fighter 1's left forearm
+  // (the one straight ahead of it), fighter 1 in its guard.
+  const int forearm = bone(m, "forearm_l");
+  World w(m);
+  w.load(test::strikeBoneState(m, forearm, 5.0, 0.03, m.guardTargets()));
+  const auto hits = test::holdAndStep(w, 6);
+  CHECK(hits.empty());
+  MatchState s = w.save();
+  CHECK(s.fighters[0].score == 0);
+  CHECK(s.fighters[1].score == 0);
+  CHECK(s.fighters[0].arm_weak_until == std::array<std::int32_t, 2>{0, 0});
+  CHECK(s.fighters[1].arm_weak_until[1] == 0);
+  const std::int32_t until = s.fighters[1].arm_weak_until[0];
+  REQUIRE(until > static_cast<std::int32_t>(s.frame));
+  CHECK(until <= static_cast<std::int32_t>(s.frame) + m.arm_hit.frames);
+  CHECK(until >= static_cast<std::int32_t>(s.frame) + m.arm_hit.frames - 6);
+  CHECK(torqueScale(m, s.fighters[1], forearm, s.frame) == m.arm_hit.torque_factor);
+  // Fighter 0 steps back out of reach; the arm recovers: weak up to frame until - 1, full
+  // strength from frame `until` on.
+  s.fighters[0].rail_pos = m.rail.lower;
+  s.fighters[0].rail_vel = 0;
+  setFighterPose(m, s.fighters[0], m.guardTargets());
+  w.load(s);
+  const Action guard = Action::fromTargets(m.guardTargets(), 0.0);
+  while (static_cast<std::int32_t>(w.frame()) < until - 1) w.step(guard, guard);
+  CHECK(armWeak(w.save().fighters[1], 0, w.frame()));
+  w.step(guard, guard);
+  s = w.save();
+  CHECK(s.frame == static_cast<std::uint32_t>(until));
+  CHECK(s.fighters[1].arm_weak_until[0] == until);
+  CHECK_FALSE(armWeak(s.fighters[1], 0, s.frame));
+  CHECK(torqueScale(m, s.fighters[1], forearm, s.frame) == 1.0);
+  CHECK(s.fighters[0].score + s.fighters[1].score == 0);
+}
+
+TEST_CASE("arm hits: a soft touch on a forearm does nothing", "[arm_hit]") {
+  const Model& m = test::builtinModel();
+  World w(m);
+  w.load(test::strikeBoneState(m, bone(m, "forearm_l"), 1.0, 0.03, m.guardTargets()));
+  const auto hits = test::holdAndStep(w, 6);
+  CHECK(hits.empty());
+  const MatchState s = w.save();
+  CHECK(s.fighters[1].arm_weak_until == std::array<std::int32_t, 2>{0, 0});
+  CHECK(s.fighters[1].score + s.fighters[0].score == 0);
+}
