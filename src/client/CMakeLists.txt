@@ -23,6 +23,7 @@ add_library(kumite_client STATIC
   highlights.cpp
   hit_sound.cpp
   hud.cpp
+  hud_arms.cpp
   input_event.cpp
   invite.cpp
   instant_replay_mode.cpp

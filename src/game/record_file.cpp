@@ -273,6 +273,22 @@ Record recordOfNetworkMatch(const Model& model, const MatchRecord& match, const 
   return r;
 }
 
+std::string modelMismatch(const Model& model, const Record& record, std::uint64_t hash) {
+  if (hash == model.hash()) return "";
+  std::string why;
+  for (const StreamEntry& e : record.entries)
+    if (const auto* s = std::get_if<StreamSnapshot>(&e)) {
+      const int v = MatchState::versionOf(s->state);
+      if (v >= 0 && v != MatchState::kVersion)
+        why = "its states are state version " + std::to_string(v) + ", this build reads " + std::to_string(MatchState::kVersion) + " (it was written by " +
+              (record.program_version.empty() ? std::string("another build") : record.program_version) + (v < MatchState::kVersion ? ", an older build" : "") +
+              "); ";
+      break;
+    }
+  return why + "the record was played with another model (hash " + hashHex(hash) + "; this program's data has " + hashHex(model.hash()) +
+         "): use --data with the data folder it was played with" + (why.empty() ? "" : ", and a build that reads its states");
+}
+
 std::string programVersion() { return versionLine("kumite"); }
 
 }  // namespace kumite

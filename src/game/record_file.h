@@ -92,6 +92,12 @@ Record recordOfNetworkMatch(const Model& model, const MatchRecord& match, const 
 /// file a match leaves). Throws std::runtime_error naming the path.
 void writeFileAtomically(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
 
+/// Why `record`, played with Model hash `hash` (its file's or its stream header's), cannot be
+/// played with `model`'s data: "" if the hashes agree; otherwise both hashes, and first, when
+/// its snapshots hold states of another layout, "its states are state version N, this build
+/// reads M" with the program that wrote it.
+std::string modelMismatch(const Model& model, const Record& record, std::uint64_t hash);
+
 /// This program's version text, as records carry it ("kumite 0.1.0").
 std::string programVersion();
 

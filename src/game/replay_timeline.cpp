@@ -2,15 +2,12 @@
 
 #include <algorithm>
 
-#include "kumite/sim/hash.h"
 
 namespace kumite {
 
 ReplayTimeline::ReplayTimeline(const Model& model, std::shared_ptr<const Record> record) : record_(std::move(record)) {
   const StreamHeader& h = record_->header();
-  if (h.model_hash != model.hash())
-    throw RecordError("the record was played with another model (hash " + hashHex(h.model_hash) + "; this program's data has " +
-                      hashHex(model.hash()) + "): use --data with the data folder it was played with");
+  if (h.model_hash != model.hash()) throw RecordError(modelMismatch(model, *record_, h.model_hash));
   std::optional<std::uint32_t> next;  // the frame the next Frames entry must start at
   for (std::size_t i = 1; i < record_->entries.size(); ++i) {
     const StreamEntry& e = record_->entries[i];

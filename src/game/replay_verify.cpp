@@ -76,8 +76,7 @@ VerifyReport verifyStream(const Model& model, std::span<const StreamEntry> entri
 VerifyReport verifyRecord(const Model& model, const Record& record, const VerifyProgress& progress) {
   if (record.model_hash != model.hash()) {
     VerifyReport rep;
-    rep.error = "the record was played with another model (hash " + hashHex(record.model_hash) + "; this program's data has " +
-                hashHex(model.hash()) + "): use --data with the data folder it was played with";
+    rep.error = modelMismatch(model, record, record.model_hash);
     return rep;
   }
   return verifyStream(model, record.entries, progress);

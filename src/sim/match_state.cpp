@@ -120,6 +120,13 @@ MatchState MatchState::fromBytes(std::span<const std::uint8_t> bytes, const Mode
   return s;
 }
 
+int MatchState::versionOf(std::span<const std::uint8_t> bytes) {
+  if (bytes.size() < 6) return -1;
+  const std::uint32_t magic = bytes[0] | bytes[1] << 8 | bytes[2] << 16 | static_cast<std::uint32_t>(bytes[3]) << 24;
+  if (magic != kMagic) return -1;
+  return bytes[4] | bytes[5] << 8;
+}
+
 std::uint64_t MatchState::hash(const Model& model) const { return hashBytes(toBytes(model)); }
 
 void setFighterPose(const Model& model, FighterState& f, const std::array<double, kActuatedDof>& targets) {

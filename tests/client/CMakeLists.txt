@@ -8,6 +8,7 @@ add_executable(client_tests
   camera_test.cpp
   controls_test.cpp
   drawing_test.cpp
+  hud_arms_test.cpp
   interpolate_test.cpp
   invite_test.cpp
   menu_test.cpp

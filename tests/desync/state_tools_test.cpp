@@ -214,7 +214,9 @@ TEST_CASE("decoded states refuse out-of-range whole-number fields by name", "[st
   for (const auto& [key, value] : std::vector<std::pair<std::string, double>>{{"f0.score", 1e6},
                                                                              {"f1.left_hand.last_hit_frame", s.frame + 5.0},
                                                                              {"f1.right_hand.last_hit_points", 200},
-                                                                             {"f0.hits", 60000}}) {
+                                                                             {"f0.hits", 60000},
+                                                                             {"f1.right_arm.weak_until", s.frame + 1000.0},
+                                                                             {"f0.left_arm.weak_until", -1}}) {
     MatchState t = s;
     setStateField(t, m, key, value);
     INFO(key);

@@ -160,6 +160,32 @@ TEST_CASE("truncated, foreign and future-version records are refused with clear 
   CHECK_THROWS_WITH(loadRecord("/nonexistent/k.kmr"), Catch::Contains("cannot read /nonexistent/k.kmr"));
 }
 
+TEST_CASE("a record of an older state layout is refused naming both state versions", "[replay]") {
+  const Model& m = test::builtinModel();
+  // As an older build wrote it: its states one layout version back, its model hash another.
+  Record old = scriptedRecord(m, 120);
+  old.program_version = "kumite 0.0.9";
+  old.model_hash ^= 1;
+  std::get<StreamHeader>(old.entries[0]).model_hash ^= 1;
+  int snapshots = 0;
+  for (StreamEntry& e : old.entries)
+    if (auto* snap = std::get_if<StreamSnapshot>(&e)) {
+      snap->state[4] = static_cast<std::uint8_t>(MatchState::kVersion - 1);
+      ++snapshots;
+    }
+  REQUIRE(snapshots > 0);
+  const std::string why = "its states are state version " + std::to_string(MatchState::kVersion - 1) + ", this build reads " +
+                          std::to_string(MatchState::kVersion) + " (it was written by kumite 0.0.9, an older build)";
+  CHECK_THROWS_WITH(ReplayTimeline(m, std::make_shared<const Record>(old)), Catch::Contains(why) && Catch::Contains("another model"));
+  CHECK_THAT(verifyRecord(m, old).error, Catch::Contains(why));
+  // The same layout but other data: the model alone.
+  Record other = scriptedRecord(m, 30);
+  other.model_hash ^= 1;
+  std::get<StreamHeader>(other.entries[0]).model_hash ^= 1;
+  CHECK_THROWS_WITH(ReplayTimeline(m, std::make_shared<const Record>(other)),
+                    Catch::Contains("another model") && !Catch::Contains("state version"));
+}
+
 TEST_CASE("a version-1 record written by the old writer still plays and verifies", "[replay]") {
   const Model& m = test::builtinModel();
   const MatchRecord v1 = v1Record(m, 150);

@@ -64,6 +64,9 @@ struct MatchState {
   /// Decodes bytes written by toBytes for the same Model; throws DecodeError on truncated,
   /// corrupted, wrong-version or wrong-model bytes.
   static MatchState fromBytes(std::span<const std::uint8_t> bytes, const Model& model);
+  /// The layout version of state bytes (magic and version only are read), or -1 when
+  /// `bytes` do not start like a match state.
+  static int versionOf(std::span<const std::uint8_t> bytes);
   /// FNV-1a 64 hash of toBytes().
   std::uint64_t hash(const Model& model) const;
 

@@ -1,0 +1,21 @@
+// The HUD's weakened-arms line.
+
+#include <catch2/catch.hpp>
+
+#include "client/hud_arms.h"
+
+using namespace kumite;
+
+TEST_CASE("the HUD names the weakened arms and the time they stay weak", "[hud]") {
+  FighterState f;
+  const double dt = 1.0 / 30;
+  CHECK(client::weakArmsLabel(f, 100, dt).empty());
+  f.arm_weak_until = {136, 0};
+  CHECK(client::weakArmsLabel(f, 100, dt) == "left arm weak 1.2 s");
+  CHECK(client::weakArmsLabel(f, 136, dt).empty());  // recovered at its frame
+  f.arm_weak_until = {0, 109};
+  CHECK(client::weakArmsLabel(f, 100, dt) == "right arm weak 0.3 s");
+  f.arm_weak_until = {142, 106};
+  CHECK(client::weakArmsLabel(f, 100, dt) == "arms weak 1.4 s / 0.2 s");
+  CHECK(client::weakArmsLabel(f, 106, dt) == "left arm weak 1.2 s");
+}
