@@ -58,6 +58,7 @@ std::vector<std::uint8_t> MatchState::toBytes(const Model& model) const {
     }
     w.i32(f.score);
     w.u16(f.hits);
+    for (std::int32_t u : f.arm_weak_until) w.i32(u);
   }
   return w.take();
 }
@@ -66,7 +67,8 @@ MatchState MatchState::fromBytes(std::span<const std::uint8_t> bytes, const Mode
   ByteReader r(bytes, "match state");
   if (r.u32() != kMagic) r.fail("not a match state (bad magic)");
   const auto version = r.u16();
-  if (version != kVersion) r.fail("version " + std::to_string(version) + ", this build reads version " + std::to_string(kVersion));
+  if (version != kVersion) r.fail("state version " + std::to_string(version) + ", this build reads " + std::to_string(kVersion) +
+           (version < kVersion ? " (written by an older build of Kumite)" : " (written by a newer build of Kumite)"));
   if (r.u64() != model.simulationHash()) r.fail("written for a different character model or parameters (model hash mismatch)");
   MatchState s;
   s.frame = r.u32();
@@ -111,10 +113,18 @@ MatchState MatchState::fromBytes(std::span<const std::uint8_t> bytes, const Mode
     f.score = r.i32();
     if (f.score < 0) r.fail("negative score");
     f.hits = r.u16();
+    for (auto& u : f.arm_weak_until) u = r.i32();
   }
   r.expectEnd();
   validateState(s, model, "match state");  // every field's range (state_validation.h)
   return s;
+}
+
+int MatchState::versionOf(std::span<const std::uint8_t> bytes) {
+  if (bytes.size() < 6) return -1;
+  const std::uint32_t magic = bytes[0] | bytes[1] << 8 | bytes[2] << 16 | static_cast<std::uint32_t>(bytes[3]) << 24;
+  if (magic != kMagic) return -1;
+  return bytes[4] | bytes[5] << 8;
 }
 
 std::uint64_t MatchState::hash(const Model& model) const { return hashBytes(toBytes(model)); }
