@@ -24,10 +24,10 @@
 //                 FrameAction: frame u32
 //                              action: 16 x target i16, rail i16               (34 bytes)
 //                              predicted count u8 (0..kMaxPredicted), then that many actions
-//                              hud: kHudBytes (36) bytes, opaque here: the sender's two hand
+//                              hud: kHudBytes (110) bytes, opaque here: the sender's two hand
 //                              tasks as the game layer summarizes them for the HUD
 //                              (src/game/hud_tasks.h, which validates them)
-//                              (75 + 34 x predicted bytes; a full batch is 11106 bytes)
+//                              (149 + 34 x predicted bytes; a full batch is 13474 bytes)
 //   Ack        5  off 1 frame u32: every frame up to this one has arrived      (5 bytes)
 //   StateHash  6  off 1 frame u32, off 5 hash u64                              (13 bytes)
 //   Snapshot   7  off 1 frame u32, off 5 length u32 (1..kMaxSnapshotBytes), off 9 MatchState bytes
@@ -66,7 +66,7 @@ namespace kumite::net {
 /// "KMTE" as a little-endian u32: the first bytes of every Hello.
 inline constexpr std::uint32_t kMagic = 0x45544d4bu;
 /// Version of this layout; bump it whenever any message changes.
-inline constexpr std::uint16_t kProtocolVersion = 2;
+inline constexpr std::uint16_t kProtocolVersion = 3;  // 3: the HUD tasks carry a curved punch's path
 /// Largest packet decode() accepts, bytes.
 inline constexpr std::size_t kMaxPacketBytes = 64 * 1024;
 /// Longest player name, bytes of UTF-8.
@@ -90,7 +90,7 @@ inline constexpr double kMaxStartDistance = 10.0;
 /// Largest Stream payload.
 inline constexpr std::size_t kMaxStreamPayloadBytes = 60 * 1024;
 /// Bytes of FrameAction::hud.
-inline constexpr std::size_t kHudBytes = 36;
+inline constexpr std::size_t kHudBytes = 110;
 /// Welcome::fighter of a spectator.
 inline constexpr std::uint8_t kSpectatorSeat = 0xff;
 

@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "client/highlights.h"
+#include "kumite/control/punch_path.h"
 #include "client/interpolate.h"
 #include "client/screenshot.h"
 #include "client/script_input.h"
@@ -38,7 +39,7 @@ std::string taskWord(const Task& t) {
   char buf[96];
   switch (t.kind) {
     case TaskKind::Null: return "guard";
-    case TaskKind::Punch: return t.target == HitTarget::Head ? "punch:head" : "punch:chest";
+    case TaskKind::Punch: return std::string(t.path.curved() ? "curve:" : "punch:") + (t.target == HitTarget::Head ? "head" : "chest");
     case TaskKind::Move:
       std::snprintf(buf, sizeof buf, "move:%.3f,%.3f,%.3f", t.position.x(), t.position.y(), t.position.z());
       return buf;
@@ -513,14 +514,19 @@ void ClientApp::render() {
       for (std::size_t b = 0; b < glows[f].size() && b < other[f].size(); ++b) glows[f][b] = std::max(glows[f][b], other[f][b]);
   }
 
-  SceneInput scene{view_, me, camera_, vp, palette_, glows, {}, effects_, std::nullopt};
+  SceneInput scene{view_, me, camera_, vp, palette_, glows, {}, effects_, std::nullopt, {}};
   for (int f = 0; f < 2; ++f) {
     if (f != me && !status.spectating) continue;  // a player sees only its own move targets
     for (int h = 0; h < 2; ++h) {
       const Task& t = tasks[static_cast<std::size_t>(f)][static_cast<std::size_t>(h)];
       if (t.kind == TaskKind::Move) scene.move_lines.push_back({view_.handPosition(f, h), t.position});
+      if (t.kind == TaskKind::Punch && t.path.curved()) {
+        const WorldPath path = worldPath(view_, f, t.path);
+        scene.paths.push_back({std::vector<Eigen::Vector3d>(path.begin(), path.end()), true});
+      }
     }
   }
+  if (const auto& d = controls_.drag(); d && d->grabbed && d->trail.size() > 1) scene.paths.push_back({d->trail, false});
   if (const auto& d = controls_.drag(); d && (d->moved || !d->grabbed))
     scene.move_lines.push_back({view_.handPosition(me, d->hand), d->target});
   if (mouse_.x() >= 0 && !controls_.drag()) {

@@ -3,8 +3,26 @@
 #include <cmath>
 
 #include "client/game_speed.h"
+#include "kumite/control/punch_path.h"
 
 namespace kumite::client {
+
+std::vector<Eigen::Vector3d> drawnPath(const Eigen::Vector3d& start, const std::vector<Eigen::Vector3d>& trail, const Eigen::Vector3d& end,
+                                       const Eigen::Vector3d& eye, const Eigen::Vector3d& forward) {
+  std::vector<Eigen::Vector3d> out{start};
+  double length = 0;
+  for (std::size_t i = 0; i < trail.size(); ++i) length += (trail[i] - (i ? trail[i - 1] : start)).norm();
+  const double d0 = (start - eye).dot(forward), d1 = (end - eye).dot(forward);
+  double along = 0;
+  for (std::size_t i = 0; i < trail.size(); ++i) {
+    along += (trail[i] - (i ? trail[i - 1] : start)).norm();
+    const double depth = (trail[i] - eye).dot(forward);
+    const double want = d0 + (d1 - d0) * (length > 0 ? along / length : 1.0);
+    out.push_back(depth > 1e-6 ? Eigen::Vector3d(eye + (trail[i] - eye) * (want / depth)) : trail[i]);
+  }
+  out.push_back(end);
+  return out;
+}
 
 Controls::Controls(Session& session, Camera& camera, const Picker& picker, ControlsConfig config)
     : session_(session), camera_(camera), picker_(picker), config_(config) {}
@@ -84,6 +102,7 @@ void Controls::mouseMove(const InputEvent& e) {
   const Eigen::Vector3d on_plane = rayPlane(camera_.ray(pixel, viewport_), plane_point_, plane_normal_);
   // A grabbed hand keeps its offset from the mouse, so grabbing off-centre does not jump.
   const Eigen::Vector3d target = drag_->grabbed ? hand_start_ + (on_plane - anchor_) : on_plane;
+  if (drag_->grabbed) drag_->trail.push_back(target);
   drag_->target = reachable(drag_->hand, target);
   sendMove(drag_->target, false);
 }
@@ -91,10 +110,22 @@ void Controls::mouseMove(const InputEvent& e) {
 void Controls::mouseUp(const InputEvent& e) {
   if (!drag_ || e.button != drag_button_) return;
   mouseMove(InputEvent::moveTo(e.x, e.y));
-  if (drag_->grabbed && !drag_->moved)
+  const Pick p = picker_.opponentAt(camera_, viewport_, Eigen::Vector2d(e.x, e.y));
+  const bool on_target = p.kind == PickKind::OpponentHead || p.kind == PickKind::OpponentChest;
+  if (drag_->grabbed && !drag_->moved) {
     session_.setTask(drag_->hand, Task{});
-  else
+  } else if (drag_->grabbed && on_target && !e.shift) {
+    // Drawn from the hand onto a target: a curved punch along the path drawn. The last trail
+    // point is where the mouse was released, on the plane: the target's surface point ends
+    // the path instead.
+    std::vector<Eigen::Vector3d> trail = drag_->trail;
+    if (!trail.empty()) trail.pop_back();
+    const std::vector<Eigen::Vector3d> drawn = drawnPath(hand_start_, trail, p.point, camera_.eye(), camera_.forward());
+    const HitTarget target = p.kind == PickKind::OpponentHead ? HitTarget::Head : HitTarget::Chest;
+    session_.setTask(drag_->hand, Task::curvedPunch(target, fighterPath(picker_.world(), picker_.local(), drawn)));  // the session stamps the frame
+  } else {
     sendMove(drag_->target, true);
+  }
   drag_.reset();
 }
 

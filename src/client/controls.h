@@ -13,12 +13,15 @@
 //                                               facing the camera; hold and move to adjust
 //   Shift + click anywhere                      Move there, never punch
 //   drag your own hand (either button)          Move it along with the mouse
+//   ... and release on the opponent's head/chest a curved Punch with that hand: the fist
+//                                               follows the path drawn, then strikes
 //   click your own hand without dragging        cancel its task (back to the guard)
 //
 // Clicks still set tasks while the match is paused with Space (not behind the Esc help), so
 // a player can plan in a frozen moment; nothing is sent once the match is over.
 
 #include <optional>
+#include <vector>
 
 #include "client/camera.h"
 #include "client/input_event.h"
@@ -48,7 +51,16 @@ struct HandDrag {
   bool grabbed = false;                              ///< started on the hand itself (else: placing a target)
   bool moved = false;                                ///< the mouse has moved past the click tolerance
   Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< where the hand is asked to go
+  std::vector<Eigen::Vector3d> trail;                ///< grabbed: the mouse's path so far, in the plane through the hand facing the camera
 };
+
+/// The path of a curved punch drawn from `start` (the hand) through `trail` (points in the
+/// plane facing the camera through the hand) to `end` (on the target): each trail point is
+/// moved along its line of sight from `eye`, its depth along `forward` blended from the
+/// hand's to the target's by its share of the trail's length, so the path looks on screen as
+/// drawn and runs in depth from the hand to the target.
+std::vector<Eigen::Vector3d> drawnPath(const Eigen::Vector3d& start, const std::vector<Eigen::Vector3d>& trail, const Eigen::Vector3d& end,
+                                       const Eigen::Vector3d& eye, const Eigen::Vector3d& forward);
 
 /// Turns input into Session commands and camera moves.
 class Controls {

@@ -42,7 +42,7 @@ std::string taskLabel(const Task& task) {
   switch (task.kind) {
     case TaskKind::Null: return "guard";
     case TaskKind::Move: return "move";
-    case TaskKind::Punch: return task.target == HitTarget::Head ? "punch head" : "punch chest";
+    case TaskKind::Punch: return std::string(task.path.curved() ? "curve " : "punch ") + (task.target == HitTarget::Head ? "head" : "chest");
   }
   return "?";
 }

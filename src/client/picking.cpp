@@ -1,6 +1,9 @@
 #include "client/picking.h"
 
 #include <cmath>
+#include <utility>
+
+#include "kumite/sim/geometry.h"
 
 namespace kumite::client {
 
@@ -24,6 +27,37 @@ Pick Picker::pick(const Ray& ray) const {
       p.hand = h;
     }
   return p;
+}
+
+Pick Picker::opponentAt(const Camera& camera, const Viewport& viewport, const Eigen::Vector2d& pixel) const {
+  const Pick p = pick(camera.ray(pixel, viewport));
+  if (p.kind != PickKind::OwnHand && p.kind != PickKind::OwnBody) return p;
+  // Behind the player's own shapes: the opponent's head or chest capsule the ray passes
+  // through, nearest first. The distance from a point running along the ray to a capsule's
+  // segment is convex, so the entry point is found by bisection before the closest approach.
+  const Ray r = camera.ray(pixel, viewport);
+  const Model& m = world_.model();
+  Pick best;
+  double best_t = Camera::kFar;
+  for (const auto& [bone, kind] : {std::pair{m.head, PickKind::OpponentHead}, std::pair{m.torso, PickKind::OpponentChest}}) {
+    const Capsule c = world_.boneCapsule(1 - local_, bone);
+    auto gap = [&](double t) { return segmentDistance(r.origin + t * r.direction, r.origin + t * r.direction, c.a, c.b) - c.radius; };
+    double lo = 0, hi = Camera::kFar;
+    for (int i = 0; i < 100; ++i) {  // ternary search for the closest approach
+      const double a = lo + (hi - lo) / 3, b = hi - (hi - lo) / 3;
+      if (gap(a) < gap(b)) hi = b;
+      else lo = a;
+    }
+    if (gap(lo) > 0) continue;
+    double in = lo, out = 0;
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (in + out);
+      if (gap(mid) <= 0) in = mid;
+      else out = mid;
+    }
+    if (in < best_t) best_t = in, best = {kind, bone, -1, r.origin + in * r.direction};
+  }
+  return best;
 }
 
 Pick Picker::pickAt(const Camera& camera, const Viewport& viewport, const Eigen::Vector2d& pixel) const {

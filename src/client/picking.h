@@ -43,6 +43,9 @@ class Picker {
   /// What a press at `pixel` means: the shape under it, except that a press near one of
   /// the player's own hands grabs that hand unless the opponent's head or chest is under it.
   Pick pickAt(const Camera& camera, const Viewport& viewport, const Eigen::Vector2d& pixel) const;
+  /// The opponent's shape under `pixel`, seen through the player's own fighter (at the end of
+  /// a drawn path the dragged hand is often in front of the target).
+  Pick opponentAt(const Camera& camera, const Viewport& viewport, const Eigen::Vector2d& pixel) const;
 
   /// The World picked on.
   const World& world() const { return world_; }

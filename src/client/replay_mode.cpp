@@ -41,7 +41,7 @@ std::string taskText(const Task& t) {
   switch (t.kind) {
     case TaskKind::Null: return "guard";
     case TaskKind::Move: return "move";
-    case TaskKind::Punch: return t.target == HitTarget::Head ? "punch head" : "punch chest";
+    case TaskKind::Punch: return std::string(t.path.curved() ? "curve " : "punch ") + (t.target == HitTarget::Head ? "head" : "chest");
   }
   return "?";
 }

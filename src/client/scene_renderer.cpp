@@ -253,6 +253,13 @@ void SceneRenderer::drawOverlays(const SceneInput& in) const {
     }
     glEnd();
   }
+  // A curved punch's path in the punch colour (the paper's HUD: green for a punch under way).
+  for (const PathLine& l : in.paths) {
+    colour(l.punch ? in.palette.punch : in.palette.move);
+    glBegin(GL_LINE_STRIP);
+    for (const Eigen::Vector3d& p : l.points) glVertex3d(p.x(), p.y(), p.z());
+    glEnd();
+  }
   glLineWidth(1);
   glEnable(GL_DEPTH_TEST);
   glDepthMask(GL_FALSE);

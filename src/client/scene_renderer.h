@@ -1,7 +1,8 @@
 #pragma once
 // Draws the 3D scene with legacy fixed-function OpenGL (modest geometry: Xvfb renders it in
 // software): sky, floor, the fighters' collision capsules lit by two lights, their planar
-// shadows on the floor (depth cues for the punch distance), highlights, Move lines and sparks.
+// shadows on the floor (depth cues for the punch distance), highlights, Move lines, curved
+// punches' paths and sparks.
 // The caller makes the window's GL context current; SFML draws the HUD afterwards.
 
 #include <optional>
@@ -21,6 +22,13 @@ struct MoveLine {
   Eigen::Vector3d from, to;
 };
 
+/// A polyline drawn over the scene: a curved punch's path (punch colour) or the path being
+/// drawn by a drag (move colour).
+struct PathLine {
+  std::vector<Eigen::Vector3d> points;
+  bool punch = true;  ///< a curved punch's path (else the drag's trail)
+};
+
 /// Everything one drawn frame shows.
 struct SceneInput {
   const World& world;  ///< loaded with the pose to draw
@@ -32,6 +40,7 @@ struct SceneInput {
   std::vector<MoveLine> move_lines;
   const Effects& effects;
   std::optional<std::pair<int, int>> hover;  ///< (fighter, bone) under the mouse, drawn lighter
+  std::vector<PathLine> paths;                ///< curved punches' paths and the path being drawn
 };
 
 /// The GL drawing of the scene.

@@ -87,6 +87,11 @@ ScriptCommand parseLine(LineParser& p) {
     c.hand = p.oneOf("which hand", {"left", "right"}) == "left" ? 0 : 1;
     for (int i = 0; i < 3; ++i) c.offset[i] = p.number(i == 0 ? "DX" : i == 1 ? "DY" : "DZ");
     if (c.offset.norm() > 2) p.fail("a drag of more than 2 m cannot be meant");
+    if (!p.done()) {
+      p.oneOf("'to' or the end of the line", {"to"});
+      c.to_target = true;
+      c.target = p.oneOf("where to release", {"head", "chest"}) == "head" ? ClickTarget::Head : ClickTarget::Chest;
+    }
   } else if (verb == "key" || verb == "press") {
     c.kind = ScriptCommand::Kind::Key;
     const std::string name = p.word("a key name");

@@ -14,6 +14,9 @@
 //   frame N drag left|right DX DY DZ               drag your own hand by (DX, DY, DZ) metres in
 //                                                  your fighter's frame (x towards the opponent,
 //                                                  y to your left, z up)
+//   frame N drag left|right DX DY DZ to head|chest the same drag, then on to the opponent's
+//                                                  head or chest and released there: a curved
+//                                                  punch along that path
 //   frame N key NAME down|up                       e.g. "key W down", "key Esc up"
 //   frame N press NAME                             key down then up
 //   frame N wheel STEPS                            mouse wheel
@@ -22,7 +25,8 @@
 //                                                  speed=X paused=0|1 help=0|1 overlay=0|1 muted=0|1
 //                                                  score=MINE:THEIRS result=R opponent_left=T
 //                                                  opponent_right=T watching=N", T being guard,
-//                                                  punch:head, punch:chest or move:X,Y,Z (the
+//                                                  punch:head, punch:chest, curve:head, curve:chest
+//                                                  (a curved punch) or move:X,Y,Z (the
 //                                                  opponent's as its HUD shows them; N spectators)
 //   frame N screenshot FILE                        write the window to FILE (PNG)
 //   frame N wait invite                            hold the rest of the script until the host's window
@@ -61,7 +65,8 @@ struct ScriptCommand {
   std::uint32_t frame = 0;
   int line = 0;                                      ///< line number in the file, for messages
   sf::Mouse::Button button = sf::Mouse::Left;        ///< Click
-  ClickTarget target = ClickTarget::Head;            ///< Click
+  ClickTarget target = ClickTarget::Head;            ///< Click; Drag with to_target: where it is released
+  bool to_target = false;                            ///< Drag: released on `target` (a curved punch)
   int hand = 0;                                      ///< Click on a hand, Drag: 0 left, 1 right
   int x = 0, y = 0;                                  ///< Click at a pixel
   bool shift = false;                                ///< Click

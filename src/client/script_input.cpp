@@ -92,7 +92,17 @@ std::vector<InputEvent> scriptInput(const ScriptCommand& c, const Camera& camera
         const Eigen::Vector2d p = start + (end - start) * (double(i) / kSteps);
         out.push_back(InputEvent::moveTo(px(p.x()), px(p.y())));
       }
-      out.push_back(InputEvent::mouse(InputKind::MouseUp, sf::Mouse::Left, px(end.x()), px(end.y())));
+      Eigen::Vector2d release = end;
+      if (c.to_target) {
+        // On from the offset point to the target's visible pixel, in as many steps again.
+        const Eigen::Vector2d aim = aimClick(c, camera, viewport, picker).pixel;
+        for (int i = 1; i <= kSteps; ++i) {
+          const Eigen::Vector2d p = end + (aim - end) * (double(i) / kSteps);
+          out.push_back(InputEvent::moveTo(px(p.x()), px(p.y())));
+        }
+        release = aim;
+      }
+      out.push_back(InputEvent::mouse(InputKind::MouseUp, sf::Mouse::Left, px(release.x()), px(release.y())));
       break;
     }
     case ScriptCommand::Kind::Key:

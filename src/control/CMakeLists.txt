@@ -6,6 +6,7 @@ add_library(kumite_control STATIC
   costs.cpp
   plan.cpp
   planner.cpp
+  punch_path.cpp
   screen.cpp
   task.cpp
   thread_pool.cpp)

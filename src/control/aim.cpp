@@ -114,7 +114,10 @@ Plan::Targets taskDefaultPose(const World& world, int f, const FighterTasks& tas
   Plan::Targets t = world.model().guardTargets();
   for (int h = 0; h < 2; ++h) {
     const Task& task = tasks[static_cast<std::size_t>(h)];
-    if (task.kind == TaskKind::Punch) aimArm(world, f, h, punchPoint(world, 1 - f, task.target), t);
+    // A curved punch's arm points further along its path than the cost's lookahead: the
+    // pose is held over the whole plan, and the fist lags the arm.
+    if (task.kind == TaskKind::Punch)
+      aimArm(world, f, h, punchAim(world, f, task, world.handPosition(f, h), 2 * world.model().planner.path_lookahead), t);
     if (task.kind == TaskKind::Move) reachArm(world, f, h, task.position, t);
   }
   return t;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "kumite/control/punch_path.h"
+
 namespace kumite {
 
 CostModel::CostModel(const Model& model) : lifecycle(model) {
@@ -24,6 +26,15 @@ Eigen::Vector3d punchPoint(const World& world, int f, HitTarget target) {
   if (target == HitTarget::Head) return world.boneCenter(f, m.head);
   const Capsule chest = world.boneCapsule(f, m.torso);
   return chest.a.z() > chest.b.z() ? chest.a : chest.b;
+}
+
+Eigen::Vector3d punchAim(const World& world, int f, const Task& task, const Eigen::Vector3d& fist, double lookahead) {
+  if (task.path.curved()) {
+    const WorldPath path = worldPath(world, f, task.path);
+    const PathNearest near = nearestOnPath(path, fist);
+    if (near.along + lookahead < near.length) return pointAlong(path, near.along + lookahead);
+  }
+  return punchPoint(world, 1 - f, task.target);
 }
 
 double punchPower(const Model& model, double speed) {
@@ -75,7 +86,14 @@ StateCost stateCost(const CostModel& costs, const World& world, int f, const Fig
       const double d = (hand - relax).norm() / (p.sigma_hand_relax * m.planner.hand_relax_sigma_scale);
       c.punch += d * d;
     } else {
-      const Eigen::Vector3d to = punchPoint(world, 1 - f, task.target) - hand;
+      // A curved punch heads for its path's point path_lookahead beyond the fist's nearest
+      // one, and pays for the fist's distance from the path; past the path's end it aims at
+      // the target as a straight punch does (data/params.kv, "Curved punches").
+      if (task.path.curved()) {
+        const double e_path = nearestOnPath(worldPath(world, f, task.path), hand).distance / m.planner.sigma_path;
+        c.path += e_path * e_path;
+      }
+      const Eigen::Vector3d to = punchAim(world, f, task, hand, m.planner.path_lookahead) - hand;
       const Eigen::Vector3d v_des = to.norm() > 1e-9 ? Eigen::Vector3d(to.normalized() * m.planner.punch_speed) : Eigen::Vector3d::Zero();
       const double e = (world.boneVelocity(f, m.hand[static_cast<std::size_t>(h)]).linear - v_des).norm() / p.sigma_hand_velocity;
       c.punch += e * e;

@@ -1,8 +1,30 @@
 #include "kumite/control/task.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace kumite {
+
+PunchPath PunchPath::through(const std::vector<Eigen::Vector3d>& points) {
+  PunchPath path;
+  if (points.empty()) return path;
+  path.size = static_cast<std::uint8_t>(kPathPoints);
+  std::vector<double> along(points.size(), 0.0);  // arc length at each point
+  for (std::size_t i = 1; i < points.size(); ++i) along[i] = along[i - 1] + (points[i] - points[i - 1]).norm();
+  std::size_t seg = 0;
+  for (std::size_t k = 0; k < kPathPoints; ++k) {
+    const double s = along.back() * static_cast<double>(k) / static_cast<double>(kPathPoints - 1);
+    while (seg + 2 < points.size() && along[seg + 1] < s) ++seg;
+    Eigen::Vector3d p = points[seg];
+    if (seg + 1 < points.size() && along[seg + 1] > along[seg])
+      p += (points[seg + 1] - points[seg]) * std::clamp((s - along[seg]) / (along[seg + 1] - along[seg]), 0.0, 1.0);
+    for (int i = 0; i < 3; ++i) {
+      const double c = std::isfinite(p[i]) ? std::clamp(p[i], -kMaxPathCoordinate, kMaxPathCoordinate) : 0.0;
+      path.mm[k][static_cast<std::size_t>(i)] = static_cast<std::int16_t>(std::lround(c * 1000));
+    }
+  }
+  return path;
+}
 
 TaskLifecycle::TaskLifecycle(const Model& model) : frames_(static_cast<int>(std::lround(model.paper.tau_max_task / model.paper.dt))) {}
 

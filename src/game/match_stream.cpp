@@ -10,6 +10,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "game/hud_tasks.h"
 #include "kumite/sim/bytes.h"
 #include "net/wire.h"
 
@@ -78,6 +79,7 @@ void writeTask(ByteWriter& w, const Task& t) {
   w.u8(static_cast<std::uint8_t>(t.target));
   for (int i = 0; i < 3; ++i) w.f64(t.position[i]);
   w.u32(t.start_frame);
+  writePunchPath(w, t.path);
 }
 
 Task readTask(ByteReader& r) {
@@ -90,6 +92,7 @@ Task readTask(ByteReader& r) {
   t.target = static_cast<HitTarget>(target);
   for (int i = 0; i < 3; ++i) t.position[i] = readF64(r, "task position");
   t.start_frame = r.u32();
+  t.path = readPunchPath(r, "task");
   return t;
 }
 
@@ -100,6 +103,7 @@ std::string taskRule(const Task& t, const std::string& where) {
     if (!(std::abs(t.position[i]) <= kMaxStreamTaskPosition)) return where + ".position: not a finite number within ±100 m";
   if (t.kind == TaskKind::Punch && t.target == HitTarget::None) return where + ": a Punch needs a target (Head or Chest)";
   if (t.kind != TaskKind::Punch && t.target != HitTarget::None) return where + ": only a Punch has a target";
+  if (auto p = punchPathProblem(t); !p.empty()) return where + ": " + p;
   return {};
 }
 
@@ -122,6 +126,9 @@ void write(ByteWriter& w, const StreamHeader& e) {
 void read(ByteReader& r, StreamHeader& e) {
   if (r.u32() != kStreamMagic) r.fail("not a Kumite match stream (bad magic)");
   e.version = r.u16();
+  if (e.version < kStreamVersion)
+    r.fail("match stream version " + num(e.version) + " was written by an earlier Kumite (its tasks have no curved-punch paths); this program reads version " +
+           num(kStreamVersion) + " only");
   if (e.version != kStreamVersion)
     r.fail("match stream version " + num(e.version) + ", this program reads version " + num(kStreamVersion));
   e.program_version = readText(r, "program_version", kMaxStreamProgramBytes);

@@ -34,8 +34,9 @@
 //                    when they changed), then if 1: 2 fighters x 2 hands x StreamTask
 //                  StreamTask: kind u8 (TaskKind), target u8 (HitTarget; a Punch has Head
 //                    or Chest, every other kind None), position 3 x f64 (m, each |x| <= 100),
-//                    start_frame u32                                          (30 bytes)
-//                (69 bytes per frame, 189 when the tasks change)
+//                    start_frame u32, path: PathBytes (src/game/hud_tasks.h; only a Punch
+//                    has a path)                                              (67 bytes)
+//                (69 bytes per frame, 337 when the tasks change)
 //   Control   4  off 1 frame u32 from which they apply, off 5 game_speed f32 ([0.12, 1.0]),
 //                off 9 paused u8                                              (10 bytes)
 //   Hash      5  off 1 frame u32, off 5 hash u64 of the host's confirmed state whose frame
@@ -69,7 +70,7 @@ namespace kumite {
 /// "KMSH" as a little-endian u32: the first field of a Header entry.
 inline constexpr std::uint32_t kStreamMagic = 0x48534d4bu;
 /// Version of this layout; bump it whenever any entry changes.
-inline constexpr std::uint16_t kStreamVersion = 1;
+inline constexpr std::uint16_t kStreamVersion = 2;  // 2: tasks carry a curved punch's path
 /// Largest entry decodeStreamEntry() accepts, bytes.
 inline constexpr std::size_t kMaxStreamEntryBytes = 64 * 1024;
 /// Largest snapshot payload (MatchState bytes).

@@ -229,6 +229,8 @@ void loadParams(Model& m, const std::filesystem::path& path) {
   q.cmaes_sigma_null = positive(pl, "cmaes_sigma_null");
   q.cmaes_rate_scale = positive(pl, "cmaes_rate_scale");
   q.hand_relax_sigma_scale = positive(pl, "hand_relax_sigma_scale");
+  q.sigma_path = positive(pl, "sigma_path_cm") / 100;
+  q.path_lookahead = positive(pl, "path_lookahead_cm") / 100;
   const std::string cov = f.word(pl, "cmaes_covariance");
   if (cov != "full" && cov != "diagonal") f.fail(pl, "cmaes_covariance", "must be full or diagonal, got '" + cov + "'");
   q.cmaes_diagonal = cov == "diagonal";
@@ -412,7 +414,7 @@ void writeControl(const Model& m, ByteWriter& w) {
     w.f64(v);
   for (int v : {paper.n_cmaes_updates, paper.n_population, paper.n_last_best, paper.n_default_pose, paper.n_spline_points}) w.i32(v);
   for (double v : {planner.punch_speed, planner.punch_power_min, planner.punch_power_max, planner.sigma_time, planner.min_interval,
-                   planner.max_interval, planner.cmaes_sigma_punch, planner.cmaes_sigma_move, planner.cmaes_sigma_null, planner.cmaes_rate_scale, planner.hand_relax_sigma_scale})
+                   planner.max_interval, planner.cmaes_sigma_punch, planner.cmaes_sigma_move, planner.cmaes_sigma_null, planner.cmaes_rate_scale, planner.hand_relax_sigma_scale, planner.sigma_path, planner.path_lookahead})
     w.f64(v);
   w.u8(planner.cmaes_diagonal ? 1 : 0);
   w.i32(planner.explode_frames);

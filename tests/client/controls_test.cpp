@@ -6,6 +6,8 @@
 
 #include "client/controls.h"
 #include "client/script_input.h"
+#include "kumite/control/punch_path.h"
+#include "kumite/sim/geometry.h"
 #include "recording_session.h"
 #include "../support.h"
 
@@ -234,4 +236,89 @@ TEST_CASE("scripted clicks and drags take the same path and give the same tasks"
   REQUIRE(t.kind == TaskKind::Move);
   const Vector3d moved = t.position - rig.world.handPosition(0, 0);
   CHECK(moved.z() == Approx(0.1).margin(0.03));
+}
+
+namespace {
+
+// The quadratic Bezier curve on screen from `a` to `b` bent towards `c`, at `t`.
+Vector2d bezier(const Vector2d& a, const Vector2d& c, const Vector2d& b, double t) {
+  return (1 - t) * (1 - t) * a + 2 * (1 - t) * t * c + t * t * b;
+}
+
+// Presses on fighter 0's right hand, draws an uppercut on screen (down, then up onto
+// `release`) and releases there; returns the curve drawn.
+std::vector<Vector2d> drawUppercut(Rig& rig, const Vector2d& release) {
+  const Vector2d start = *rig.camera.project(rig.world.handPosition(0, 1), rig.viewport);
+  const Vector2d bend = 0.5 * (start + release) + Vector2d(0, 220);
+  std::vector<Vector2d> drawn;
+  for (int i = 0; i <= 12; ++i) drawn.push_back(bezier(start, bend, release, i / 12.0));
+  rig.controls.handle(InputEvent::mouse(InputKind::MouseDown, sf::Mouse::Left, int(start.x()), int(start.y())));
+  for (std::size_t i = 1; i < drawn.size(); ++i) rig.controls.handle(InputEvent::moveTo(int(drawn[i].x()), int(drawn[i].y())));
+  rig.controls.handle(InputEvent::mouse(InputKind::MouseUp, sf::Mouse::Left, int(release.x()), int(release.y())));
+  return drawn;
+}
+
+}  // namespace
+
+TEST_CASE("a drag from your own hand released on the opponent's head is a curved punch along the path drawn", "[controls][curve]") {
+  Rig rig;
+  const Vector2d head = rig.visible(1, rig.model.head);
+  const std::vector<Vector2d> drawn = drawUppercut(rig, head);
+  REQUIRE(rig.session.task_log.size() >= 2);
+  // While drawing, the hand followed the mouse (Move tasks), as any drag of a hand.
+  CHECK(rig.session.task_log.front().second.kind == TaskKind::Move);
+  const auto [h, t] = rig.session.task_log.back();
+  CHECK(h == 1);  // the hand grabbed
+  REQUIRE(t.kind == TaskKind::Punch);
+  CHECK(t.target == HitTarget::Head);
+  REQUIRE(t.path.curved());
+  const WorldPath path = worldPath(rig.world, 0, t.path);
+  // From the hand to the head's surface where the mouse was released ...
+  CHECK((path.front() - rig.world.handPosition(0, 1)).norm() < 0.03);
+  const Capsule skull = rig.world.boneCapsule(1, rig.model.head);
+  CHECK(segmentDistance(path.back(), path.back(), skull.a, skull.b) < skull.radius + 0.01);
+  // ... looking on screen as drawn: every waypoint projects near the curve, and the middle
+  // ones dip below both ends, as an uppercut from below does.
+  for (const Eigen::Vector3d& p : path) {
+    const auto s = rig.camera.project(p, rig.viewport);
+    REQUIRE(s);
+    double nearest = 1e9;
+    for (int i = 0; i <= 200; ++i) nearest = std::min(nearest, (*s - bezier(drawn.front(), 0.5 * (drawn.front() + head) + Vector2d(0, 220), head, i / 200.0)).norm());
+    CHECK(nearest < 12);
+  }
+  CHECK(rig.camera.project(path[kPathPoints / 2], rig.viewport)->y() > drawn.front().y() + 40);
+  CHECK_FALSE(rig.controls.drag());
+}
+
+TEST_CASE("a drag from your own hand released anywhere but the head or chest stays a Move", "[controls][curve]") {
+  Rig rig;
+  // The same uppercut, released in the empty space above the opponent's head.
+  const Vector2d above = rig.visible(1, rig.model.head) - Vector2d(0, 160);
+  REQUIRE(rig.picker.pickAt(rig.camera, rig.viewport, above).kind == PickKind::Nothing);
+  drawUppercut(rig, above);
+  const auto [h, t] = rig.session.task_log.back();
+  CHECK(h == 1);
+  CHECK(t.kind == TaskKind::Move);
+  CHECK_FALSE(t.path.curved());
+}
+
+TEST_CASE("a scripted drag released on a target gives the curved punch a mouse gives", "[controls][script][curve]") {
+  Rig rig;
+  ScriptCommand drag;
+  drag.kind = ScriptCommand::Kind::Drag;
+  drag.hand = 1;
+  drag.offset = {0.1, -0.25, 0.0};  // out to the right: a hook
+  drag.to_target = true;
+  drag.target = ClickTarget::Chest;
+  for (const InputEvent& e : scriptInput(drag, rig.camera, rig.viewport, rig.picker)) rig.controls.handle(e);
+  const auto [h, t] = rig.session.task_log.back();
+  CHECK(h == 1);
+  REQUIRE(t.kind == TaskKind::Punch);
+  CHECK(t.target == HitTarget::Chest);
+  REQUIRE(t.path.curved());
+  // The path swings out to the right of the straight line from the hand to the chest.
+  const WorldPath path = worldPath(rig.world, 0, t.path);
+  const Eigen::Isometry3d to_fighter = rig.world.fighterFrame(0).inverse();
+  const double start_y = (to_fighter * path.front()).y(), end_y = (to_fighter * path.back()).y();
+  CHECK((to_fighter * path[2]).y() < std::min(start_y, end_y) - 0.05);
 }

@@ -156,6 +156,20 @@ at_least "yellow Move-line pixels" "$(count "$scratch/drag.png" shade $yellow 40
 at_most "yellow pixels before any Move" "$(count "$scratch/base.png" shade $yellow 40 $scene)" 10
 at_least "yellow key names on the Esc help screen" "$(count "$scratch/help.png" near 240 228 66 60 $scene)" 300
 
+# --- A curved punch: a drag from the own hand released on the chest; its path drawn in the
+# punch colour. Paused with Space first, so both pictures show the same frozen moment: the
+# straight punch's green (hand and target) against the curved one's (the same, and the path).
+for kind in straight curved; do
+  if [[ $kind == straight ]]; then gesture="frame 0 click right chest"; else gesture="frame 0 drag right 0.1 -0.25 0 to chest"; fi
+  printf 'frame 0 press Space\n%s\nframe 0 report\nframe 0 screenshot %s\nframe 0 quit\n' "$gesture" "$scratch/$kind.png" >"$scratch/$kind.txt"
+  run "$kind" --frames 1 --script "$scratch/$kind.txt" || fail "$kind punch run failed: $(cat "$scratch/$kind.err")"
+done
+expect_field "click on the chest" "$(line straight 1)" right punch:chest
+expect_field "drag from the right hand onto the chest" "$(line curved 1)" right curve:chest
+straight_green=$(count "$scratch/straight.png" shade $green 40 $scene)
+curved_green=$(count "$scratch/curved.png" shade $green 40 $scene)
+at_least "green path pixels of the curved punch (beyond the straight punch's $straight_green)" "$((curved_green - straight_green))" 60
+
 # --- Close in, punch: a hit lands within a few frames; its target turns red, the score shows.
 {
   echo "frame 1 click left head"

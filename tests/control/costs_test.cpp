@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "kumite/control/costs.h"
+#include "kumite/control/punch_path.h"
 #include "../support.h"
 
 using namespace kumite;
@@ -120,4 +121,64 @@ TEST_CASE("a task left out of planning by the lifecycle costs nothing", "[costs]
   f.w.load(f.s);
   RolloutMemory mem;
   CHECK(stateCost(f.costs, f.w, 0, f.costs.lifecycle.activeAt(tasks, 40), {}, mem).total() == Approx(0).margin(1e-6));
+}
+
+namespace {
+
+// A curved punch of fighter 0's right hand at the head along the straight line from `from`
+// (world) out to `via` and on to the target point: two legs, resampled onto the path grid.
+Task curvedThrough(const World& w, const Eigen::Vector3d& from, const Eigen::Vector3d& via) {
+  return Task::curvedPunch(HitTarget::Head, fighterPath(w, 0, {from, via, punchPoint(w, 1, HitTarget::Head)}), 0);
+}
+
+}  // namespace
+
+TEST_CASE("a curved punch's path cost is zero on its path and (distance / sigma_Path)^2 off it", "[costs][curve]") {
+  Fixture f;
+  f.w.load(f.s);
+  const Eigen::Vector3d hand = f.w.handPosition(0, 1);
+  FighterTasks tasks{};
+  // The path starts at the hand: on it, the path term is 0 (up to the millimetre grid).
+  tasks[1] = curvedThrough(f.w, hand, hand + f.w.fighterFrame(0).linear() * Eigen::Vector3d(0.1, -0.3, 0));
+  CHECK(f.cost(tasks).path == Approx(0).margin(std::pow(0.001 / f.m.planner.sigma_path, 2)));
+  // Start the path 6 cm above the hand (straight up, the path leaving sideways): the fist is
+  // 6 cm off it, and the cost grows with the square of that.
+  const Eigen::Vector3d up = f.w.fighterFrame(0).linear() * Eigen::Vector3d(0, 0, 0.06);
+  tasks[1] = curvedThrough(f.w, hand + up, hand + up + f.w.fighterFrame(0).linear() * Eigen::Vector3d(0, -0.3, 0));
+  const double d = nearestOnPath(worldPath(f.w, 0, tasks[1].path), hand).distance;
+  CHECK(d == Approx(0.06).margin(0.002));
+  CHECK(f.cost(tasks).path == Approx(std::pow(d / f.m.planner.sigma_path, 2)).epsilon(1e-9));
+  tasks[1] = curvedThrough(f.w, hand + 2 * up, hand + 2 * up + f.w.fighterFrame(0).linear() * Eigen::Vector3d(0, -0.3, 0));
+  CHECK(f.cost(tasks).path > 3.5 * std::pow(d / f.m.planner.sigma_path, 2));
+  // A straight punch has no path term.
+  tasks[1] = Task::punch(HitTarget::Head, 0);
+  CHECK(f.cost(tasks).path == 0);
+}
+
+TEST_CASE("a curved punch's fist is asked to move along its path, then at the target, and its hit scores as a straight one's", "[costs][curve]") {
+  Fixture f;
+  f.w.load(f.s);
+  const Eigen::Vector3d hand = f.w.handPosition(0, 1);
+  const Eigen::Vector3d side = hand + f.w.fighterFrame(0).linear() * Eigen::Vector3d(0.05, -0.35, 0);
+  FighterTasks tasks{};
+  tasks[1] = curvedThrough(f.w, hand, side);
+  const double ahead = f.m.planner.path_lookahead;
+  // At the start the fist heads along the first leg (sideways), not at the target.
+  const Eigen::Vector3d aim = punchAim(f.w, 0, tasks[1], hand, ahead);
+  CHECK((aim - hand).normalized().dot((side - hand).normalized()) > 0.99);
+  CHECK((aim - hand).norm() == Approx(ahead).margin(0.002));
+  // The velocity term uses that direction: at rest its error is the whole punch speed.
+  CHECK(f.cost(tasks).punch == Approx(std::pow(f.m.planner.punch_speed / f.m.paper.sigma_hand_velocity, 2)).epsilon(1e-9));
+  // Near the path's end the fist aims at the target point itself: the strike.
+  const Eigen::Vector3d target = punchPoint(f.w, 1, HitTarget::Head);
+  const Eigen::Vector3d near_end = target + (side - target).normalized() * (0.5 * ahead);
+  CHECK((punchAim(f.w, 0, tasks[1], near_end, ahead) - target).norm() < 1e-9);
+  // The hit earns -PunchPower, as a straight punch's, and ends the path term.
+  FrameEvents ev;
+  ev.hits.push_back(Hit{0, 1, HitTarget::Head, 5.0, 8, 0});
+  RolloutMemory mem;
+  const StateCost at_hit = f.cost(tasks, ev, &mem);
+  CHECK(at_hit.punch == Approx(-punchPower(f.m, 5.0)));
+  CHECK(at_hit.path == 0);
+  CHECK(f.cost(tasks, {}, &mem).path == 0);
 }

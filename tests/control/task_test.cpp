@@ -72,3 +72,21 @@ TEST_CASE("the local session stamps a task's start frame: the frame it first sha
   CHECK(session.tasks()[0][0].start_frame == now + 1);      // the frame under way is already being planned
   CHECK(session.tasks()[0][0].kind == TaskKind::Punch);
 }
+
+TEST_CASE("a curved punch's path is resampled to evenly spaced waypoints on the millimetre grid", "[task][curve]") {
+  // An L: 0.3 m along x, then 0.2 m along y; 0.5 m in all, so waypoints every 0.1 m.
+  const PunchPath p = PunchPath::through({Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0.3, 0, 1), Eigen::Vector3d(0.3, 0.2, 1)});
+  REQUIRE(p.curved());
+  CHECK(p.size == kPathPoints);
+  CHECK(p.point(0).isApprox(Eigen::Vector3d(0, 0, 1)));
+  CHECK(p.point(2).isApprox(Eigen::Vector3d(0.2, 0, 1)));
+  CHECK(p.point(4).isApprox(Eigen::Vector3d(0.3, 0.1, 1)));
+  CHECK(p.point(kPathPoints - 1).isApprox(Eigen::Vector3d(0.3, 0.2, 1)));
+  // Rounded to the millimetre, out-of-range coordinates clamped, and exact once rounded.
+  const PunchPath q = PunchPath::through({Eigen::Vector3d(0.00049, -0.0006, 99), Eigen::Vector3d(0.00049, -0.0006, 99)});
+  CHECK(q.mm[0] == std::array<std::int16_t, 3>{0, -1, 30000});
+  CHECK(PunchPath::through({q.point(0)}) == q);
+  // A Punch with a path is a different task from the straight one.
+  CHECK(Task::curvedPunch(HitTarget::Head, p, 3) != Task::punch(HitTarget::Head, 3));
+  CHECK_FALSE(Task::punch(HitTarget::Head, 3).path.curved());
+}

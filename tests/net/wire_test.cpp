@@ -33,14 +33,18 @@ FrameAction sampleFrame(std::uint32_t frame, std::size_t predicted) {
   f.action = sampleAction(frame);
   for (std::size_t k = 0; k < predicted; ++k) f.predicted.push_back(sampleAction(frame + static_cast<std::uint32_t>(k) + 1));
   // The HUD bytes are opaque to the wire; these are the game layer's summary of a Move of the
-  // left hand and a head Punch of the right one (src/game/hud_tasks.h).
+  // left hand and a curved head Punch of the right one (src/game/hud_tasks.h).
   ByteWriter hud;
   hud.u8(1), hud.u8(0);
   for (float p : {0.25f, -0.5f, 1.375f}) hud.u32(std::bit_cast<std::uint32_t>(p));
   hud.u32(frame - 3);
+  hud.u8(0);  // no path
+  for (int i = 0; i < 18; ++i) hud.i16(0);
   hud.u8(2), hud.u8(1);
   for (int i = 0; i < 3; ++i) hud.u32(0);
   hud.u32(frame - 1);
+  hud.u8(6);  // a path of 6 waypoints, mm
+  for (int i = 0; i < 18; ++i) hud.i16(static_cast<std::int16_t>(100 * i - 700));
   std::copy(hud.bytes().begin(), hud.bytes().end(), f.hud.begin());
   return f;
 }
@@ -162,7 +166,7 @@ TEST_CASE("the byte layout is the documented one", "[wire]") {
   CHECK(encode(Bye{ByeCode::Desync, ""}) == std::vector<std::uint8_t>{11, 3, 0, 0});
   CHECK(encode(Snapshot{1, {9}}) == std::vector<std::uint8_t>{7, 1, 0, 0, 0, 1, 0, 0, 0, 9});
   CHECK(encode(s[4].second).size() == 2 + kMaxBatch * (75 + 34 * kMaxPredicted));
-  CHECK(encode(s[4].second).size() == 11106);
+  CHECK(encode(s[4].second).size() == 13474);
 
   // One FrameAction, field by field.
   Actions a;
@@ -250,7 +254,7 @@ TEST_CASE("packets that are not one message are refused with the reason", "[wire
 TEST_CASE("bad Hello fields are refused with the reason", "[wire]") {
   const auto b = encode(samples()[0].second);
   CHECK_THAT(refusal(patched(b, 1, 'X')), Catch::Contains("bad magic"));
-  CHECK_THAT(refusal(patchedLe<std::uint16_t>(b, 5, 1)), Catch::Contains("protocol version 1, this program speaks version 2"));
+  CHECK_THAT(refusal(patchedLe<std::uint16_t>(b, 5, 1)), Catch::Contains("protocol version 1, this program speaks version 3"));
   CHECK_THAT(refusal(patched(b, 15, 2)), Catch::Contains("role 2"));
 
   const auto withName = [](const std::string& name) {

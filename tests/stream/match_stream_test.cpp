@@ -38,7 +38,9 @@ StreamFrames sampleFrames(std::uint32_t first, std::size_t count) {
     // Tasks change every fourth frame, so batches hold both task flags.
     const std::uint32_t given = frame - frame % 4;
     sf.tasks[0] = {Task::move(Eigen::Vector3d(0.25, -0.5, 1.375 + given * 1e-3), given), Task::punch(HitTarget::Head, given)};
-    sf.tasks[1] = {Task{}, Task::punch(HitTarget::Chest, given + 1)};
+    // and one of them is a curved punch, so the samples carry a path.
+    const PunchPath hook = PunchPath::through({Eigen::Vector3d(0.3, -0.2, 1.4), Eigen::Vector3d(0.5, -0.5, 1.45), Eigen::Vector3d(0.9, -0.05, 1.5)});
+    sf.tasks[1] = {Task{}, Task::curvedPunch(HitTarget::Chest, hook, given + 1)};
     f.frames.push_back(sf);
   }
   return f;
@@ -171,7 +173,9 @@ TEST_CASE("stream entries of unknown kinds, magic or version are refused", "[str
   CHECK_THAT(refusal(patched(header, 0, 8)), Catch::Contains("unknown kind 8"));
   CHECK_THAT(refusal(patched(header, 0, 255)), Catch::Contains("unknown kind 255"));
   CHECK_THAT(refusal(patched(header, 1, 'X')), Catch::Contains("bad magic"));
-  CHECK_THAT(refusal(patchedLe<std::uint16_t>(header, 5, 2)), Catch::Contains("version 2, this program reads version 1"));
+  CHECK_THAT(refusal(patchedLe<std::uint16_t>(header, 5, 3)), Catch::Contains("version 3, this program reads version 2"));
+  // Version 1, before curved punches: an earlier Kumite's, refused with that reason.
+  CHECK_THAT(refusal(patchedLe<std::uint16_t>(header, 5, 1)), Catch::Contains("version 1 was written by an earlier Kumite"));
   CHECK_THAT(refusal({}), Catch::Contains("empty"));
 }
 
@@ -186,7 +190,11 @@ TEST_CASE("stream entries with out-of-range enums and booleans are refused", "[s
   CHECK_THAT(refusal(patched(frames, task0, 3)), Catch::Contains("task kind 3"));
   CHECK_THAT(refusal(patched(frames, task0 + 1, 3)), Catch::Contains("task target 3"));
   CHECK_THAT(refusal(patched(frames, task0 + 1, 1)), Catch::Contains("only a Punch has a target"));
-  CHECK_THAT(refusal(patched(frames, task0 + 30 + 1, 0)), Catch::Contains("a Punch needs a target"));
+  CHECK_THAT(refusal(patched(frames, task0 + 67 + 1, 0)), Catch::Contains("a Punch needs a target"));
+  // The path (PathBytes, at offset 30 of a task): only a Punch has one, of size 0 or 6.
+  CHECK_THAT(refusal(patched(frames, task0 + 30, 6)), Catch::Contains("only a Punch has a path"));
+  CHECK_THAT(refusal(patched(frames, task0 + 30, 2)), Catch::Contains("path size 2"));
+  CHECK_THAT(refusal(patched(frames, task0 + 31, 1)), Catch::Contains("waypoints without a path"));
   CHECK_THAT(refusal(patched(frames, kFrame0Tasks, 2)), Catch::Contains("tasks flag: 2"));
   CHECK_THAT(refusal(patched(frames, kFrame0Tasks, 0)), Catch::Contains("must carry the tasks"));
   CHECK_THAT(refusal(patchedLe<std::int16_t>(frames, 7 + 32, 1001)), Catch::Contains("rail: 1001"));
@@ -198,10 +206,10 @@ TEST_CASE("stream entries with out-of-range enums and booleans are refused", "[s
     return f;
   }();
   auto noncanonical = encodeStreamEntry(two);
-  const std::size_t flag1 = 7 + 189 + 68;
+  const std::size_t flag1 = 7 + 337 + 68;
   REQUIRE(noncanonical.at(flag1) == 0);
   noncanonical[flag1] = 1;
-  const auto tasks0 = std::vector<std::uint8_t>(noncanonical.begin() + kFrame0Tasks + 1, noncanonical.begin() + kFrame0Tasks + 121);
+  const auto tasks0 = std::vector<std::uint8_t>(noncanonical.begin() + kFrame0Tasks + 1, noncanonical.begin() + kFrame0Tasks + 269);
   noncanonical.insert(noncanonical.begin() + flag1 + 1, tasks0.begin(), tasks0.end());
   CHECK_THAT(refusal(noncanonical), Catch::Contains("not the canonical encoding"));
 

@@ -16,10 +16,21 @@
 //   moved by its own planner. The punch starts after 15 frames in reach, the time the AI
 //   has between punches in a match to take its cover; the fighter punching holds its
 //   guard (Null tasks) until then.
+// - Curved punch (the paper's players' "Further suggestions"): the same two set-ups, the
+//   punch carrying a drawn path (Task::path), defined in the puncher's frame (x towards the
+//   opponent, y to its left, z up) as a quadratic Bezier curve from the punching hand's
+//   position at the punch to the target point (control/costs.h punchPoint), bent by a
+//   control point: a hook from the side, the control point kCurveBend m outwards (the
+//   punching hand's side) of the segment's middle; an uppercut from below, kCurveBend m
+//   under it. Trials alternate hands, then hook and uppercut, then head and chest. Measured:
+//   scoring hits as above, and the fist's mean distance to the drawn path over the frames
+//   from the punch to its hit (or to τ_MaxTask without one). Beside them the same trials
+//   with a straight punch (no path), its fist measured against the same drawn path.
 
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "../../src/app/cli.h"
@@ -27,6 +38,7 @@
 #include "bench_control.h"
 #include "kumite/control/ai.h"
 #include "kumite/control/planner.h"
+#include "kumite/control/punch_path.h"
 #include "kumite/sim/scenario.h"
 
 namespace po = boost::program_options;
@@ -46,6 +58,7 @@ struct MoveTrial {
 
 struct PunchTrial {
   bool scored = false;
+  double path_distance = 0;  // m: the fist's mean distance to the trial's drawn path (curved trials)
   bool other_target = false;  // scored, but on the other target
   double speed = 0;
   int points = 0;
@@ -73,14 +86,40 @@ MoveTrial moveTrial(const Model& m, ThreadPool& pool, int trial) {
   return r;
 }
 
-PunchTrial punchTrial(const Model& m, const Model& blocker, ThreadPool& pool, int trial, bool blocking, double distance) {
+// The drawn paths of the curved-punch trials.
+enum class Curve { Hook, Uppercut };
+constexpr double kCurveBend = 0.30;  // m: the Bezier control point's offset from the segment's middle
+constexpr int kCurveSamples = 24;    // points of the curve before PunchPath resamples it
+
+// Trial `trial`'s curve: hook or uppercut, alternating every two trials (hands alternate).
+Curve trialCurve(int trial) { return (trial / 2) % 2 ? Curve::Uppercut : Curve::Hook; }
+
+// The path of `curve` for fighter 0's `hand` at `target`, from where the hand is now.
+PunchPath curvePath(const World& w, int hand, HitTarget target, Curve curve) {
+  const Eigen::Isometry3d to_fighter = w.fighterFrame(0).inverse();
+  const Eigen::Vector3d from = to_fighter * w.handPosition(0, hand), to = to_fighter * punchPoint(w, 1, target);
+  const double outwards = from.y() >= 0 ? 1.0 : -1.0;  // the punching hand's side
+  const Eigen::Vector3d bend = curve == Curve::Hook ? Eigen::Vector3d(0, outwards * kCurveBend, 0) : Eigen::Vector3d(0, 0, -kCurveBend);
+  const Eigen::Vector3d control = 0.5 * (from + to) + bend;
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i <= kCurveSamples; ++i) {
+    const double t = double(i) / kCurveSamples;
+    points.push_back(w.fighterFrame(0) * ((1 - t) * (1 - t) * from + 2 * (1 - t) * t * control + t * t * to));
+  }
+  return fighterPath(w, 0, points);
+}
+
+// One punch trial; with `curve`, the trial's drawn path is measured against, and followed
+// when `follow` (else the punch is straight).
+PunchTrial punchTrial(const Model& m, const Model& blocker, ThreadPool& pool, int trial, bool blocking, double distance,
+                      std::optional<Curve> curve = std::nullopt, bool follow = false) {
   Planner p(m, 0, pool, 2000 + static_cast<std::uint64_t>(trial));
   Planner opp(m, 1, pool, 3000 + static_cast<std::uint64_t>(trial));
   AiCommander ai(blocker, 1, 3, 4000 + static_cast<std::uint64_t>(trial));
   World w(m);
   w.load(initialState(m, distance));
   const int hand = trial % 2;
-  const HitTarget target = (trial / 2) % 2 ? HitTarget::Chest : HitTarget::Head;
+  const HitTarget target = (trial / (curve ? 4 : 2)) % 2 ? HitTarget::Chest : HitTarget::Head;
   FighterTasks tasks{}, opp_tasks{};
   double opp_rail = 0;
   std::vector<Action> shared0, shared1;
@@ -89,8 +128,14 @@ PunchTrial punchTrial(const Model& m, const Model& blocker, ThreadPool& pool, in
   // AI has between punches in a match to take its cover.
   const int lead = blocking ? kCoverLead : 0;
   const int frames = lead + static_cast<int>(std::lround(m.paper.tau_max_task / m.paper.dt));
+  PunchPath path;
+  int measured = 0;
   for (int f = 0; f < frames && !r.scored; ++f) {
-    if (f == lead) tasks[static_cast<std::size_t>(hand)] = Task::punch(target, static_cast<std::uint32_t>(f));
+    if (f == lead) {
+      if (curve) path = curvePath(w, hand, target, *curve);
+      tasks[static_cast<std::size_t>(hand)] = follow ? Task::curvedPunch(target, path, static_cast<std::uint32_t>(f))
+                                                     : Task::punch(target, static_cast<std::uint32_t>(f));
+    }
     const MatchState s = w.save();
     Action b = Action::guard(m);
     if (blocking) {
@@ -112,7 +157,12 @@ PunchTrial punchTrial(const Model& m, const Model& blocker, ThreadPool& pool, in
         r.frame = f - lead;
       }
     }
+    if (curve && f >= lead) {
+      r.path_distance += nearestOnPath(worldPath(w, 0, path), w.handPosition(0, hand)).distance;
+      ++measured;
+    }
   }
+  if (measured) r.path_distance /= measured;
   return r;
 }
 
@@ -155,6 +205,49 @@ Model blockingAi(const Model& m) {
   return blocker;
 }
 
+// Curved against straight punches on the curve trials, against the passive guard and the
+// blocking AI: prints one line per opponent and returns their JSON members.
+std::string curveTrials(const Model& m, const Model& blocker, ThreadPool& pool, int trials, double distance) {
+  std::ostringstream json;
+  for (const bool blocking : {false, true}) {
+    std::vector<PunchTrial> curved, straight;
+    app::Progress progress(blocking ? "curved punch vs blocking AI" : "curved punch vs passive guard", static_cast<std::uint64_t>(trials),
+                           app::stderrIsTerminal());
+    for (int i = 0; i < trials; ++i) {
+      curved.push_back(punchTrial(m, blocker, pool, i, blocking, distance, trialCurve(i), true));
+      straight.push_back(punchTrial(m, blocker, pool, i, blocking, distance, trialCurve(i), false));
+      progress.update(static_cast<std::uint64_t>(i + 1));
+    }
+    progress.finish();
+    auto stats = [&](const std::vector<PunchTrial>& t, Curve c, double& rate, double& cm) {
+      int n = 0, hits = 0;
+      double sum = 0;
+      for (int i = 0; i < trials; ++i)
+        if (trialCurve(i) == c) ++n, hits += t[static_cast<std::size_t>(i)].scored, sum += t[static_cast<std::size_t>(i)].path_distance;
+      rate = n ? double(hits) / n : 0;
+      cm = n ? 100 * sum / n : 0;
+    };
+    const PunchSummary cs = summarize(curved), ss = summarize(straight);
+    double hook_rate, hook_cm, upper_rate, upper_cm, s_hook_rate, s_hook_cm, s_upper_rate, s_upper_cm;
+    stats(curved, Curve::Hook, hook_rate, hook_cm);
+    stats(curved, Curve::Uppercut, upper_rate, upper_cm);
+    stats(straight, Curve::Hook, s_hook_rate, s_hook_cm);
+    stats(straight, Curve::Uppercut, s_upper_rate, s_upper_cm);
+    const char* who = blocking ? "blocking AI:" : "passive guard:";
+    std::printf("  curved punch at %.2f m vs %-13s scoring hits %5.1f%% (hook %.0f%%, uppercut %.0f%%), fist's mean distance to the drawn path "
+                "hook %.1f cm, uppercut %.1f cm; median impact %.2f m/s, median frames to hit %.0f\n",
+                distance, who, 100 * cs.rate, 100 * hook_rate, 100 * upper_rate, hook_cm, upper_cm, cs.median_speed, cs.median_frames);
+    std::printf("  straight punch, same trials, vs %-13s scoring hits %5.1f%% (hook trials %.0f%%, uppercut trials %.0f%%), fist's mean distance to "
+                "the drawn path hook %.1f cm, uppercut %.1f cm; median impact %.2f m/s, median frames to hit %.0f\n",
+                who, 100 * ss.rate, 100 * s_hook_rate, 100 * s_upper_rate, s_hook_cm, s_upper_cm, ss.median_speed, ss.median_frames);
+    json << ", \"" << (blocking ? "curve_blocking" : "curve_passive") << "\": {\"hit_rate\": " << cs.rate << ", \"hook_hit_rate\": " << hook_rate
+         << ", \"uppercut_hit_rate\": " << upper_rate << ", \"hook_path_distance_cm\": " << hook_cm << ", \"uppercut_path_distance_cm\": " << upper_cm
+         << ", \"straight_hit_rate\": " << ss.rate << ", \"straight_hook_path_distance_cm\": " << s_hook_cm
+         << ", \"straight_uppercut_path_distance_cm\": " << s_upper_cm << "}";
+  }
+  return json.str();
+}
+
 }  // namespace
 
 QualitySummary measureQuality(const Model& m, ThreadPool& pool, int trials) {
@@ -175,7 +268,7 @@ int runQualityBench(const std::vector<std::string>& args) {
   po::options_description opts("kumite-bench quality: how well the planner does the paper's tasks");
   opts.add_options()("help,h", "show this help")("trials", po::value<int>()->default_value(50)->value_name("N"), "trials per task")(
       "threads", po::value<int>()->default_value(0)->value_name("N"), "planner threads (0: all cores)")(
-      "only", po::value<std::string>()->value_name("TASK"), "run one task: move, punch or block")(
+      "only", po::value<std::string>()->value_name("TASK"), "run one task: move, punch, block or curve")(
       "distance", po::value<double>()->default_value(kPunchDistance)->value_name("M"), "punch trials: metres between the pelvises")(
       "json", po::value<std::string>()->value_name("FILE"), "also write the results as JSON");
   app::addDataOption(opts);
@@ -187,7 +280,8 @@ int runQualityBench(const std::vector<std::string>& args) {
   const int trials = vm["trials"].as<int>();
   if (trials < 1 || trials > 100000) throw app::UsageError("--trials must be between 1 and 100000");
   const std::string only = vm.count("only") ? vm["only"].as<std::string>() : "";
-  if (!only.empty() && only != "move" && only != "punch" && only != "block") throw app::UsageError("--only must be move, punch or block");
+  if (!only.empty() && only != "move" && only != "punch" && only != "block" && only != "curve")
+    throw app::UsageError("--only must be move, punch, block or curve");
   const double distance = vm["distance"].as<double>();
   if (!(distance >= 0.5 && distance <= 2.0)) throw app::UsageError("--distance must be between 0.5 and 2.0 m");
   const Model m = app::loadModelFrom(vm);
@@ -235,6 +329,7 @@ int runQualityBench(const std::vector<std::string>& args) {
          << ", \"median_points\": " << s.median_points << ", \"median_frames\": " << s.median_frames << ", \"head_rate\": " << s.head_rate
          << ", \"chest_rate\": " << s.chest_rate << ", \"other_target_rate\": " << s.other_rate << "}";
   }
+  if (only.empty() || only == "curve") json << curveTrials(m, blocker, pool, trials, distance);
   json << "}\n";
   if (vm.count("json")) app::writeFile(vm["json"].as<std::string>(), json.str());
   return 0;

@@ -20,6 +20,7 @@ add_library(kumite_fuzz_decoders OBJECT
   ${KUMITE_FUZZ_SRC}/src/sim/model.cpp
   ${KUMITE_FUZZ_SRC}/src/sim/state_fields.cpp
   ${KUMITE_FUZZ_SRC}/src/sim/state_validation.cpp
+  ${KUMITE_FUZZ_SRC}/src/game/hud_tasks.cpp
   ${KUMITE_FUZZ_SRC}/src/game/match_record.cpp
   ${KUMITE_FUZZ_SRC}/src/game/match_stream.cpp
   ${KUMITE_FUZZ_SRC}/src/game/record_file.cpp

@@ -24,7 +24,8 @@ void aimArm(const World& world, int f, int hand, const Eigen::Vector3d& point, P
 /// wrist straight). An unreachable point gives the arm stretched towards it.
 void reachArm(const World& world, int f, int hand, const Eigen::Vector3d& point, Plan::Targets& targets);
 
-/// The guard pose with every arm whose hand has a Punch task aimed at its target and every
+/// The guard pose with every arm whose hand has a Punch task aimed at its target (a curved
+/// punch's: at the point of its path ahead of the fist, control/costs.h punchAim) and every
 /// arm whose hand has a Move task reaching its target.
 Plan::Targets taskDefaultPose(const World& world, int f, const FighterTasks& tasks);
 

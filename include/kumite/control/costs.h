@@ -26,8 +26,9 @@ struct StateCost {
   double pose = 0;   ///< Σ_b (angle(q_b, q_b^guard) / σ_Pose)², skipping the bones of an arm with a task
   double move = 0;   ///< Σ_h (‖p_h − p_h^desired‖ / σ_Move)² over hands with a Move task
   double punch = 0;  ///< the paper's three-part punch term over hands with a Punch task
+  double path = 0;   ///< Σ_h (d(p_h, path_h) / σ_Path)² over hands with a curved Punch not landed yet (ours)
   /// The sum of the terms.
-  double total() const { return pose + move + punch; }
+  double total() const { return pose + move + punch + path; }
 };
 
 /// What a rollout remembers between frames: whether each hand's punch has landed.
@@ -38,6 +39,11 @@ struct RolloutMemory {
 /// The point a punch at `target` aims for on fighter `f`: the head centre, or the top of
 /// the chest capsule.
 Eigen::Vector3d punchPoint(const World& world, int f, HitTarget target);
+
+/// Where fighter `f`'s fist at `fist` heads for on its Punch `task`: for a curved punch the
+/// point of its path `lookahead` m beyond the fist's nearest one, until that would pass the
+/// path's end; then, and for a straight punch, the target's punchPoint.
+Eigen::Vector3d punchAim(const World& world, int f, const Task& task, const Eigen::Vector3d& fist, double lookahead);
 
 /// The paper's PunchPower: maps a scoring hit's closing speed to [punch_power_min, max].
 double punchPower(const Model& model, double speed);

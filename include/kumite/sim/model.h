@@ -122,6 +122,8 @@ struct PlannerParams {
   double cmaes_sigma_move = 0.1;    ///< the same when a Move starts
   double cmaes_sigma_null = 0.5;    ///< the same at the start and when tasks end
   double hand_relax_sigma_scale = 10;  ///< multiplies σ_HandRelaxPosition in the punch cost
+  double sigma_path = 0.03;         ///< m: σ of a curved punch's fist off its path (path-following cost)
+  double path_lookahead = 0.1;      ///< m: a curved punch's fist heads for the path point this far ahead of its nearest one
   double cmaes_rate_scale = 1.0;    ///< multiplies the tutorial's c_1 and c_μ
   bool cmaes_diagonal = false;      ///< learn only the diagonal of C
   int explode_frames = 3;           ///< rollout frames at the joint speed clamp that mark an explosion
