@@ -72,9 +72,24 @@ StateCost stateCost(const CostModel& costs, const World& world, int f, const Fig
       c.move += d * d;
       continue;
     }
+    // A curved punch's hit is "the punch happened" only once its fist has come along the path
+    // to its last 2 x path_lookahead (as of the frame before: the strike at the path's end);
+    // a hit that cuts the path short earns no PunchPower (data/params.kv, "Curved punches").
+    const auto uh = static_cast<std::size_t>(h);
+    bool along_path = true;
+    if (task.path.curved()) {
+      const PathNearest near = nearestOnPath(worldPath(world, f, task.path), hand);
+      const bool on_path = near.distance <= 3 * m.planner.sigma_path;
+      // The first frame of a rollout starts from where the fist is (the frame before is the
+      // state planned from); after that the fist advances only while it stays within
+      // 3 sigma_path of the path.
+      if (memory.path_along[uh] < 0) memory.path_along[uh] = on_path ? near.along : 0.0;
+      along_path = memory.path_along[uh] >= near.length - 2 * m.planner.path_lookahead;
+      if (on_path) memory.path_along[uh] = std::max(memory.path_along[uh], near.along);
+    }
     bool now = false;
     for (const Hit& hit : events.hits)
-      if (hit.fighter == f && hit.hand == h && hit.target == task.target && !memory.punched[static_cast<std::size_t>(h)]) {
+      if (hit.fighter == f && hit.hand == h && hit.target == task.target && !memory.punched[static_cast<std::size_t>(h)] && along_path) {
         c.punch -= punchPower(m, hit.speed);
         now = true;
       }

@@ -7,7 +7,6 @@ target_link_libraries(kumite_game PUBLIC kumite_control)
 # save its match record.
 add_library(kumite_peer STATIC
   hash_checks.cpp
-  hud_tasks.cpp
   peer_link.cpp
   peer_match.cpp
   peer_planner.cpp
@@ -17,8 +16,10 @@ target_link_libraries(kumite_peer PUBLIC kumite_game kumite_net kumite_replay PR
 
 # The match stream (spectators, Redis fan-out, match records, replays): its codec, the
 # follower that turns entries back into states, and the builder that cuts a match into
-# entries. textProblem (printable UTF-8) comes from the wire format.
+# entries. textProblem (printable UTF-8) comes from the wire format. The HUD tasks' codec is
+# here too: the stream's tasks share its path encoding, and the peer backend links this.
 add_library(kumite_stream STATIC
+  hud_tasks.cpp
   match_stream.cpp
   stream_builder.cpp
   stream_follower.cpp)

@@ -173,10 +173,16 @@ TEST_CASE("a curved punch's fist is asked to move along its path, then at the ta
   const Eigen::Vector3d target = punchPoint(f.w, 1, HitTarget::Head);
   const Eigen::Vector3d near_end = target + (side - target).normalized() * (0.5 * ahead);
   CHECK((punchAim(f.w, 0, tasks[1], near_end, ahead) - target).norm() < 1e-9);
-  // The hit earns -PunchPower, as a straight punch's, and ends the path term.
+  // A hit that cuts the path short (the fist still at its start) earns nothing ...
   FrameEvents ev;
   ev.hits.push_back(Hit{0, 1, HitTarget::Head, 5.0, 8, 0});
+  RolloutMemory short_cut;
+  CHECK(f.cost(tasks, ev, &short_cut).punch > 0);
+  CHECK_FALSE(short_cut.punched[1]);
+  // ... one after the fist came along it earns -PunchPower, as a straight punch's, and ends
+  // the path term.
   RolloutMemory mem;
+  mem.path_along[1] = nearestOnPath(worldPath(f.w, 0, tasks[1].path), hand).length - f.m.planner.path_lookahead;
   const StateCost at_hit = f.cost(tasks, ev, &mem);
   CHECK(at_hit.punch == Approx(-punchPower(f.m, 5.0)));
   CHECK(at_hit.path == 0);

@@ -133,7 +133,7 @@ struct FrameOffsets {
   std::size_t target(std::size_t i) const { return base + 4 + 2 * i; }
   std::size_t rail() const { return base + 36; }
   std::size_t predictedCount() const { return base + 38; }
-  std::size_t hud(std::size_t hand) const { return base + 39 + 34 * k + 18 * hand; }
+  std::size_t hud(std::size_t hand) const { return base + 39 + 34 * k + 55 * hand; }
 };
 
 }  // namespace
@@ -154,7 +154,7 @@ TEST_CASE("the byte layout is the documented one", "[wire]") {
   const auto s = samples();
   const auto hello = encode(s[0].second);
   REQUIRE(hello.size() >= 7);
-  CHECK(std::vector<std::uint8_t>(hello.begin(), hello.begin() + 7) == std::vector<std::uint8_t>{1, 'K', 'M', 'T', 'E', 2, 0});
+  CHECK(std::vector<std::uint8_t>(hello.begin(), hello.begin() + 7) == std::vector<std::uint8_t>{1, 'K', 'M', 'T', 'E', 3, 0});
   CHECK(hello.size() == 34 + std::get<Hello>(s[0].second).name.size());
   CHECK(encode(Welcome{}).size() == 26);
   CHECK(encode(Ack{5}) == std::vector<std::uint8_t>{5, 5, 0, 0, 0});
@@ -165,7 +165,7 @@ TEST_CASE("the byte layout is the documented one", "[wire]") {
   CHECK(encode(Refuse{"ab"}) == std::vector<std::uint8_t>{3, 2, 0, 'a', 'b'});
   CHECK(encode(Bye{ByeCode::Desync, ""}) == std::vector<std::uint8_t>{11, 3, 0, 0});
   CHECK(encode(Snapshot{1, {9}}) == std::vector<std::uint8_t>{7, 1, 0, 0, 0, 1, 0, 0, 0, 9});
-  CHECK(encode(s[4].second).size() == 2 + kMaxBatch * (75 + 34 * kMaxPredicted));
+  CHECK(encode(s[4].second).size() == 2 + kMaxBatch * (149 + 34 * kMaxPredicted));
   CHECK(encode(s[4].second).size() == 13474);
 
   // One FrameAction, field by field.

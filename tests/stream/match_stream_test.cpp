@@ -143,14 +143,14 @@ TEST_CASE("every match stream entry survives encode and decode unchanged", "[str
 TEST_CASE("the documented sizes of stream entries hold", "[stream]") {
   CHECK(encodeStreamEntry(StreamControl{1, 1.0f, false}).size() == 10);
   CHECK(encodeStreamEntry(StreamHash{1, 2}).size() == 13);
-  // Frames: 7 bytes of framing, 69 per frame, 120 more when the tasks change.
+  // Frames: 7 bytes of framing, 69 per frame, 4 x 67 = 268 more when the tasks change.
   const StreamFrames same = [] {
     StreamFrames f = sampleFrames(0, 1);
     f.frames.push_back(f.frames[0]);
     f.frames.push_back(f.frames[0]);
     return f;
   }();
-  CHECK(encodeStreamEntry(same).size() == 7 + 3 * 69 + 120);
+  CHECK(encodeStreamEntry(same).size() == 7 + 3 * 69 + 268);
 }
 
 TEST_CASE("every truncation of every stream entry is refused", "[stream]") {

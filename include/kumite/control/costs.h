@@ -31,9 +31,11 @@ struct StateCost {
   double total() const { return pose + move + punch + path; }
 };
 
-/// What a rollout remembers between frames: whether each hand's punch has landed.
+/// What a rollout remembers between frames: whether each hand's punch has landed, and how
+/// far along its path a curved punch's fist has come (m; -1 before the rollout's first frame).
 struct RolloutMemory {
   std::array<bool, 2> punched{};
+  std::array<double, 2> path_along{-1.0, -1.0};
 };
 
 /// The point a punch at `target` aims for on fighter `f`: the head centre, or the top of
