@@ -307,18 +307,25 @@ TEST_CASE("a scripted drag released on a target gives the curved punch a mouse g
   ScriptCommand drag;
   drag.kind = ScriptCommand::Kind::Drag;
   drag.hand = 1;
-  drag.offset = {0.1, -0.25, 0.0};  // out to the right: a hook
+  drag.offset = {0.05, 0.0, -0.25};  // down: an uppercut
   drag.to_target = true;
-  drag.target = ClickTarget::Chest;
+  drag.target = ClickTarget::Head;
   for (const InputEvent& e : scriptInput(drag, rig.camera, rig.viewport, rig.picker)) rig.controls.handle(e);
   const auto [h, t] = rig.session.task_log.back();
   CHECK(h == 1);
   REQUIRE(t.kind == TaskKind::Punch);
-  CHECK(t.target == HitTarget::Chest);
+  CHECK(t.target == HitTarget::Head);
   REQUIRE(t.path.curved());
-  // The path swings out to the right of the straight line from the hand to the chest.
+  // On screen the path bows out from the straight line between its ends towards the drag's
+  // offset point, as drawn.
   const WorldPath path = worldPath(rig.world, 0, t.path);
-  const Eigen::Isometry3d to_fighter = rig.world.fighterFrame(0).inverse();
-  const double start_y = (to_fighter * path.front()).y(), end_y = (to_fighter * path.back()).y();
-  CHECK((to_fighter * path[2]).y() < std::min(start_y, end_y) - 0.05);
+  const Vector2d a = *rig.camera.project(path.front(), rig.viewport), b = *rig.camera.project(path.back(), rig.viewport);
+  const Vector2d n = Vector2d(b.y() - a.y(), a.x() - b.x()).normalized();
+  const Vector3d via = rig.world.handPosition(0, 1) + rig.world.fighterFrame(0).linear() * drag.offset;
+  const double drawn = n.dot(*rig.camera.project(via, rig.viewport) - a), side = drawn > 0 ? 1.0 : -1.0;
+  REQUIRE(std::abs(drawn) > 20);
+  double bow = 0;
+  for (const Eigen::Vector3d& p : path) bow = std::max(bow, side * n.dot(*rig.camera.project(p, rig.viewport) - a));
+  // Resampling to kPathPoints waypoints cuts the drawn corner, so less than the corner's bow.
+  CHECK(bow > 0.4 * std::abs(drawn));
 }

@@ -160,7 +160,7 @@ at_least "yellow key names on the Esc help screen" "$(count "$scratch/help.png" 
 # punch colour. Paused with Space first, so both pictures show the same frozen moment: the
 # straight punch's green (hand and target) against the curved one's (the same, and the path).
 for kind in straight curved; do
-  if [[ $kind == straight ]]; then gesture="frame 0 click right chest"; else gesture="frame 0 drag right 0.1 -0.25 0 to chest"; fi
+  if [[ $kind == straight ]]; then gesture="frame 0 click right chest"; else gesture="frame 0 drag right 0.05 0 -0.25 to chest"; fi
   printf 'frame 0 press Space\n%s\nframe 0 report\nframe 0 screenshot %s\nframe 0 quit\n' "$gesture" "$scratch/$kind.png" >"$scratch/$kind.txt"
   run "$kind" --frames 1 --script "$scratch/$kind.txt" || fail "$kind punch run failed: $(cat "$scratch/$kind.err")"
 done
