@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "kumite/control/punch_path.h"
+
 namespace kumite {
 
 CostModel::CostModel(const Model& model) : lifecycle(model) {
@@ -24,6 +26,15 @@ Eigen::Vector3d punchPoint(const World& world, int f, HitTarget target) {
   if (target == HitTarget::Head) return world.boneCenter(f, m.head);
   const Capsule chest = world.boneCapsule(f, m.torso);
   return chest.a.z() > chest.b.z() ? chest.a : chest.b;
+}
+
+Eigen::Vector3d punchAim(const World& world, int f, const Task& task, const Eigen::Vector3d& fist, double lookahead) {
+  if (task.path.curved()) {
+    const WorldPath path = worldPath(world, f, task.path);
+    const PathNearest near = nearestOnPath(path, fist);
+    if (near.along + lookahead < near.length) return pointAlong(path, near.along + lookahead);
+  }
+  return punchPoint(world, 1 - f, task.target);
 }
 
 double punchPower(const Model& model, double speed) {
@@ -61,9 +72,24 @@ StateCost stateCost(const CostModel& costs, const World& world, int f, const Fig
       c.move += d * d;
       continue;
     }
+    // A curved punch's hit is "the punch happened" only once its fist has come along the path
+    // to its last 2 x path_lookahead (as of the frame before: the strike at the path's end);
+    // a hit that cuts the path short earns no PunchPower (data/params.kv, "Curved punches").
+    const auto uh = static_cast<std::size_t>(h);
+    bool along_path = true;
+    if (task.path.curved()) {
+      const PathNearest near = nearestOnPath(worldPath(world, f, task.path), hand);
+      const bool on_path = near.distance <= 3 * m.planner.sigma_path;
+      // The first frame of a rollout starts from where the fist is (the frame before is the
+      // state planned from); after that the fist advances only while it stays within
+      // 3 sigma_path of the path.
+      if (memory.path_along[uh] < 0) memory.path_along[uh] = on_path ? near.along : 0.0;
+      along_path = memory.path_along[uh] >= near.length - 2 * m.planner.path_lookahead;
+      if (on_path) memory.path_along[uh] = std::max(memory.path_along[uh], near.along);
+    }
     bool now = false;
     for (const Hit& hit : events.hits)
-      if (hit.fighter == f && hit.hand == h && hit.target == task.target && !memory.punched[static_cast<std::size_t>(h)]) {
+      if (hit.fighter == f && hit.hand == h && hit.target == task.target && !memory.punched[static_cast<std::size_t>(h)] && along_path) {
         c.punch -= punchPower(m, hit.speed);
         now = true;
       }
@@ -75,7 +101,14 @@ StateCost stateCost(const CostModel& costs, const World& world, int f, const Fig
       const double d = (hand - relax).norm() / (p.sigma_hand_relax * m.planner.hand_relax_sigma_scale);
       c.punch += d * d;
     } else {
-      const Eigen::Vector3d to = punchPoint(world, 1 - f, task.target) - hand;
+      // A curved punch heads for its path's point path_lookahead beyond the fist's nearest
+      // one, and pays for the fist's distance from the path; past the path's end it aims at
+      // the target as a straight punch does (data/params.kv, "Curved punches").
+      if (task.path.curved()) {
+        const double e_path = nearestOnPath(worldPath(world, f, task.path), hand).distance / m.planner.sigma_path;
+        c.path += e_path * e_path;
+      }
+      const Eigen::Vector3d to = punchAim(world, f, task, hand, m.planner.path_lookahead) - hand;
       const Eigen::Vector3d v_des = to.norm() > 1e-9 ? Eigen::Vector3d(to.normalized() * m.planner.punch_speed) : Eigen::Vector3d::Zero();
       const double e = (world.boneVelocity(f, m.hand[static_cast<std::size_t>(h)]).linear - v_des).norm() / p.sigma_hand_velocity;
       c.punch += e * e;

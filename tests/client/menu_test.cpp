@@ -143,7 +143,6 @@ TEST_CASE("kumite opens the menu only when no mode is named", "[menu]") {
 }
 
 TEST_CASE("the menu after a command-line match keeps the window's options and drops the mode's", "[menu]") {
-  using Args = std::vector<std::string>;
   CHECK(windowArgs({"--ai", "2", "--mute", "--frames=400", "--size", "800x600", "--tutorial", "--script", "s.txt", "--script-start", "9"}) ==
         Args{"--mute", "--size", "800x600", "--script", "s.txt"});
   CHECK(windowArgs({"--practice", "punch", "--punch-every", "2", "--seed=3", "--data", "d", "--screenshot", "x.png", "--record", "r.kmr"}) ==
