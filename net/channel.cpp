@@ -6,7 +6,9 @@
 namespace kumite::net {
 namespace {
 
-Prefill prefillOf(const ChannelConfig& c, int fighter) { return Prefill{c.prefill_frames, c.prefill[static_cast<std::size_t>(fighter)]}; }
+Prefill prefillOf(const ChannelConfig& c, int fighter) {
+  return Prefill{c.prefill_frames, c.prefill[static_cast<std::size_t>(fighter)]};
+}
 
 }  // namespace
 

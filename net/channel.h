@@ -26,16 +26,16 @@ using Send = std::function<bool(const Message&)>;
 /// Both fighters' inputs of one frame, final.
 struct FinishedFrame {
   std::uint32_t frame = 0;
-  std::array<Action, 2> actions;                                ///< fighter 0 (the host) first
-  std::array<std::array<std::uint8_t, kHudBytes>, 2> hud{};     ///< each fighter's HUD bytes sent with it
+  std::array<Action, 2> actions;                             ///< fighter 0 (the host) first
+  std::array<std::array<std::uint8_t, kHudBytes>, 2> hud{};  ///< each fighter's HUD bytes sent with it
 };
 
 /// How a channel starts: which fighter this side plays and the frames both sides assume.
 struct ChannelConfig {
-  int local_fighter = 0;                ///< 0 host, 1 joiner
-  std::uint32_t prefill_frames = 0;     ///< the handshake's input delay
-  std::array<Action, 2> prefill{};      ///< each fighter's action of the prefilled frames
-  std::uint32_t max_frames_ahead = 128; ///< a remote frame further ahead of the session is a protocol error
+  int local_fighter = 0;                   ///< 0 host, 1 joiner
+  std::uint32_t prefill_frames = 0;        ///< the handshake's input delay
+  std::array<Action, 2> prefill{};         ///< each fighter's action of the prefilled frames
+  std::uint32_t max_frames_ahead = 128;    ///< a remote frame further ahead of the session is a protocol error
   std::size_t packet_budget_bytes = 1200;  ///< an Actions packet stays under ENet's ~1400-byte MTU
 };
 

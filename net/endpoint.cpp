@@ -6,9 +6,7 @@
 namespace kumite::net {
 
 Endpoint parseEndpoint(std::string_view text, std::uint16_t default_port) {
-  const auto fail = [&](const std::string& problem) {
-    throw std::invalid_argument("'" + std::string(text) + "': " + problem);
-  };
+  const auto fail = [&](const std::string& problem) { throw std::invalid_argument("'" + std::string(text) + "': " + problem); };
   if (text.empty()) fail("empty address (expected HOST or HOST:PORT)");
   if (text.find(':') != text.rfind(':') || text.front() == '[')
     fail("IPv6 addresses are not supported (ENet speaks IPv4): use an IPv4 address or a host name");

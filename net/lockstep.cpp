@@ -61,7 +61,8 @@ std::optional<Actions> OutQueue::packet(std::size_t max_bytes) const {
 void RttEstimator::add(double sample_ms, double arrival_ms) {
   if (!std::isfinite(sample_ms) || sample_ms < 0 || !std::isfinite(arrival_ms)) return;
   const double sent_ms = arrival_ms - sample_ms;
-  const bool echo = last_arrival_ms_ && sent_ms > *last_sent_ms_ && arrival_ms - *last_arrival_ms_ < 0.5 * (sent_ms - *last_sent_ms_);
+  const bool echo =
+      last_arrival_ms_ && sent_ms > *last_sent_ms_ && arrival_ms - *last_arrival_ms_ < 0.5 * (sent_ms - *last_sent_ms_);
   last_arrival_ms_ = arrival_ms;
   last_sent_ms_ = sent_ms;
   max_ = std::max(max_, sample_ms);
@@ -74,8 +75,10 @@ void RttEstimator::add(double sample_ms, double arrival_ms) {
   if (pending_ms_) {
     const double held = *pending_ms_;
     pending_ms_.reset();
-    if (sample_ms >= 0.5 * held) add(held);
-    else ++stale_;
+    if (sample_ms >= 0.5 * held)
+      add(held);
+    else
+      ++stale_;
   } else if (count_ >= 4 && sample_ms > smoothed_ + 4 * std::max(deviation_, 1.0) && sample_ms > 2 * smoothed_) {
     pending_ms_ = sample_ms;
     return;
@@ -107,7 +110,10 @@ int neededDelay(const DelayNeeds& n) {
 }
 
 InputDelay::InputDelay(int initial, bool fixed, double fall_after_s)
-    : frames_(std::clamp(initial, 1, static_cast<int>(kMaxInputDelay))), min_(frames_), max_(frames_), fixed_(fixed),
+    : frames_(std::clamp(initial, 1, static_cast<int>(kMaxInputDelay))),
+      min_(frames_),
+      max_(frames_),
+      fixed_(fixed),
       fall_after_s_(fall_after_s) {}
 
 void InputDelay::update(int needed, double now_s) {

@@ -142,10 +142,10 @@ class RttEstimator {
 
 /// The figures the input delay has to cover.
 struct DelayNeeds {
-  double rtt_ms = 0;        ///< smoothed round trip
-  double rtt_dev_ms = 0;    ///< its mean deviation (jitter)
-  double plan_ms = 0;       ///< smoothed planning time of one frame
-  double frame_ms = 33.3;   ///< wall time of one frame at the game speed (dt / speed)
+  double rtt_ms = 0;       ///< smoothed round trip
+  double rtt_dev_ms = 0;   ///< its mean deviation (jitter)
+  double plan_ms = 0;      ///< smoothed planning time of one frame
+  double frame_ms = 33.3;  ///< wall time of one frame at the game speed (dt / speed)
 };
 
 /// Frames of input delay that cover `needs`: an action planned at frame f for frame f + D

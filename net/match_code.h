@@ -28,8 +28,8 @@ enum class CodeSide : std::uint8_t {
 /// What a match code says.
 struct MatchCode {
   CodeSide side = CodeSide::Host;
-  bool symmetric = false;        ///< the sender's NAT maps each destination to its own port
-  std::uint32_t ipv4 = 0;        ///< host byte order (1.2.3.4 is 0x01020304)
+  bool symmetric = false;  ///< the sender's NAT maps each destination to its own port
+  std::uint32_t ipv4 = 0;  ///< host byte order (1.2.3.4 is 0x01020304)
   std::uint16_t port = 0;
 
   friend bool operator==(const MatchCode&, const MatchCode&) = default;

@@ -6,11 +6,10 @@
 #include <miniupnpc/upnpcommands.h>
 #include <miniupnpc/upnperrors.h>
 #define ENABLE_STRNATPMPERR  // Debian builds libnatpmp with it; the header hides the declaration without it
+#include <cstring>
 #include <natpmp.h>
 #include <netinet/in.h>
 #include <sys/select.h>
-
-#include <cstring>
 #include <utility>
 
 #include "net/match_code.h"
@@ -168,7 +167,8 @@ void PortMapper::run() {
 bool PortMapper::tryUpnp(Mapping& m) {
   const auto start = Clock::now();
   int error = 0;
-  UPNPDev* devices = upnpDiscover(static_cast<int>(config_.discovery.count()), nullptr, nullptr, UPNP_LOCAL_PORT_ANY, 0, 2, &error);
+  UPNPDev* devices =
+      upnpDiscover(static_cast<int>(config_.discovery.count()), nullptr, nullptr, UPNP_LOCAL_PORT_ANY, 0, 2, &error);
   if (!devices) {
     say("UPnP: no router answered in " + seconds(config_.discovery) + (config_.natpmp ? "; trying NAT-PMP" : ""));
     return false;
@@ -194,12 +194,12 @@ bool PortMapper::tryUpnp(Mapping& m) {
   const std::string port = std::to_string(config_.port);
   m.lease = config_.lease;
   std::string lease = std::to_string(m.lease.count());
-  int r = UPNP_AddPortMapping(m.urls.controlURL, m.igd.first.servicetype, port.c_str(), port.c_str(), lan, config_.description.c_str(),
-                              "UDP", nullptr, lease.c_str());
+  int r = UPNP_AddPortMapping(m.urls.controlURL, m.igd.first.servicetype, port.c_str(), port.c_str(), lan,
+                              config_.description.c_str(), "UDP", nullptr, lease.c_str());
   if (r == kOnlyPermanentLeases) {
     m.lease = std::chrono::seconds{0};
-    r = UPNP_AddPortMapping(m.urls.controlURL, m.igd.first.servicetype, port.c_str(), port.c_str(), lan, config_.description.c_str(),
-                            "UDP", nullptr, "0");
+    r = UPNP_AddPortMapping(m.urls.controlURL, m.igd.first.servicetype, port.c_str(), port.c_str(), lan,
+                            config_.description.c_str(), "UDP", nullptr, "0");
   }
   if (r != 0) {
     say("UPnP: the router refused to forward UDP " + port + ": " + strupnperror(r) + " (error " + std::to_string(r) + ")" +
@@ -213,11 +213,12 @@ bool PortMapper::tryUpnp(Mapping& m) {
     public_ = pub;
   }
   const auto took = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - start);
-  std::string line = "UPnP: the router forwards UDP " + pub.text() + " to " + std::string(lan) + ":" + port + " (" + leaseText(m.lease) +
-                     "; took " + seconds(took) + ")";
+  std::string line = "UPnP: the router forwards UDP " + pub.text() + " to " + std::string(lan) + ":" + port + " (" +
+                     leaseText(m.lease) + "; took " + seconds(took) + ")";
   if (isPrivate(pub.ipv4))
-    line += "; but the router's own outside address is not public: another NAT is beyond it (the provider's), so the mapping"
-            " alone will not let a friend in";
+    line +=
+        "; but the router's own outside address is not public: another NAT is beyond it (the provider's), so the mapping"
+        " alone will not let a friend in";
   say(std::move(line));
   return true;
 }
@@ -235,10 +236,11 @@ bool PortMapper::tryNatPmp(Mapping& m) {
   gw.s_addr = m.natpmp.gateway;
   const std::string gateway_text = inet_ntoa(gw);
   natpmpresp_t resp{};
-  int r = natpmpExchange(m.natpmp, [&] { return sendpublicaddressrequest(&m.natpmp); }, config_.discovery, resp);
+  int r = natpmpExchange(
+      m.natpmp, [&] { return sendpublicaddressrequest(&m.natpmp); }, config_.discovery, resp);
   if (r < 0) {
-    say("NAT-PMP: gateway " + gateway_text + (r == NATPMP_TRYAGAIN ? " did not answer in " + seconds(config_.discovery)
-                                                                   : std::string(" failed: ") + strnatpmperr(r)));
+    say("NAT-PMP: gateway " + gateway_text +
+        (r == NATPMP_TRYAGAIN ? " did not answer in " + seconds(config_.discovery) : std::string(" failed: ") + strnatpmperr(r)));
     return false;
   }
   const std::uint32_t external = ntohl(resp.pnu.publicaddress.addr.s_addr);
@@ -262,7 +264,9 @@ bool PortMapper::tryNatPmp(Mapping& m) {
   std::string line = "NAT-PMP: gateway " + gateway_text + " forwards UDP " + pub.text() + " to this machine's port " +
                      std::to_string(config_.port) + " (" + leaseText(m.lease) + "; took " + seconds(took) + ")";
   if (isPrivate(pub.ipv4))
-    line += "; but the gateway's outside address is not public: another NAT is beyond it, so the mapping alone will not let a friend in";
+    line +=
+        "; but the gateway's outside address is not public: another NAT is beyond it, so the mapping alone will not let a friend "
+        "in";
   say(std::move(line));
   return true;
 }
@@ -271,8 +275,8 @@ bool PortMapper::renew(Mapping& m) {
   const std::string port = std::to_string(config_.port);
   if (m.protocol == MappingProtocol::Upnp) {
     const std::string lease = std::to_string(m.lease.count());
-    const int r = UPNP_AddPortMapping(m.urls.controlURL, m.igd.first.servicetype, port.c_str(), port.c_str(), m.lan_address.c_str(),
-                                      config_.description.c_str(), "UDP", nullptr, lease.c_str());
+    const int r = UPNP_AddPortMapping(m.urls.controlURL, m.igd.first.servicetype, port.c_str(), port.c_str(),
+                                      m.lan_address.c_str(), config_.description.c_str(), "UDP", nullptr, lease.c_str());
     if (r != 0) {
       say("UPnP: renewing the lease failed: " + std::string(strupnperror(r)) + "; a friend may not get in any more");
       return false;

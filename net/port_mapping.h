@@ -24,13 +24,13 @@ namespace kumite::net {
 
 /// How a mapping is asked for.
 struct PortMappingConfig {
-  std::uint16_t port = 0;                          ///< the local UDP port; the public one asked for is the same
-  std::chrono::seconds lease{1200};                ///< asked-for lifetime; renewed at half of it
-  std::chrono::milliseconds discovery{2000};       ///< how long each protocol waits for the router
-  bool upnp = true;                                ///< try UPnP IGD
-  bool natpmp = true;                              ///< try NAT-PMP
-  std::optional<std::uint32_t> natpmp_gateway;     ///< NAT-PMP: this gateway instead of the default route's (tests)
-  std::string description = "Kumite";              ///< the mapping's name in the router's table
+  std::uint16_t port = 0;                       ///< the local UDP port; the public one asked for is the same
+  std::chrono::seconds lease{1200};             ///< asked-for lifetime; renewed at half of it
+  std::chrono::milliseconds discovery{2000};    ///< how long each protocol waits for the router
+  bool upnp = true;                             ///< try UPnP IGD
+  bool natpmp = true;                           ///< try NAT-PMP
+  std::optional<std::uint32_t> natpmp_gateway;  ///< NAT-PMP: this gateway instead of the default route's (tests)
+  std::string description = "Kumite";           ///< the mapping's name in the router's table
 };
 
 /// Which protocol made the mapping.

@@ -1,13 +1,12 @@
 #include "net/rendezvous.h"
 
+#include <cstring>
+#include <mutex>
 #include <netdb.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
-
-#include <cstring>
-#include <mutex>
-#include <utility>
 #include <thread>
+#include <utility>
 
 #include "net/hole_punch.h"
 #include "net/port_mapping.h"
@@ -134,7 +133,8 @@ std::vector<RendezvousEvent> Rendezvous::service(Transport& t) {
   if (config_.host && !greeted_ && (mapper_ || lookup_)) {
     greeted_ = true;
     std::string lan;
-    for (const std::string& a : localAddresses()) lan += (lan.empty() ? "kumite join " : "  or  kumite join ") + a + ":" + std::to_string(port_);
+    for (const std::string& a : localAddresses())
+      lan += (lan.empty() ? "kumite join " : "  or  kumite join ") + a + ":" + std::to_string(port_);
     if (!lan.empty()) log(out, "on the same network:  " + lan);
   }
   if (failed_) return out;
@@ -181,14 +181,17 @@ void Rendezvous::serviceStun(Transport& t, std::vector<RendezvousEvent>& out) {
   }
   if (!stun_done_) return;
   if (config_.peer && symmetric_.value_or(false) && config_.peer->symmetric) {
-    fail("both NATs give every destination its own port (symmetric NAT: this side's STUN test and the other side's code say so), "
-         "so hole punching cannot open a path between them. " + whatWillWork(config_.host ? port_ : config_.peer->port),
-         out);
+    fail(
+        "both NATs give every destination its own port (symmetric NAT: this side's STUN test and the other side's code say so), "
+        "so hole punching cannot open a path between them. " +
+            whatWillWork(config_.host ? port_ : config_.peer->port),
+        out);
     return;
   }
   if (!config_.host) {
     if (!stun_ip_) {
-      fail("cannot learn this side's public address, so there is no code to send the host: " + std::string(stun_ ? stun_->outcome() : "no STUN answer") +
+      fail("cannot learn this side's public address, so there is no code to send the host: " +
+               std::string(stun_ ? stun_->outcome() : "no STUN answer") +
                " (--code-out needs a STUN server that answers: --stun HOST[:PORT])",
            out);
       return;
@@ -250,16 +253,17 @@ void Rendezvous::tellFriend(std::vector<RendezvousEvent>& out) {
       mapper_ && mapper_->state() == MappingState::Mapped ? mapper_->publicAddress() : std::optional<UdpAddress>{};
   const bool mapped_public = mapped && !isPrivate(mapped->ipv4) && (!stun_ip_ || *stun_ip_ == mapped->ipv4);
   if (mapped && !mapped_public && stun_ip_)
-    log(out, "the router's public address " + ipv4Text(mapped->ipv4) + " is not the one the internet sees (" + ipv4Text(*stun_ip_) +
-                 "): the provider's NAT is in between, so the router's mapping cannot let a friend in");
+    log(out, "the router's public address " + ipv4Text(mapped->ipv4) + " is not the one the internet sees (" +
+                 ipv4Text(*stun_ip_) + "): the provider's NAT is in between, so the router's mapping cannot let a friend in");
   if (mapped_public) {
     code_ = formatMatchCode({CodeSide::Host, false, mapped->ipv4, mapped->port});
     log(out, "tell your friend:  kumite join " + mapped->text() + "   or   kumite join " + code_);
   } else if (stun_ip_) {
     code_ = formatMatchCode({CodeSide::Host, symmetric_.value_or(false), *stun_ip_, stun_->mapped().port});
     if (!config_.peer)
-      log(out, "no router forwards UDP " + port + ", so a friend elsewhere cannot join directly. Tell your friend to run:  kumite join " +
-                   code_ + " --code-out  and to send you the code it prints; then run:  kumite host --peer THEIR-CODE");
+      log(out, "no router forwards UDP " + port +
+                   ", so a friend elsewhere cannot join directly. Tell your friend to run:  kumite join " + code_ +
+                   " --code-out  and to send you the code it prints; then run:  kumite host --peer THEIR-CODE");
   } else {
     log(out, "no public address known (no router mapping" + std::string(lookup_ ? ", no STUN answer" : ", STUN off") +
                  "): a friend elsewhere can join only if UDP " + port +

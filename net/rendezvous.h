@@ -32,12 +32,12 @@ struct StunLookup;
 /// What a rendezvous does; everything off by default (library users and in-process tests).
 struct RendezvousConfig {
   bool host = true;
-  bool port_mapping = false;             ///< host: ask the router (UPnP IGD, then NAT-PMP)
-  std::string stun_server;               ///< "HOST[:PORT]" to ask for the public address; empty: none
-  std::optional<MatchCode> peer;         ///< host: the joiner's code (punch to it); joiner: the host's (punch, then connect)
+  bool port_mapping = false;      ///< host: ask the router (UPnP IGD, then NAT-PMP)
+  std::string stun_server;        ///< "HOST[:PORT]" to ask for the public address; empty: none
+  std::optional<MatchCode> peer;  ///< host: the joiner's code (punch to it); joiner: the host's (punch, then connect)
   std::chrono::milliseconds punch_timeout{120000};
   std::chrono::milliseconds stun_timeout{3000};
-  std::uint64_t seed = 0;                ///< transaction ids and probe nonces
+  std::uint64_t seed = 0;  ///< transaction ids and probe nonces
   /// Where the lines go that come after the last service() (the mapping's removal, from the
   /// destructor); empty: dropped.
   std::function<void(const std::string&)> late_log;
@@ -91,7 +91,8 @@ class Rendezvous {
   std::shared_ptr<StunLookup> lookup_;  // name resolution on a detached thread: DNS can hang for long
   std::unique_ptr<StunQuery> stun_;
   std::unique_ptr<HolePunch> punch_;
-  bool greeted_ = false, mapper_done_ = false, stun_done_ = false, told_ = false, opened_ = false, connected_ = false, failed_ = false;
+  bool greeted_ = false, mapper_done_ = false, stun_done_ = false, told_ = false, opened_ = false, connected_ = false,
+       failed_ = false;
   std::optional<bool> symmetric_;  // this side's NAT, as STUN found it
   std::optional<std::uint32_t> stun_ip_;
   std::uint16_t stun_port_ = 0;

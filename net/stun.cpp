@@ -90,9 +90,12 @@ std::optional<StunResponse> decodeStunBindingResponse(std::span<const std::uint8
     const std::size_t size = u16(b, at + 2);
     if (at + 4 + size > end) return std::nullopt;
     const auto value = b.subspan(at + 4, size);
-    if (type == kXorMappedAddress) r.mapped = addressValue(value, true);
-    else if (type == kMappedAddress) plain = addressValue(value, false);
-    else if (type == kOtherAddress || (type == kChangedAddress && !r.other)) r.other = addressValue(value, false);
+    if (type == kXorMappedAddress)
+      r.mapped = addressValue(value, true);
+    else if (type == kMappedAddress)
+      plain = addressValue(value, false);
+    else if (type == kOtherAddress || (type == kChangedAddress && !r.other))
+      r.other = addressValue(value, false);
     at += 4 + (size + 3) / 4 * 4;
   }
   if (!r.mapped) r.mapped = plain;

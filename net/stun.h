@@ -91,7 +91,7 @@ class StunQuery {
   std::uint64_t seed_;
   StunTiming timing_;
   State state_ = State::Asking;
-  Ask ask_;  // the Binding under way (the last one once finished)
+  Ask ask_;              // the Binding under way (the last one once finished)
   bool second_ = false;  // the Binding to the server's other address is under way
   UdpAddress mapped_;
   std::optional<bool> symmetric_;

@@ -4,16 +4,14 @@
 
 #include "net/transport.h"
 
-#include <enet/enet.h>
-
-#include <arpa/inet.h>
-
 #include <algorithm>
-#include <type_traits>
-#include <utility>
+#include <arpa/inet.h>
+#include <enet/enet.h>
 #include <map>
 #include <mutex>
+#include <type_traits>
 #include <unordered_map>
+#include <utility>
 
 namespace kumite::net {
 namespace {
@@ -93,7 +91,7 @@ struct Transport::Impl {
   PeerId next_id = 1;
   std::map<PeerId, Record> records;
   std::unordered_map<const ENetPeer*, PeerId> ids;
-  TransportTotals totals;  // counted up to the last harvest()
+  TransportTotals totals;                                      // counted up to the last harvest()
   std::function<bool(std::span<const std::uint8_t>)> is_ours;  // claimDatagrams()
   std::vector<Datagram> claimed;
 
@@ -314,7 +312,9 @@ bool Transport::sendDatagram(const Datagram& d) {
   return enet_socket_send(impl_->host->socket, &to, &buffer, 1) == static_cast<int>(d.bytes.size());
 }
 
-void Transport::claimDatagrams(std::function<bool(std::span<const std::uint8_t>)> is_ours) { impl_->is_ours = std::move(is_ours); }
+void Transport::claimDatagrams(std::function<bool(std::span<const std::uint8_t>)> is_ours) {
+  impl_->is_ours = std::move(is_ours);
+}
 
 std::vector<Datagram> Transport::takeDatagrams() { return std::exchange(impl_->claimed, {}); }
 

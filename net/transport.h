@@ -46,11 +46,11 @@ using PeerId = std::uint32_t;
 
 /// How a Transport is set up. The defaults suit internet play.
 struct TransportConfig {
-  std::string bind_address = "0.0.0.0";  ///< listening only: the local address to bind
-  std::size_t max_peers = 8;             ///< simultaneous connections (leave room to refuse with a reason)
-  std::uint8_t channels = 2;             ///< channels per connection (0 .. channels-1)
-  std::uint32_t timeout_ms = 5000;       ///< a peer whose acknowledgements stop for this long is lost
-  std::uint32_t ping_interval_ms = 500;  ///< keep-alive interval while nothing reliable is sent
+  std::string bind_address = "0.0.0.0";      ///< listening only: the local address to bind
+  std::size_t max_peers = 8;                 ///< simultaneous connections (leave room to refuse with a reason)
+  std::uint8_t channels = 2;                 ///< channels per connection (0 .. channels-1)
+  std::uint32_t timeout_ms = 5000;           ///< a peer whose acknowledgements stop for this long is lost
+  std::uint32_t ping_interval_ms = 500;      ///< keep-alive interval while nothing reliable is sent
   std::size_t max_packet_bytes = 64 * 1024;  ///< larger incoming packets are discarded by ENet
 };
 
@@ -66,19 +66,19 @@ struct TransportEvent {
   enum class Kind : std::uint8_t { Connected, Received, Disconnected };
   Kind kind = Kind::Received;
   PeerId peer = 0;
-  std::string address;              ///< Connected: the peer's "ip:port"
-  std::uint8_t channel = 0;         ///< Received
-  std::vector<std::uint8_t> bytes;  ///< Received: the packet
+  std::string address;                                 ///< Connected: the peer's "ip:port"
+  std::uint8_t channel = 0;                            ///< Received
+  std::vector<std::uint8_t> bytes;                     ///< Received: the packet
   DisconnectReason reason = DisconnectReason::Closed;  ///< Disconnected
 };
 
 /// Figures of one connection.
 struct PeerInfo {
-  std::string address;           ///< "ip:port"
-  bool connected = false;        ///< false while the connection is being set up or closed
-  double rtt_ms = 0;             ///< ENet's smoothed round-trip time
+  std::string address;     ///< "ip:port"
+  bool connected = false;  ///< false while the connection is being set up or closed
+  double rtt_ms = 0;       ///< ENet's smoothed round-trip time
   double rtt_variance_ms = 0;
-  double packet_loss = 0;        ///< ENet's estimate, fraction of reliable packets lost
+  double packet_loss = 0;            ///< ENet's estimate, fraction of reliable packets lost
   std::uint64_t bytes_sent = 0;      ///< payload bytes given to send()
   std::uint64_t bytes_received = 0;  ///< payload bytes received
 };

@@ -59,8 +59,7 @@ std::string textRule(const char* field, const std::string& s, std::size_t max_by
 
 std::string speedRule(float speed) {
   if (!std::isfinite(speed)) return "game_speed: not a finite number";
-  if (speed < kMinGameSpeed || speed > kMaxGameSpeed)
-    return "game_speed: " + std::to_string(speed) + " is outside [0.12, 1.0]";
+  if (speed < kMinGameSpeed || speed > kMaxGameSpeed) return "game_speed: " + std::to_string(speed) + " is outside [0.12, 1.0]";
   return {};
 }
 
@@ -71,7 +70,6 @@ std::string distanceRule(double d) {
 }
 
 // --- Action and its companions ---
-
 
 std::string actionRule(const Action& a, const std::string& where) {
   for (std::size_t i = 0; i < a.target.size(); ++i)
@@ -279,10 +277,12 @@ void write(ByteWriter& w, const Stream& m) {
 }
 void read(ByteReader& r, Stream& m) {
   const std::uint8_t encoding = r.u8();
-  if (encoding > static_cast<std::uint8_t>(StreamEncoding::Deflate)) r.fail("encoding " + num(encoding) + " is neither plain (0) nor deflate (1)");
+  if (encoding > static_cast<std::uint8_t>(StreamEncoding::Deflate))
+    r.fail("encoding " + num(encoding) + " is neither plain (0) nor deflate (1)");
   m.encoding = static_cast<StreamEncoding>(encoding);
   const std::size_t n = r.u32();
-  if (n == 0 || n > kMaxStreamPayloadBytes) r.fail("payload of " + num(n) + " bytes (must be 1 to " + num(kMaxStreamPayloadBytes) + ")");
+  if (n == 0 || n > kMaxStreamPayloadBytes)
+    r.fail("payload of " + num(n) + " bytes (must be 1 to " + num(kMaxStreamPayloadBytes) + ")");
   const auto b = r.raw(n);
   m.payload.assign(b.begin(), b.end());
 }

@@ -129,9 +129,9 @@ struct Hello {
   std::uint16_t version = kProtocolVersion;  ///< decode() refuses any other version
   std::uint64_t model_hash = 0;
   Role role = Role::Player;
-  std::string name;             ///< at most kMaxNameBytes of printable UTF-8
-  std::uint64_t seed = 0;       ///< host only: the match seed
-  double start_distance = 0;    ///< host only: m between the pelvises, 0 for the model's default
+  std::string name;           ///< at most kMaxNameBytes of printable UTF-8
+  std::uint64_t seed = 0;     ///< host only: the match seed
+  double start_distance = 0;  ///< host only: m between the pelvises, 0 for the model's default
 
   friend bool operator==(const Hello&, const Hello&) = default;
 };
@@ -139,7 +139,7 @@ struct Hello {
 /// The host accepts a joiner and tells it how the match is played.
 struct Welcome {
   static constexpr MessageType kType = MessageType::Welcome;
-  std::uint8_t fighter = 1;          ///< 0 or 1, or kSpectatorSeat
+  std::uint8_t fighter = 1;  ///< 0 or 1, or kSpectatorSeat
   std::uint64_t seed = 0;
   double start_distance = 0;         ///< m, 0 for the model's default
   std::uint8_t input_delay = 3;      ///< frames, at most kMaxInputDelay
@@ -161,8 +161,8 @@ struct Refuse {
 /// One frame's action of the sender, with what the opponent needs alongside it.
 struct FrameAction {
   std::uint32_t frame = 0;
-  Action action;                  ///< rail within ±Action::kRailScale, targets within ±32767
-  std::vector<Action> predicted;  ///< actions planned for frame+1, frame+2, ...; at most kMaxPredicted
+  Action action;                              ///< rail within ±Action::kRailScale, targets within ±32767
+  std::vector<Action> predicted;              ///< actions planned for frame+1, frame+2, ...; at most kMaxPredicted
   std::array<std::uint8_t, kHudBytes> hud{};  ///< the sender's tasks for the HUD, opaque to the wire
 
   friend bool operator==(const FrameAction&, const FrameAction&) = default;

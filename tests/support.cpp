@@ -1,11 +1,10 @@
 #include "support.h"
 
-#include <unistd.h>
-
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <unistd.h>
 
 namespace kumite::test {
 
@@ -28,7 +27,8 @@ ScratchDir::~ScratchDir() {
 void copyBuiltinData(const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
   for (const auto& e : std::filesystem::directory_iterator(defaultDataDir()))
-    if (e.is_regular_file()) std::filesystem::copy_file(e.path(), dir / e.path().filename(), std::filesystem::copy_options::overwrite_existing);
+    if (e.is_regular_file())
+      std::filesystem::copy_file(e.path(), dir / e.path().filename(), std::filesystem::copy_options::overwrite_existing);
 }
 
 std::string readFile(const std::filesystem::path& file) {

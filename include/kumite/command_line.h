@@ -21,9 +21,9 @@ class UsageError : public std::runtime_error {
 /// Parses `args` against `options` (and positional names), rejecting unknown options and
 /// stray words (a word no option takes and no positional name accepts). Throws UsageError
 /// with Boost's message made readable, or naming the stray words.
-boost::program_options::variables_map parseArgs(const std::vector<std::string>& args,
-                                                const boost::program_options::options_description& options,
-                                                const boost::program_options::positional_options_description* positional = nullptr);
+boost::program_options::variables_map parseArgs(
+    const std::vector<std::string>& args, const boost::program_options::options_description& options,
+    const boost::program_options::positional_options_description* positional = nullptr);
 
 /// The candidate closest to `word` when `word` is a likely typo of it (one edit, or two for
 /// words of five letters or more; a swap of neighbours counts as one); empty otherwise.

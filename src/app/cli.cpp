@@ -1,10 +1,9 @@
 #include "cli.h"
 
-#include <unistd.h>
-
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <unistd.h>
 
 namespace kumite::app {
 

@@ -3,16 +3,15 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
-
 #include <nlohmann/json.hpp>
 
 #include "cli.h"
 #include "game/record_keeper.h"
 #include "kumite/game/local_session.h"
-#include "publish_option.h"
 #include "kumite/sim/hash.h"
 #include "kumite/sim/scenario.h"
 #include "kumite/sim/world.h"
+#include "publish_option.h"
 
 namespace po = boost::program_options;
 
@@ -27,10 +26,13 @@ int runHeadless(const std::vector<std::string>& args) {
       "distance", po::value<double>()->value_name("M"), "start distance between the fighters in metres (default: params.kv)")(
       "json", po::value<std::string>()->value_name("FILE"), "also write the summary as JSON to FILE")(
       "progress", "show progress on stderr even when it is not a terminal")("quiet", "no progress output")(
-      "ai", po::value<int>()->value_name("LEVEL"), "AI against AI: both fighters commanded by the AI at LEVEL (1-3), moved by the planner")(
+      "ai", po::value<int>()->value_name("LEVEL"),
+      "AI against AI: both fighters commanded by the AI at LEVEL (1-3), moved by the planner")(
       "ai2", po::value<int>()->value_name("LEVEL"), "with --ai: the second fighter's level (default: the same)")(
-      "threads", po::value<int>()->default_value(0)->value_name("N"), "planner threads (0: all cores); results do not depend on it")(
-      "record", po::value<std::string>()->value_name("FILE"), "save the match record to FILE (play it with 'kumite replay FILE')")(
+      "threads", po::value<int>()->default_value(0)->value_name("N"),
+      "planner threads (0: all cores); results do not depend on it")(
+      "record", po::value<std::string>()->value_name("FILE"),
+      "save the match record to FILE (play it with 'kumite replay FILE')")(
       "publish", po::value<std::string>()->value_name("redis://HOST[:PORT]/MATCH"),
       "also append the match stream to Redis (kumite spectate redis://... watches it); Redis failing never stops the match");
   addDataOption(opts);
@@ -40,7 +42,8 @@ int runHeadless(const std::vector<std::string>& args) {
     return 0;
   }
   const long long frames = vm["frames"].as<long long>();
-  if (frames < 1 || frames > 100'000'000) throw UsageError("--frames must be between 1 and 100000000, got " + std::to_string(frames));
+  if (frames < 1 || frames > 100'000'000)
+    throw UsageError("--frames must be between 1 and 100000000, got " + std::to_string(frames));
   const auto scenario = parseScenario(vm["scenario"].as<std::string>());
   if (!scenario) throw UsageError("--scenario must be random, sparring or guard, got '" + vm["scenario"].as<std::string>() + "'");
   const std::uint64_t seed = vm["seed"].as<unsigned long long>();
@@ -51,7 +54,8 @@ int runHeadless(const std::vector<std::string>& args) {
     if (!(distance >= 0.4 && distance <= 3.0)) throw UsageError("--distance must be between 0.4 and 3.0 metres");
   }
 
-  Progress progress("frames", static_cast<std::uint64_t>(frames), !vm.count("quiet") && (vm.count("progress") || stderrIsTerminal()));
+  Progress progress("frames", static_cast<std::uint64_t>(frames),
+                    !vm.count("quiet") && (vm.count("progress") || stderrIsTerminal()));
   // --record: the same record a window keeps, saved when the run ends however it ends.
   std::unique_ptr<RecordKeeper> keeper;
   const auto makeKeeper = [&](std::array<std::string, 2> names) {
@@ -127,8 +131,9 @@ int runHeadless(const std::vector<std::string>& args) {
   }
   progress.finish();
   if (publisher)
-    publisher->finish(endOf(end, model, end.result == MatchResult::Running ? RecordEnd::FrameLimit : RecordEnd::MatchOver, true,
-                            end.result == MatchResult::Running ? "stopped after frame " + std::to_string(end.frame) : "match over"));
+    publisher->finish(
+        endOf(end, model, end.result == MatchResult::Running ? RecordEnd::FrameLimit : RecordEnd::MatchOver, true,
+              end.result == MatchResult::Running ? "stopped after frame " + std::to_string(end.frame) : "match over"));
   const std::string hash = hashHex(end.hash(model));
   if (vm.count("json")) {
     nlohmann::ordered_json hit_list = nlohmann::ordered_json::array();

@@ -7,12 +7,12 @@
 
 #include "cli.h"
 #include "headless.h"
-#include "spectate_main.h"
 #include "kumite/sim/errors.h"
 #include "kumite/version.h"
 #include "peer_main.h"
-#include "replay_main.h"
 #include "redis_spectate_main.h"
+#include "replay_main.h"
+#include "spectate_main.h"
 #if KUMITE_HAS_CLIENT
 #include "client/client_main.h"
 #endif
@@ -37,7 +37,8 @@ const std::vector<Command>& commands() {
   static const std::vector<Command> kCommands = {
       {"host", "host [--port P] [--headless --ai LEVEL]", "internet play: wait for a joiner", kumite::app::runPeer},
       {"join", "join HOST[:PORT] [--headless --ai LEVEL]", "internet play: join a host", kumite::app::runPeer},
-      {"spectate", "spectate HOST[:PORT] | redis://HOST[:PORT]/MATCH", "watch a hosted match, or one published to Redis", runSpectateCommand},
+      {"spectate", "spectate HOST[:PORT] | redis://HOST[:PORT]/MATCH", "watch a hosted match, or one published to Redis",
+       runSpectateCommand},
       {"replay", "replay FILE [--headless]", "play back (or re-simulate) a match record", kumite::app::runReplay},
   };
   return kCommands;
@@ -100,7 +101,8 @@ int run(const std::vector<std::string>& args, bool menu_started) {
   // No mode named: the main menu, which hands back a mode's command line to run here.
   if (kumite::client::menuFirst(args)) return kumite::client::runMenuLoop(args, fromMenu);
   if (help) std::cout << "\n";
-  const kumite::client::WindowEnd end = kumite::client::runClient(args);  // the main job: a local match against the AI in a window
+  const kumite::client::WindowEnd end =
+      kumite::client::runClient(args);  // the main job: a local match against the AI in a window
   // Menu on the summary of a match started from the command line: the main menu, as it is
   // after a match the menu started (where the menu loop shows itself again).
   if (end.menu && !menu_started) return kumite::client::runMenuAfter(args, end, fromMenu);

@@ -13,15 +13,12 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 
-#include <nlohmann/json.hpp>
-
 #include "cli.h"
 #include "game/replay_folder.h"
-#include "session_runner.h"
-#include "stream_outputs.h"
 #include "kumite/game/peer_session.h"
 #include "kumite/sim/hash.h"
 #include "net/endpoint.h"
@@ -29,6 +26,8 @@
 #include "net/stun.h"
 #include "net/transport.h"
 #include "net/wire.h"
+#include "session_runner.h"
+#include "stream_outputs.h"
 #if KUMITE_HAS_CLIENT
 #include "client/client_main.h"
 #endif
@@ -49,25 +48,28 @@ struct PeerOptions {
 };
 
 po::options_description commonOptions(bool host) {
-  po::options_description o(host ? "kumite host: wait for a player to join, then play" : "kumite join HOST[:PORT]: play against a host");
+  po::options_description o(host ? "kumite host: wait for a player to join, then play"
+                                 : "kumite join HOST[:PORT]: play against a host");
   o.add_options()("help,h", "show this help")("headless", "no window: an AI plays this side (needs --ai)")(
       "ai", po::value<int>()->value_name("LEVEL"), "an AI commander gives this fighter's tasks, level 1 (easiest) to 3")(
-      "generations", po::value<int>()->value_name("N"), "planner generations per frame (default: the AI level's, or the paper's 4)")(
+      "generations", po::value<int>()->value_name("N"),
+      "planner generations per frame (default: the AI level's, or the paper's 4)")(
       "threads", po::value<int>()->default_value(0)->value_name("N"), "planner threads (0: all cores)")(
       "name", po::value<std::string>()->value_name("NAME"), "your name as the opponent sees it (default: $USER)")(
       "delay", po::value<int>()->default_value(0)->value_name("D"),
       "input delay in frames, 1-30 (0: follow the round trip, the planning time and the game speed)")(
       "timeout-ms", po::value<int>()->default_value(5000)->value_name("MS"), "a silent opponent is lost after MS milliseconds")(
       "frames", po::value<long long>()->value_name("N"), "stop after frame N (both peers stop together; a window then closes)")(
-      "record", po::value<std::string>()->value_name("FILE"), "save the match record to FILE when the match ends, however it ends")(
-      "json", po::value<std::string>()->value_name("FILE"), "also write the end-of-run numbers as JSON to FILE")(
+      "record", po::value<std::string>()->value_name("FILE"),
+      "save the match record to FILE when the match ends, however it ends")("json", po::value<std::string>()->value_name("FILE"),
+                                                                            "also write the end-of-run numbers as JSON to FILE")(
       "quiet", "headless: no log lines on stderr")(
       "stun", po::value<std::string>()->value_name("HOST[:PORT]"),
       (std::string(host ? "STUN server that tells this host its public address (default: "
                         : "with --code-out: STUN server that tells this side its public address (default: ") +
        net::kDefaultStunServer + "; none: skip)")
-          .c_str())(
-      "punch-timeout", po::value<int>()->default_value(120)->value_name("S"), "hole punching gives up after S seconds")(
+          .c_str())("punch-timeout", po::value<int>()->default_value(120)->value_name("S"),
+                    "hole punching gives up after S seconds")(
       "debug-perturb", po::value<std::vector<std::string>>()->composing()->value_name("FIELD:EPS:FRAME"),
       "debug: add EPS to state field FIELD on this peer right after frame FRAME (forces a desync; repeatable; "
       "kumite-desync fields lists the fields); a bare frame F adds 1e-6 rad/s to fighter 0's first joint velocity")(
@@ -76,16 +78,20 @@ po::options_description commonOptions(bool host) {
       "status-interval", po::value<int>()->value_name("MS"),
       "headless: a status line on stderr every MS ms (frame, round trip, input delay, waiting, stalls, desyncs)");
   if (host)
-    o.add_options()("port", po::value<int>()->default_value(net::kDefaultPort)->value_name("P"), "UDP port to listen on (0: any free one)")(
+    o.add_options()("port", po::value<int>()->default_value(net::kDefaultPort)->value_name("P"),
+                    "UDP port to listen on (0: any free one)")(
         "bind", po::value<std::string>()->default_value("0.0.0.0")->value_name("ADDR"), "local address to listen on")(
         "seed", po::value<unsigned long long>()->default_value(1)->value_name("S"), "seed of the match (planners and AIs)")(
         "distance", po::value<double>()->value_name("M"), "start distance between the fighters in metres (default: params.kv)")(
-        "speed", po::value<double>()->value_name("X"), "game speed, 0.12 to 1.0 of real time (default: 0.2 in a window, 1.0 headless)")(
-        "hash-interval", po::value<int>()->default_value(30)->value_name("H"), "frames between hash checks (30 = 1 s of game time)")(
+        "speed", po::value<double>()->value_name("X"),
+        "game speed, 0.12 to 1.0 of real time (default: 0.2 in a window, 1.0 headless)")(
+        "hash-interval", po::value<int>()->default_value(30)->value_name("H"),
+        "frames between hash checks (30 = 1 s of game time)")(
         "spectator-delay", po::value<double>()->default_value(2.0, "2")->value_name("S"),
         "spectators see each frame S seconds after it was played (anti-ghosting; 0 for friends)")(
-        "max-spectators", po::value<int>()->default_value(32)->value_name("N"), "spectators served at once (0: none); more are refused")(
-        "no-port-mapping", "do not ask the router to forward the port (UPnP IGD, NAT-PMP)")(
+        "max-spectators", po::value<int>()->default_value(32)->value_name("N"),
+        "spectators served at once (0: none); more are refused")("no-port-mapping",
+                                                                 "do not ask the router to forward the port (UPnP IGD, NAT-PMP)")(
         "peer", po::value<std::string>()->value_name("CODE"),
         "the joiner's match code (from kumite join HOSTCODE --code-out): punch a hole to it through both routers")(
         "debug-no-snapshots", "debug: never send a snapshot, so a desync stays uncorrected (kumite-desync match --no-snapshots)");
@@ -125,7 +131,8 @@ void perturbOptions(const std::vector<std::string>& values, PeerSessionConfig& c
   }
 }
 
-PeerOptions parsePeer(const std::vector<std::string>& args, const po::options_description& opts, bool host, po::variables_map& vm) {
+PeerOptions parsePeer(const std::vector<std::string>& args, const po::options_description& opts, bool host,
+                      po::variables_map& vm) {
   std::vector<std::string> own, window;
   splitWindowArgs(std::vector<std::string>(args.begin() + 1, args.end()), own, window);
   po::positional_options_description pos;
@@ -162,7 +169,8 @@ PeerOptions parsePeer(const std::vector<std::string>& args, const po::options_de
   if (punch < 1 || punch > 3600) throw UsageError("--punch-timeout must be 1 to 3600 seconds");
   c.punch_timeout_ms = punch * 1000;
   if (!host) {
-    if (!vm.count("address")) throw UsageError("kumite join needs the host's address or match code: kumite join HOST[:PORT] | CODE");
+    if (!vm.count("address"))
+      throw UsageError("kumite join needs the host's address or match code: kumite join HOST[:PORT] | CODE");
     const std::string address = vm["address"].as<std::string>();
     try {
       if (net::looksLikeMatchCode(address)) {
@@ -181,7 +189,8 @@ PeerOptions parsePeer(const std::vector<std::string>& args, const po::options_de
     } catch (const std::invalid_argument& e) {
       throw UsageError(e.what());
     }
-    if (code_out && p.join_code.empty()) throw UsageError("--code-out goes with the host's match code: kumite join CODE --code-out");
+    if (code_out && p.join_code.empty())
+      throw UsageError("--code-out goes with the host's match code: kumite join CODE --code-out");
     if (code_out && stun.empty())
       throw UsageError("--code-out needs a STUN server to learn this side's public address (--stun HOST[:PORT], not none)");
   } else {
@@ -204,7 +213,8 @@ PeerOptions parsePeer(const std::vector<std::string>& args, const po::options_de
     c.seed = vm["seed"].as<unsigned long long>();
     if (vm.count("distance")) {
       c.start_distance = vm["distance"].as<double>();
-      if (!(c.start_distance >= 0.4 && c.start_distance <= 3.0)) throw UsageError("--distance must be between 0.4 and 3.0 metres");
+      if (!(c.start_distance >= 0.4 && c.start_distance <= 3.0))
+        throw UsageError("--distance must be between 0.4 and 3.0 metres");
     }
     c.game_speed = vm.count("speed") ? vm["speed"].as<double>() : (p.headless ? 1.0 : 0.2);
     if (!(c.game_speed >= 0.12 - 1e-9 && c.game_speed <= 1.0 + 1e-9)) throw UsageError("--speed must be between 0.12 and 1.0");
@@ -252,7 +262,10 @@ PeerOptions parsePeer(const std::vector<std::string>& args, const po::options_de
     if (p.status_interval_ms < 10 || p.status_interval_ms > 600000) throw UsageError("--status-interval must be 10 to 600000 ms");
   }
   if (vm.count("record")) c.record_path = vm["record"].as<std::string>();
-  if (!p.quiet) c.late_log = [host](const std::string& line) { std::fprintf(stderr, "kumite %s: %s\n", host ? "host" : "join", line.c_str()); };
+  if (!p.quiet)
+    c.late_log = [host](const std::string& line) {
+      std::fprintf(stderr, "kumite %s: %s\n", host ? "host" : "join", line.c_str());
+    };
   if (vm.count("json")) p.json = vm["json"].as<std::string>();
   return p;
 }
@@ -286,10 +299,10 @@ std::string summaryText(const PeerSummary& s) {
       hi = std::max(hi, v.upload_bytes_per_s);
     }
     const double n = double(std::max<std::size_t>(1, s.spectators.size()));
-    o << "spectators: " << s.spectators_served << " served (" << s.spectators_most << " at once at most), " << s.spectators_dropped
-      << " dropped for falling behind, " << s.spectator_resyncs << " re-snapshotted, " << s.spectator_ignored
-      << " messages ignored; upload per spectator " << fixed(sum / n / 1000, 2) << " kB/s mean (" << fixed(lo / 1000, 2) << " to "
-      << fixed(hi / 1000, 2) << ") of stream payload\n";
+    o << "spectators: " << s.spectators_served << " served (" << s.spectators_most << " at once at most), "
+      << s.spectators_dropped << " dropped for falling behind, " << s.spectator_resyncs << " re-snapshotted, "
+      << s.spectator_ignored << " messages ignored; upload per spectator " << fixed(sum / n / 1000, 2) << " kB/s mean ("
+      << fixed(lo / 1000, 2) << " to " << fixed(hi / 1000, 2) << ") of stream payload\n";
   }
   return o.str();
 }
@@ -319,9 +332,16 @@ nlohmann::ordered_json summaryJson(const PeerSummary& s, const PeerOptions& p, c
           {"bytes_in_per_s", s.bytes_in_per_s},
           {"bytes_out_per_s", s.bytes_out_per_s},
           {"rtt_ms",
-           {{"mean", s.rtt_mean_ms}, {"min", s.rtt_min_ms}, {"max", s.rtt_max_ms}, {"smoothed", s.rtt_last_ms}, {"samples", s.rtt_samples}}},
+           {{"mean", s.rtt_mean_ms},
+            {"min", s.rtt_min_ms},
+            {"max", s.rtt_max_ms},
+            {"smoothed", s.rtt_last_ms},
+            {"samples", s.rtt_samples}}},
           {"input_delay",
-           {{"initial", s.input_delay_initial}, {"final", s.input_delay_final}, {"min", s.input_delay_min}, {"max", s.input_delay_max}}},
+           {{"initial", s.input_delay_initial},
+            {"final", s.input_delay_final},
+            {"min", s.input_delay_min},
+            {"max", s.input_delay_max}}},
           {"stalls", s.stalls},
           {"stall_ms", s.stall_ms},
           {"desyncs_detected", s.desyncs_detected},
@@ -353,12 +373,12 @@ int exitCode(const PeerSummary& s) {
 // only the code exchange gets through.
 void codeHint(const PeerOptions& p, const PeerSummary& s) {
   if (p.config.host || p.join_code.empty() || !p.config.peer_code.empty() || s.end == "refused" || s.end == "quit") return;
-  std::fprintf(stderr,
-               "kumite join: if the host's router forwards nothing, run  kumite join %s --code-out  and send the host the code it "
-               "prints (README, \"Playing over the internet\")\n",
-               p.join_code.c_str());
+  std::fprintf(
+      stderr,
+      "kumite join: if the host's router forwards nothing, run  kumite join %s --code-out  and send the host the code it "
+      "prints (README, \"Playing over the internet\")\n",
+      p.join_code.c_str());
 }
-
 
 // The headless pump: real time at the game speed, the network serviced every millisecond.
 int runHeadlessPeer(const Model& model, const PeerOptions& p, const PeerSessionConfig& config, StreamOutputs* outputs) {
@@ -431,7 +451,8 @@ int runPeer(const std::vector<std::string>& args) {
   std::unique_ptr<StreamOutputs> outputs;
   PeerSessionConfig config = p.config;
   if (host && vm.count("publish")) {
-    outputs = std::make_unique<StreamOutputs>(model, StreamOutputsConfig::publishing(vm["publish"].as<std::string>(), "kumite host", p.quiet));
+    outputs = std::make_unique<StreamOutputs>(
+        model, StreamOutputsConfig::publishing(vm["publish"].as<std::string>(), "kumite host", p.quiet));
     config.delayed_stream = outputs.get();
   }
   if (p.headless) return runHeadlessPeer(model, p, config, outputs.get());

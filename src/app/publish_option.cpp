@@ -2,12 +2,14 @@
 
 namespace kumite::app {
 
-MatchPublisher::MatchPublisher(const std::string& url, const Model& model, const StreamHeader& header, const MatchState& start, bool quiet)
+MatchPublisher::MatchPublisher(const std::string& url, const Model& model, const StreamHeader& header, const MatchState& start,
+                               bool quiet)
     : builder_(model, header, start), out_(model, StreamOutputsConfig::publishing(url, "kumite", quiet)) {
   send();
 }
 
-void MatchPublisher::frame(const std::array<Action, 2>& actions, const std::array<FighterTasks, 2>& tasks, const MatchState& after) {
+void MatchPublisher::frame(const std::array<Action, 2>& actions, const std::array<FighterTasks, 2>& tasks,
+                           const MatchState& after) {
   builder_.addFrame(actions, tasks, after);
   send();
 }

@@ -3,10 +3,9 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
-
-#include <nlohmann/json.hpp>
 
 #include "cli.h"
 #include "game/redis_url.h"
@@ -37,8 +36,8 @@ po::options_description redisSpectateOptions() {
       "from-start", "watch from frame 0 instead of the stream's latest snapshot")(
       "stall-ms", po::value<int>()->default_value(3000)->value_name("MS"), "say the stream stalled after MS ms with nothing new")(
       "timeout-ms", po::value<int>()->default_value(30000)->value_name("MS"),
-      "give up after MS ms without anything new (0: never)")(
-      "frames", po::value<long long>()->value_name("N"), "leave after frame N (default: at the end of the match)")(
+      "give up after MS ms without anything new (0: never)")("frames", po::value<long long>()->value_name("N"),
+                                                             "leave after frame N (default: at the end of the match)")(
       "json", po::value<std::string>()->value_name("FILE"), "also write the end-of-run numbers as JSON to FILE")(
       "quiet", "headless: no log lines on stderr");
   addPublishOption(o, "the match as you watch it (re-publishing it to another stream)");
@@ -59,7 +58,8 @@ std::string summaryText(const RedisSpectatorSummary& s, const std::string& url) 
   return o.str();
 }
 
-nlohmann::ordered_json summaryJson(const RedisSpectatorSummary& s, const MatchState& end, const Model& model, const std::string& url) {
+nlohmann::ordered_json summaryJson(const RedisSpectatorSummary& s, const MatchState& end, const Model& model,
+                                   const std::string& url) {
   return {{"role", "spectate"},
           {"source", url},
           {"frame", end.frame},
@@ -182,7 +182,8 @@ int runRedisSpectate(const std::vector<std::string>& args) {
     } catch (const std::invalid_argument& e) {
       throw UsageError(std::string("--publish: ") + e.what());
     }
-    if (to.url() == source.url()) throw UsageError("--publish " + to.url() + " is the stream being watched: publish to another one");
+    if (to.url() == source.url())
+      throw UsageError("--publish " + to.url() + " is the stream being watched: publish to another one");
   }
   const Model model = loadModelFrom(vm);
   blockStopSignals();  // before the publisher's thread starts, so it inherits the mask

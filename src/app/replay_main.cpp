@@ -31,9 +31,9 @@ constexpr int kDisagrees = 7;
 // The window's own options (client_options.cpp), handed to the window; true for those that
 // take a value.
 const std::map<std::string, bool>& windowOptions() {
-  static const std::map<std::string, bool> options = {{"--size", true},   {"--palette", true},       {"--script", true},
-                                                      {"--frames", true}, {"--screenshot", true},    {"--swap-buttons", false},
-                                                      {"--mute", false},  {"--no-hud", false},        {"--script-start", true}};
+  static const std::map<std::string, bool> options = {{"--size", true},   {"--palette", true},    {"--script", true},
+                                                      {"--frames", true}, {"--screenshot", true}, {"--swap-buttons", false},
+                                                      {"--mute", false},  {"--no-hud", false},    {"--script-start", true}};
   return options;
 }
 
@@ -89,7 +89,8 @@ int verify(const Model& model, const Record& record, const po::variables_map& vm
   std::cout << verifyText(rep, model);
   if (vm.count("json")) writeJson(vm["json"].as<std::string>(), verifyJson(rep, model));
   const MatchState& s = rep.final_state;
-  std::printf("frame=%u hash=%s score=%d:%d\n", s.frame, hashHex(s.hash(model)).c_str(), s.fighters[0].score, s.fighters[1].score);
+  std::printf("frame=%u hash=%s score=%d:%d\n", s.frame, hashHex(s.hash(model)).c_str(), s.fighters[0].score,
+              s.fighters[1].score);
   std::fflush(stdout);
   if (!rep.error.empty()) return 1;
   return rep.ok() ? 0 : kDisagrees;
@@ -102,13 +103,14 @@ int runReplay(const std::vector<std::string>& args) {
   opts.add_options()("help,h", "show this help")(
       "headless", "no window: re-simulate every frame, check every recorded hash, say where it first disagrees")(
       "json", po::value<std::string>()->value_name("FILE"), "--headless: also write the report as JSON to FILE")(
-      "progress", "--headless: show progress on stderr even when it is not a terminal")("quiet", "--headless: no progress output")(
-      "speed", po::value<double>()->default_value(1.0, "1.0")->value_name("X"), "window: playback speed, 0.12 to 4")(
+      "progress", "--headless: show progress on stderr even when it is not a terminal")(
+      "quiet", "--headless: no progress output")("speed", po::value<double>()->default_value(1.0, "1.0")->value_name("X"),
+                                                 "window: playback speed, 0.12 to 4")(
       "start", po::value<long long>()->value_name("FRAME"), "window: start at this frame (default: the first)")(
-      "paused", "window: start paused")(
-      "timeout-ms", po::value<int>()->default_value(10000)->value_name("MS"),
-      "a redis:// stream: give up waiting for more after MS ms with nothing new")(
-      "side", po::value<int>()->value_name("F"), "window: show the match from fighter F's side, 0 (host) or 1 (default: the recorder's)");
+      "paused", "window: start paused")("timeout-ms", po::value<int>()->default_value(10000)->value_name("MS"),
+                                        "a redis:// stream: give up waiting for more after MS ms with nothing new")(
+      "side", po::value<int>()->value_name("F"),
+      "window: show the match from fighter F's side, 0 (host) or 1 (default: the recorder's)");
   addDataOption(opts);
   po::options_description all = opts;
   all.add_options()("file", po::value<std::string>(), "the record, or redis://HOST[:PORT]/MATCH");

@@ -7,10 +7,9 @@ namespace {
 
 // The window's own options (client_options.cpp); true for those that take a value.
 const std::map<std::string, bool>& windowOptions() {
-  static const std::map<std::string, bool> options = {{"--size", true},         {"--palette", true}, {"--script", true},
-                                                      {"--screenshot", true},   {"--swap-buttons", false},
-                                                      {"--mute", false},        {"--no-hud", false},
-                                                      {"--fullscreen", false},  {"--volume", true}, {"--script-start", true}};
+  static const std::map<std::string, bool> options = {
+      {"--size", true},  {"--palette", true}, {"--script", true},      {"--screenshot", true}, {"--swap-buttons", false},
+      {"--mute", false}, {"--no-hud", false}, {"--fullscreen", false}, {"--volume", true},     {"--script-start", true}};
   return options;
 }
 

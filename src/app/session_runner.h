@@ -3,10 +3,9 @@
 // window's own options out of the command line, copying a session's log to stderr, and the
 // window wrapper that does so while the window drains the events.
 
-#include <signal.h>
-
 #include <cstdio>
 #include <functional>
+#include <signal.h>
 #include <string>
 #include <utility>
 #include <vector>

@@ -1,7 +1,6 @@
 #include "stream_outputs.h"
 
 #include <cstdio>
-
 #include <ctime>
 
 #include "cli.h"
@@ -52,8 +51,8 @@ void StreamOutputs::finish(std::chrono::milliseconds drain) {
     if (all)
       log("redis: published " + std::to_string(s.sent) + " entries to " + url, false);
     else
-      log("redis: could not publish all entries: " + std::to_string(s.sent) + " entries to " + url + ", " + std::to_string(s.queued) +
-              " still queued, " + std::to_string(s.dropped) + " dropped",
+      log("redis: could not publish all entries: " + std::to_string(s.sent) + " entries to " + url + ", " +
+              std::to_string(s.queued) + " still queued, " + std::to_string(s.dropped) + " dropped",
           true);
   }
   if (!recording()) return;
@@ -79,18 +78,20 @@ void StreamOutputs::finish(std::chrono::milliseconds drain) {
 }
 
 void addPublishOption(po::options_description& o, const std::string& what) {
-  o.add_options()("publish", po::value<std::string>()->value_name("redis://HOST[:PORT]/MATCH"),
-                  ("also append " + what + " to a Redis stream (kumite spectate redis://... watches it); Redis failing never stops it")
-                      .c_str());
+  o.add_options()(
+      "publish", po::value<std::string>()->value_name("redis://HOST[:PORT]/MATCH"),
+      ("also append " + what + " to a Redis stream (kumite spectate redis://... watches it); Redis failing never stops it")
+          .c_str());
 }
 
 void addRecordOption(po::options_description& o, const std::string& what) {
-  o.add_options()("record", po::value<std::string>()->value_name("FILE"),
-                  ("save " + what + " as a match record in FILE when it ends, however it ends (kumite replay FILE plays it)").c_str());
+  o.add_options()(
+      "record", po::value<std::string>()->value_name("FILE"),
+      ("save " + what + " as a match record in FILE when it ends, however it ends (kumite replay FILE plays it)").c_str());
 }
 
-std::unique_ptr<StreamOutputs> streamOutputsFrom(const po::variables_map& vm, const Model& model, const std::string& who, bool quiet,
-                                                 bool window) {
+std::unique_ptr<StreamOutputs> streamOutputsFrom(const po::variables_map& vm, const Model& model, const std::string& who,
+                                                 bool quiet, bool window) {
   StreamOutputsConfig c;
   if (vm.count("publish")) c.publish_url = vm["publish"].as<std::string>();
   if (vm.count("record")) c.record_path = vm["record"].as<std::string>();

@@ -5,11 +5,10 @@
 // (saved at the end, atomically). The host hands it its delayed stream, a spectator every
 // entry it receives, the headless runner the entries it cuts.
 
+#include <boost/program_options.hpp>
 #include <chrono>
 #include <memory>
 #include <string>
-
-#include <boost/program_options.hpp>
 
 #include "game/match_recorder.h"
 #include "game/redis_publisher.h"
@@ -28,9 +27,9 @@ struct StreamOutputsConfig {
     return c;
   }
 
-  std::string publish_url;  ///< redis://HOST[:PORT]/MATCH (empty: not published)
-  std::string record_path;  ///< a record file (empty: not recorded)
-  std::string replay_folder;  ///< a window's replays folder: the record is kept there too (empty: not kept)
+  std::string publish_url;     ///< redis://HOST[:PORT]/MATCH (empty: not published)
+  std::string record_path;     ///< a record file (empty: not recorded)
+  std::string replay_folder;   ///< a window's replays folder: the record is kept there too (empty: not kept)
   std::string who = "kumite";  ///< log lines start with "WHO: "
   bool quiet = false;          ///< only failures are logged
 };

@@ -2,9 +2,9 @@
 
 #include <SFML/Graphics/RectangleShape.hpp>
 #include <SFML/System/Clock.hpp>
-#include <SFML/Window/Clipboard.hpp>
 #include <SFML/System/Err.hpp>
 #include <SFML/System/Sleep.hpp>
+#include <SFML/Window/Clipboard.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,11 +14,11 @@
 #include <utility>
 
 #include "client/highlights.h"
-#include "kumite/control/punch_path.h"
 #include "client/interpolate.h"
 #include "client/screenshot.h"
 #include "client/script_input.h"
 #include "client/settings_file.h"
+#include "kumite/control/punch_path.h"
 
 namespace kumite::client {
 namespace {
@@ -39,7 +39,8 @@ std::string taskWord(const Task& t) {
   char buf[96];
   switch (t.kind) {
     case TaskKind::Null: return "guard";
-    case TaskKind::Punch: return std::string(t.path.curved() ? "curve:" : "punch:") + (t.target == HitTarget::Head ? "head" : "chest");
+    case TaskKind::Punch:
+      return std::string(t.path.curved() ? "curve:" : "punch:") + (t.target == HitTarget::Head ? "head" : "chest");
     case TaskKind::Move:
       std::snprintf(buf, sizeof buf, "move:%.3f,%.3f,%.3f", t.position.x(), t.position.y(), t.position.z());
       return buf;
@@ -203,7 +204,9 @@ bool ClientApp::summaryInput(const InputEvent& e) {
       break;
     case SummaryAction::WatchHit:
       // The instant replay's key for that hit (F5-F7).
-      if (mode_) mode_->handle(InputEvent::keyEvent(InputKind::KeyDown, static_cast<sf::Keyboard::Key>(sf::Keyboard::F5 + index)), controls_.viewport());
+      if (mode_)
+        mode_->handle(InputEvent::keyEvent(InputKind::KeyDown, static_cast<sf::Keyboard::Key>(sf::Keyboard::F5 + index)),
+                      controls_.viewport());
       break;
   }
   return true;
@@ -315,7 +318,8 @@ void ClientApp::drawTutorial() {
     title = "Tutorial done: that is middle-level control";
     hint = wrap("Play against the AI or practise from the menu. Q: back to the menu.", 84);
   } else {
-    title = "Step " + std::to_string(tutorial_->step() + 1) + " of " + std::to_string(steps.size()) + ": " + steps[tutorial_->step()].title;
+    title = "Step " + std::to_string(tutorial_->step() + 1) + " of " + std::to_string(steps.size()) + ": " +
+            steps[tutorial_->step()].title;
     hint = wrap(steps[tutorial_->step()].hint, 84);
     if (const std::string p = tutorial_->progress(); !p.empty()) hint.push_back(p);
   }
@@ -429,11 +433,13 @@ std::string ClientApp::reportExtras() const {
     out += " summary=" + std::to_string(summaryShows() ? 1 : 0) + " summary_hits=" + std::to_string(tally_.hits().size()) +
            " summary_points=" + std::to_string(tally_.points(me)) + ":" + std::to_string(tally_.points(1 - me)) +
            " summary_strongest=" + std::to_string(tally_.strongest() ? tally_.strongest()->points : 0) +
-           " summary_naming=" + std::to_string(summary_->naming() ? 1 : 0) + " summary_buttons=" + (buttons.empty() ? "-" : buttons);
+           " summary_naming=" + std::to_string(summary_->naming() ? 1 : 0) +
+           " summary_buttons=" + (buttons.empty() ? "-" : buttons);
   }
   if (tutorial_) {
     const auto& steps = Tutorial::steps();
-    out += " tutorial_step=" + std::to_string(std::min(tutorial_->step() + 1, steps.size())) + " tutorial_of=" + std::to_string(steps.size()) +
+    out += " tutorial_step=" + std::to_string(std::min(tutorial_->step() + 1, steps.size())) +
+           " tutorial_of=" + std::to_string(steps.size()) +
            " tutorial_name=" + (tutorial_->done() ? std::string("done") : steps[tutorial_->step()].name) +
            " tutorial_done=" + (tutorial_->done() ? "1" : "0");
   }

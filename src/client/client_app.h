@@ -119,17 +119,17 @@ class ClientApp {
   std::uint32_t script_clock_ = 0;                       // see script.h
   bool failed_ = false;
   bool fullscreen_ = false;
-  double desync_warning_until_ = -1;  // wall time the "desync corrected" warning shows until
+  double desync_warning_until_ = -1;       // wall time the "desync corrected" warning shows until
   std::unique_ptr<MatchSummary> summary_;  // null: no summary (a replay's window)
   MatchTally tally_;
   std::int64_t ended_frame_ = -1;  // the frame the match ended at (-1: not over)
-  bool menu_chosen_ = false;        // Menu on the match summary ended the window
+  bool menu_chosen_ = false;       // Menu on the match summary ended the window
   int restarts_seen_ = 0;
   std::string round_label_;
   Tutorial* tutorial_ = nullptr;
-  std::optional<Invite> invite_;  // what the host tells a friend (host windows, until the friend is in)
+  std::optional<Invite> invite_;    // what the host tells a friend (host windows, until the friend is in)
   std::vector<Hit> tutorial_hits_;  // hits since the tutorial last looked
-  WindowSize windowed_size_;  // the size the window has (or will have again) out of fullscreen
+  WindowSize windowed_size_;        // the size the window has (or will have again) out of fullscreen
 };
 
 }  // namespace kumite::client

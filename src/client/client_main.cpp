@@ -1,12 +1,11 @@
 #include "client/client_main.h"
 
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
-#include <limits>
 #include <iostream>
+#include <limits>
 
-#include "kumite/command_line.h"
 #include "client/client_app.h"
 #include "client/client_options.h"
 #include "client/display_check.h"
@@ -19,6 +18,7 @@
 #include "game/instant_replay.h"
 #include "game/record_keeper.h"
 #include "game/replay_folder.h"
+#include "kumite/command_line.h"
 #include "kumite/game/local_session.h"
 
 namespace kumite::client {
@@ -28,8 +28,9 @@ void printHelp(const ClientOptions& o) {
   // main() has printed the overview of every mode above this.
   std::cout << o.help_text << "\ncontrols (also on the Esc screen):\n";
   for (const auto& [input, action] : controlsHelp(o.swap_buttons)) std::cout << "  " << input << ": " << action << "\n";
-  std::cout << "\nEvery match is kept in " << (replayFolder() ? replayFolder()->string() : std::string("$XDG_DATA_HOME/kumite/replays"))
-            << " (the last " << kKeptReplays << "); play one with 'kumite replay FILE'.\n"
+  std::cout << "\nEvery match is kept in "
+            << (replayFolder() ? replayFolder()->string() : std::string("$XDG_DATA_HOME/kumite/replays")) << " (the last "
+            << kKeptReplays << "); play one with 'kumite replay FILE'.\n"
             << "\nexit codes: 0 done, 1 error, 2 bad command line or script, 3 bad data, 4 no display\n";
 }
 
@@ -81,7 +82,8 @@ std::string practiceLabel(const SparringOptions& p, double punch_every) {
 }  // namespace
 
 int runSessionWindow(const std::vector<std::string>& window_args, const std::function<Session&()>& make,
-                     const std::string& opponent_name, const std::function<bool()>& done, const std::filesystem::path& record_file) {
+                     const std::string& opponent_name, const std::function<bool()>& done,
+                     const std::filesystem::path& record_file) {
   const ClientOptions o = parseClientOptions(window_args, settingsPath());
   std::vector<ScriptCommand> script = scriptOf(o);
   if (const auto problem = displayProblem()) {
@@ -95,7 +97,9 @@ int runSessionWindow(const std::vector<std::string>& window_args, const std::fun
   SummaryHooks hooks;
   hooks.can_rematch = false;
   if (!record_file.empty() && replayFolder())
-    hooks.save = [record_file, folder = *replayFolder()](const std::string& name) { return copyRecord(record_file, summaryRecordPath(name, folder)); };
+    hooks.save = [record_file, folder = *replayFolder()](const std::string& name) {
+      return copyRecord(record_file, summaryRecordPath(name, folder));
+    };
   app.setSummary(std::move(hooks));
   return app.play(done);
 }
@@ -142,7 +146,8 @@ WindowEnd runClient(const std::vector<std::string>& args) {
   rs.seed = o.seed;
   rs.start_distance = o.distance;
   rs.recorder = 0;
-  RecordKeeper keeper(model, rs, o.practice || o.tutorial ? RecordDestinations{} : RecordDestinations{o.record, replayFolder()}, [](const std::string& m) { std::fprintf(stderr, "kumite: %s\n", m.c_str()); });
+  RecordKeeper keeper(model, rs, o.practice || o.tutorial ? RecordDestinations{} : RecordDestinations{o.record, replayFolder()},
+                      [](const std::string& m) { std::fprintf(stderr, "kumite: %s\n", m.c_str()); });
   LocalSession session(model, config);
   session.setObserver(&keeper);
   InstantReplaySession shown(session, keeper.recorder());

@@ -27,8 +27,8 @@ void addSettingOptions(po::options_description& o, bool command_line) {
       "palette", po::value<std::string>()->value_name("NAME"),
       "HUD colours: standard (green punch, red hit) or colorblind (Okabe-Ito: blue punch, orange hit)")(
       "size", po::value<std::string>()->value_name("WxH"), "window size in pixels (default 1280x720)")(
-      "fullscreen", flag(), "start in fullscreen (F11 switches)")(
-      "volume", po::value<int>()->value_name("PCT"), "sound volume, 0 to 100 (default 100)")(
+      "fullscreen", flag(), "start in fullscreen (F11 switches)")("volume", po::value<int>()->value_name("PCT"),
+                                                                  "sound volume, 0 to 100 (default 100)")(
       "mute", flag(), "no sound (the audio device is never opened)")(
       "replay-hits", flag(), "after each of your scoring hits, replay the last 3 s at normal speed (key I does it on demand)");
   // Kept by the menu, not typed: only the file has it.
@@ -59,13 +59,12 @@ std::optional<WindowSize> parseWindowSize(const std::string& text) {
 
 ClientOptions parseClientOptions(const std::vector<std::string>& args, const std::filesystem::path& settings) {
   po::options_description opts("kumite: a local match against the AI in a window");
-  opts.add_options()("help,h", "show this help")(
-      "seed", po::value<unsigned long long>()->default_value(1)->value_name("S"), "seed of the planners and the AI")(
+  opts.add_options()("help,h", "show this help")("seed", po::value<unsigned long long>()->default_value(1)->value_name("S"),
+                                                 "seed of the planners and the AI")(
       "distance", po::value<double>()->value_name("M"),
       "start distance between the fighters in metres, 0.4 to 3 (default: params.kv)")(
-      "no-hud", "draw the scene without scores and text")(
-      "screenshot", po::value<std::string>()->value_name("PATH"),
-      "after --frames frames, write the window to PATH (PNG) and exit")(
+      "no-hud", "draw the scene without scores and text")("screenshot", po::value<std::string>()->value_name("PATH"),
+                                                          "after --frames frames, write the window to PATH (PNG) and exit")(
       "frames", po::value<long long>()->value_name("N"),
       "step N frames as fast as the planners allow (deterministic) and exit; --screenshot is written at the end (default 0)")(
       "script", po::value<std::string>()->value_name("FILE"), "replay synthetic input from FILE (see src/client/script.h)")(
@@ -75,8 +74,8 @@ ClientOptions parseClientOptions(const std::vector<std::string>& args, const std
       "also save the match record to FILE (every match is kept in the replays folder anyway)")(
       "practice", po::value<std::string>()->value_name("KIND"),
       "practice against a sparring partner that only guards, only blocks or only punches (guard, block, punch); the scores "
-      "show, nothing ends the round")(
-      "punch-every", po::value<double>()->value_name("S"), "with --practice punch: seconds of game time between its punches, 0.5 to 10 (default 2)")(
+      "show, nothing ends the round")("punch-every", po::value<double>()->value_name("S"),
+                                      "with --practice punch: seconds of game time between its punches, 0.5 to 10 (default 2)")(
       "tutorial", "the tutorial: short steps that teach the controls, each done in the match before the next");
   addDataOption(opts);
   // The caption names the file generically: help2man turns this text into the man page.
@@ -106,7 +105,8 @@ ClientOptions parseClientOptions(const std::vector<std::string>& args, const std
   }
   // A bad value names the option where it came from: the command line or the settings file.
   const auto bad = [&](const std::string& name, const std::string& problem) {
-    return UsageError(on_command_line.count(name) ? "--" + name + " " + problem : settings.string() + ": " + name + " " + problem);
+    return UsageError(on_command_line.count(name) ? "--" + name + " " + problem
+                                                  : settings.string() + ": " + name + " " + problem);
   };
 
   ClientOptions o;
@@ -187,7 +187,8 @@ ClientOptions parseClientOptions(const std::vector<std::string>& args, const std
   o.tutorial = vm.count("tutorial") > 0;
   if (o.tutorial && o.practice) throw UsageError("--tutorial and --practice are two modes: choose one");
   if ((o.practice || o.tutorial) && !o.record.empty())
-    throw UsageError(std::string("--record does not go with --") + (o.tutorial ? "tutorial" : "practice") + ": nothing is recorded there");
+    throw UsageError(std::string("--record does not go with --") + (o.tutorial ? "tutorial" : "practice") +
+                     ": nothing is recorded there");
   if (vm.count("data")) o.data = vm["data"].as<std::string>();
   return o;
 }

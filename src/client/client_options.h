@@ -35,20 +35,20 @@ struct ClientOptions {
   int volume = 100;         ///< sound volume, 0-100 %
   bool fullscreen = false;  ///< start fullscreen (F11 switches)
   KeyBindings keys;
-  std::vector<std::string> recent_hosts;  ///< join addresses used last, newest first (settings file only)
-  std::filesystem::path settings_file;  ///< where the settings were read from (and changes go); empty: none
-  bool hud = true;                  ///< false: draw the scene alone (--no-hud)
-  std::string screenshot;           ///< write a PNG here after the frames (empty: none)
-  std::optional<long long> frames;  ///< step this many frames deterministically, then exit
-  std::string script;               ///< synthetic input events (empty: none)
-  std::uint32_t script_start = 0;   ///< --script-start: the script's frame that is this run's frame 0
-  std::string record;               ///< also save the match record here (empty: only the replays folder)
-  bool replay_hits = false;         ///< an instant replay after each of the player's scoring hits
+  std::vector<std::string> recent_hosts;    ///< join addresses used last, newest first (settings file only)
+  std::filesystem::path settings_file;      ///< where the settings were read from (and changes go); empty: none
+  bool hud = true;                          ///< false: draw the scene alone (--no-hud)
+  std::string screenshot;                   ///< write a PNG here after the frames (empty: none)
+  std::optional<long long> frames;          ///< step this many frames deterministically, then exit
+  std::string script;                       ///< synthetic input events (empty: none)
+  std::uint32_t script_start = 0;           ///< --script-start: the script's frame that is this run's frame 0
+  std::string record;                       ///< also save the match record here (empty: only the replays folder)
+  bool replay_hits = false;                 ///< an instant replay after each of the player's scoring hits
   std::optional<SparringOptions> practice;  ///< --practice KIND: a round against a sparring partner that nothing ends
-  double punch_every = 2;           ///< --punch-every: s of game time between the punching partner's punches
-  bool tutorial = false;            ///< --tutorial: the steps that teach the controls
-  std::optional<std::string> data;  ///< --data DIR
-  std::string help_text;            ///< the option list, for --help
+  double punch_every = 2;                   ///< --punch-every: s of game time between the punching partner's punches
+  bool tutorial = false;                    ///< --tutorial: the steps that teach the controls
+  std::optional<std::string> data;          ///< --data DIR
+  std::string help_text;                    ///< the option list, for --help
 };
 
 /// Parses `args` (the command line without the program name) over the settings file

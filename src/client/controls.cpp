@@ -7,8 +7,8 @@
 
 namespace kumite::client {
 
-std::vector<Eigen::Vector3d> drawnPath(const Eigen::Vector3d& start, const std::vector<Eigen::Vector3d>& trail, const Eigen::Vector3d& end,
-                                       const Eigen::Vector3d& eye, const Eigen::Vector3d& forward) {
+std::vector<Eigen::Vector3d> drawnPath(const Eigen::Vector3d& start, const std::vector<Eigen::Vector3d>& trail,
+                                       const Eigen::Vector3d& end, const Eigen::Vector3d& eye, const Eigen::Vector3d& forward) {
   std::vector<Eigen::Vector3d> out{start};
   double length = 0;
   for (std::size_t i = 0; i < trail.size(); ++i) length += (trail[i] - (i ? trail[i - 1] : start)).norm();
@@ -80,7 +80,8 @@ void Controls::mouseDown(const InputEvent& e) {
   }
   if (hand < 0) return;
   if (!e.shift && (p.kind == PickKind::OpponentHead || p.kind == PickKind::OpponentChest)) {
-    session_.setTask(hand, Task::punch(p.kind == PickKind::OpponentHead ? HitTarget::Head : HitTarget::Chest));  // the session stamps the frame
+    session_.setTask(hand, Task::punch(p.kind == PickKind::OpponentHead ? HitTarget::Head
+                                                                        : HitTarget::Chest));  // the session stamps the frame
     return;
   }
   // Place a Move target: on the opponent's surface where one was clicked, else in the plane
@@ -122,7 +123,8 @@ void Controls::mouseUp(const InputEvent& e) {
     if (!trail.empty()) trail.pop_back();
     const std::vector<Eigen::Vector3d> drawn = drawnPath(hand_start_, trail, p.point, camera_.eye(), camera_.forward());
     const HitTarget target = p.kind == PickKind::OpponentHead ? HitTarget::Head : HitTarget::Chest;
-    session_.setTask(drag_->hand, Task::curvedPunch(target, fighterPath(picker_.world(), picker_.local(), drawn)));  // the session stamps the frame
+    session_.setTask(drag_->hand, Task::curvedPunch(target, fighterPath(picker_.world(), picker_.local(),
+                                                                        drawn)));  // the session stamps the frame
   } else {
     sendMove(drag_->target, true);
   }

@@ -51,7 +51,7 @@ struct HandDrag {
   bool grabbed = false;                              ///< started on the hand itself (else: placing a target)
   bool moved = false;                                ///< the mouse has moved past the click tolerance
   Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< where the hand is asked to go
-  std::vector<Eigen::Vector3d> trail;                ///< grabbed: the mouse's path so far, in the plane through the hand facing the camera
+  std::vector<Eigen::Vector3d> trail;  ///< grabbed: the mouse's path so far, in the plane through the hand facing the camera
 };
 
 /// The path of a curved punch drawn from `start` (the hand) through `trail` (points in the
@@ -59,8 +59,8 @@ struct HandDrag {
 /// moved along its line of sight from `eye`, its depth along `forward` blended from the
 /// hand's to the target's by its share of the trail's length, so the path looks on screen as
 /// drawn and runs in depth from the hand to the target.
-std::vector<Eigen::Vector3d> drawnPath(const Eigen::Vector3d& start, const std::vector<Eigen::Vector3d>& trail, const Eigen::Vector3d& end,
-                                       const Eigen::Vector3d& eye, const Eigen::Vector3d& forward);
+std::vector<Eigen::Vector3d> drawnPath(const Eigen::Vector3d& start, const std::vector<Eigen::Vector3d>& trail,
+                                       const Eigen::Vector3d& end, const Eigen::Vector3d& eye, const Eigen::Vector3d& forward);
 
 /// Turns input into Session commands and camera moves.
 class Controls {

@@ -1,7 +1,6 @@
 #include "client/display_check.h"
 
 #include <X11/Xlib.h>
-
 #include <cstdlib>
 
 namespace kumite::client {

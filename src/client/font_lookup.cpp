@@ -1,7 +1,6 @@
 #include "client/font_lookup.h"
 
 #include <fontconfig/fontconfig.h>
-
 #include <memory>
 
 namespace kumite::client {

@@ -3,15 +3,14 @@
 #include <SFML/Audio/Sound.hpp>
 #include <SFML/Audio/SoundBuffer.hpp>
 #include <SFML/System/Err.hpp>
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <numbers>
 #include <cstdio>
+#include <fcntl.h>
+#include <numbers>
 #include <sstream>
+#include <unistd.h>
 
 #include "kumite/sim/scenario.h"
 

@@ -43,7 +43,8 @@ std::string taskLabel(const Task& task) {
   switch (task.kind) {
     case TaskKind::Null: return "guard";
     case TaskKind::Move: return "move";
-    case TaskKind::Punch: return std::string(task.path.curved() ? "curve " : "punch ") + (task.target == HitTarget::Head ? "head" : "chest");
+    case TaskKind::Punch:
+      return std::string(task.path.curved() ? "curve " : "punch ") + (task.target == HitTarget::Head ? "head" : "chest");
   }
   return "?";
 }
@@ -91,8 +92,10 @@ void Hud::scorePanel(sf::RenderTarget& t, const HudInput& in, int fighter, bool 
   const float frac = std::clamp(float(score) / float(std::max(1, in.points_to_win)), 0.f, 1.f);
   rect(t, right ? bx : bx + bw * (1 - frac), by, bw * frac, bh, sfColour(c));
   // Under the panel: arms still weak from a hard hit (the arm-hit rule).
-  const std::string arms = weakArmsLabel(in.state.fighters[static_cast<std::size_t>(fighter)], in.state.frame, PaperParams{}.dt);  // dt: the model requires 1/30
-  if (!arms.empty()) text(t, arms, right ? x + w - pad : x + pad, y + h + 6 * s, unsigned(17 * s), in.palette.hit, true, right ? 1.f : 0.f);
+  const std::string arms = weakArmsLabel(in.state.fighters[static_cast<std::size_t>(fighter)], in.state.frame,
+                                         PaperParams{}.dt);  // dt: the model requires 1/30
+  if (!arms.empty())
+    text(t, arms, right ? x + w - pad : x + pad, y + h + 6 * s, unsigned(17 * s), in.palette.hit, true, right ? 1.f : 0.f);
 }
 
 void Hud::centrePanel(sf::RenderTarget& t, const HudInput& in, float w, float h, float& x, float& y) const {
@@ -124,10 +127,11 @@ void Hud::matchOverScreen(sf::RenderTarget& t, const HudInput& in) const {
   centrePanel(t, in, 560 * s, 220 * s, x, y);
   const MatchResult r = in.state.result;
   const int winner = r == MatchResult::FirstWins ? 0 : r == MatchResult::SecondWins ? 1 : -1;
-  const std::string title = winner < 0                 ? "DRAW"
-                            : !in.status.names[static_cast<std::size_t>(winner)].empty() ? in.status.names[static_cast<std::size_t>(winner)] + " WINS"
-                            : winner == in.local       ? "YOU WIN"
-                                                       : in.opponent_name + " WINS";
+  const std::string title = winner < 0 ? "DRAW"
+                            : !in.status.names[static_cast<std::size_t>(winner)].empty()
+                                ? in.status.names[static_cast<std::size_t>(winner)] + " WINS"
+                            : winner == in.local ? "YOU WIN"
+                                                 : in.opponent_name + " WINS";
   const Rgb c = winner < 0 ? in.palette.text : winner == in.local ? in.palette.player : in.palette.opponent;
   text(t, title, x + 280 * s, y + 24 * s, unsigned(48 * s), c, true, 0.5f);
   const auto& f = in.state.fighters;
@@ -192,8 +196,8 @@ void Hud::draw(sf::RenderTarget& t, const HudInput& in) const {
 
   scorePanel(t, in, in.local, false);
   scorePanel(t, in, 1 - in.local, true);
-  text(t, in.round_label.empty() ? "first to " + std::to_string(in.points_to_win) : in.round_label, W / 2, 18 * s, unsigned(15 * s), kGrey,
-       false, 0.5f);
+  text(t, in.round_label.empty() ? "first to " + std::to_string(in.points_to_win) : in.round_label, W / 2, 18 * s,
+       unsigned(15 * s), kGrey, false, 0.5f);
 
   // Bottom line: the hands' tasks (left), the speed and the help hint (right).
   const float by = H - 36 * s;
@@ -207,11 +211,11 @@ void Hud::draw(sf::RenderTarget& t, const HudInput& in) const {
       text(t, label, x, by, unsigned(17 * s), f == 0 ? in.palette.player : in.palette.opponent, true);
       x += 300 * s;
     }
-    const std::string where = in.status.watching_from.empty()
-                                  ? "watching, " + fixed(in.status.behind_live_s, 1) + " s behind live  \xC2\xB7  " +
-                                        std::to_string(in.status.spectators) + " watching"
-                                  : "watching " + in.status.watching_from + ", " + fixed(in.status.behind_live_s, 1) +
-                                        " s behind the stream";
+    const std::string where =
+        in.status.watching_from.empty()
+            ? "watching, " + fixed(in.status.behind_live_s, 1) + " s behind live  \xC2\xB7  " +
+                  std::to_string(in.status.spectators) + " watching"
+            : "watching " + in.status.watching_from + ", " + fixed(in.status.behind_live_s, 1) + " s behind the stream";
     text(t, where, W / 2, 40 * s, unsigned(17 * s), in.palette.text, true, 0.5f);
   } else {
     for (int h = 0; h < 2; ++h) {

@@ -54,9 +54,9 @@ struct HudInput {
   FrameTiming timing;
   std::vector<ScreenPopup> popups;
   double flash = 0;
-  std::vector<std::string> notices;  ///< recent session messages (desync, peer lost)
-  bool network = false;              ///< a network match: the round trip and input delay are shown
-  bool desync_corrected = false;     ///< a desync was corrected a moment ago: a warning is shown
+  std::vector<std::string> notices;     ///< recent session messages (desync, peer lost)
+  bool network = false;                 ///< a network match: the round trip and input delay are shown
+  bool desync_corrected = false;        ///< a desync was corrected a moment ago: a warning is shown
   std::array<FighterTasks, 2> tasks{};  ///< spectating: both players' tasks (status.spectating)
   bool summary = false;                 ///< the match summary shows over the HUD: no result screen of its own
 };

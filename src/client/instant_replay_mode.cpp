@@ -6,7 +6,8 @@
 
 namespace kumite::client {
 
-InstantReplayMode::InstantReplayMode(InstantReplaySession& session, const Palette& palette) : session_(session), palette_(palette) {}
+InstantReplayMode::InstantReplayMode(InstantReplaySession& session, const Palette& palette)
+    : session_(session), palette_(palette) {}
 
 bool InstantReplayMode::handle(const InputEvent& e, const Viewport&) {
   if (e.kind != InputKind::KeyDown) {

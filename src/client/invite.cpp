@@ -8,7 +8,8 @@ namespace kumite::client {
 std::optional<Invite> inviteOf(const std::string& message) {
   std::string lower = message;
   std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (lower.find("tell your friend") == std::string::npos && lower.find("on the same network") == std::string::npos) return std::nullopt;
+  if (lower.find("tell your friend") == std::string::npos && lower.find("on the same network") == std::string::npos)
+    return std::nullopt;
   Invite in;
   in.text = message;
   const std::string join = "kumite join ";
@@ -42,7 +43,8 @@ std::vector<InviteButton> inviteButtons(const Invite& invite, int width, int hei
   // The panel: 760 x (70 + 40 per command) at 720 lines, centred, a third down the window.
   const float s = std::max(0.6f, float(height) / 720.f), x = (float(width) - 760 * s) / 2, y = float(height) * 0.3f;
   std::vector<InviteButton> b;
-  for (std::size_t i = 0; i < invite.commands.size(); ++i) b.push_back({i, x + 620 * s, y + (52 + 40 * float(i)) * s, 120 * s, 32 * s});
+  for (std::size_t i = 0; i < invite.commands.size(); ++i)
+    b.push_back({i, x + 620 * s, y + (52 + 40 * float(i)) * s, 120 * s, 32 * s});
   return b;
 }
 

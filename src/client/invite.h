@@ -1,8 +1,8 @@
 #pragma once
 // What the host tells a friend, taken from the host's own messages ("on the same network:
 // kumite join LAN-ADDRESS", "tell your friend:  kumite join ADDRESS   or   kumite join CODE",
-// or the match code to join by when no router forwards the port), so the host's window can show it until the friend is in and copy each
-// command to the clipboard with a button.
+// or the match code to join by when no router forwards the port), so the host's window can show it until the friend is in and
+// copy each command to the clipboard with a button.
 
 #include <optional>
 #include <string>
@@ -12,8 +12,9 @@ namespace kumite::client {
 
 /// The invitation to a friend.
 struct Invite {
-  std::string text;                   ///< the message as the host printed it
-  std::vector<std::string> commands;  ///< the friend's commands in it ("kumite join 203.0.113.7:7777", "kumite join CODE --code-out")
+  std::string text;  ///< the message as the host printed it
+  std::vector<std::string>
+      commands;  ///< the friend's commands in it ("kumite join 203.0.113.7:7777", "kumite join CODE --code-out")
 
   /// Adds `other`'s commands not here yet (the host says them in several messages).
   void merge(const Invite& other);

@@ -13,33 +13,33 @@ const std::vector<KeyAction>& keyActions() {
   static const std::vector<KeyAction> kActions = [] {
     using Key = sf::Keyboard;
     std::vector<KeyAction> a = {
-      {"forward", "step forward on the rail", {Key::W}},
-      {"back", "step back on the rail", {Key::S}},
-      {"orbit-left", "turn the camera left", {Key::A}},
-      {"orbit-right", "turn the camera right", {Key::D}},
-      {"tilt-up", "tilt the camera up", {Key::Up}},
-      {"tilt-down", "tilt the camera down", {Key::Down}},
-      {"controls", "pause and show the controls", {Key::Escape}},
-      {"pause", "pause or resume", {Key::Space}},
-      {"top-view", "top view", {Key::T}},
-      {"side-view", "side view", {Key::V}},
-      {"orbit-view", "orbit view", {Key::C}},
-      {"slower", "game speed down a step", {Key::Subtract, Key::Hyphen}},
-      {"faster", "game speed up a step", {Key::Add, Key::Equal}},
-      {"mute", "sound on or off", {Key::M}},
-      {"overlay", "frame, planner and network numbers", {Key::F3}},
-      {"fullscreen", "fullscreen on or off", {Key::F11}},
-      {"screenshot", "screenshot to the pictures folder", {Key::F12}},
-      {"restart", "new match (from the pause or end screen)", {Key::R}},
-      {"quit", "quit (from the pause or end screen)", {Key::Q}},
+        {"forward", "step forward on the rail", {Key::W}},
+        {"back", "step back on the rail", {Key::S}},
+        {"orbit-left", "turn the camera left", {Key::A}},
+        {"orbit-right", "turn the camera right", {Key::D}},
+        {"tilt-up", "tilt the camera up", {Key::Up}},
+        {"tilt-down", "tilt the camera down", {Key::Down}},
+        {"controls", "pause and show the controls", {Key::Escape}},
+        {"pause", "pause or resume", {Key::Space}},
+        {"top-view", "top view", {Key::T}},
+        {"side-view", "side view", {Key::V}},
+        {"orbit-view", "orbit view", {Key::C}},
+        {"slower", "game speed down a step", {Key::Subtract, Key::Hyphen}},
+        {"faster", "game speed up a step", {Key::Add, Key::Equal}},
+        {"mute", "sound on or off", {Key::M}},
+        {"overlay", "frame, planner and network numbers", {Key::F3}},
+        {"fullscreen", "fullscreen on or off", {Key::F11}},
+        {"screenshot", "screenshot to the pictures folder", {Key::F12}},
+        {"restart", "new match (from the pause or end screen)", {Key::R}},
+        {"quit", "quit (from the pause or end screen)", {Key::Q}},
     };
     // One action per game-speed step, named by its number key.
     for (std::size_t i = 0; i < kGameSpeeds.size(); ++i) {
       char what[48];
       std::snprintf(what, sizeof what, "game speed %gx", kGameSpeeds[i]);
       const int n = static_cast<int>(i) + 1;
-      a.push_back({"speed-" + std::to_string(n), what,
-                   {static_cast<Key::Key>(Key::Num0 + n), static_cast<Key::Key>(Key::Numpad0 + n)}});
+      a.push_back(
+          {"speed-" + std::to_string(n), what, {static_cast<Key::Key>(Key::Num0 + n), static_cast<Key::Key>(Key::Numpad0 + n)}});
     }
     return a;
   }();
@@ -75,7 +75,9 @@ void KeyBindings::bind(const std::string& action, const std::string& key) {
   const auto it = std::find_if(actions.begin(), actions.end(), [&](const KeyAction& a) { return a.name == action; });
   if (it == actions.end()) throw std::invalid_argument("no key action '" + action + "'");
   const auto k = keyFromName(key);
-  if (!k) throw std::invalid_argument("'" + key + "' (key names: A-Z, 0-9, F1-F15, Esc, Space, Enter, Up, Down, Left, Right, Tab, +, -)");
+  if (!k)
+    throw std::invalid_argument("'" + key +
+                                "' (key names: A-Z, 0-9, F1-F15, Esc, Space, Enter, Up, Down, Left, Right, Tab, +, -)");
   keys_[static_cast<std::size_t>(it - actions.begin())] = {*k};
 }
 

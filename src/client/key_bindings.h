@@ -12,9 +12,9 @@ namespace kumite::client {
 
 /// One thing a key does.
 struct KeyAction {
-  std::string name;                           ///< e.g. "forward"
-  std::string what;                           ///< e.g. "step forward on the rail"
-  std::vector<sf::Keyboard::Key> defaults;    ///< the first is the one Controls understands
+  std::string name;                         ///< e.g. "forward"
+  std::string what;                         ///< e.g. "step forward on the rail"
+  std::vector<sf::Keyboard::Key> defaults;  ///< the first is the one Controls understands
 };
 
 /// Every action the game's keys have, in the order the help lists them.

@@ -77,12 +77,13 @@ std::vector<SummaryButton> MatchSummary::buttons(const Viewport& v, std::size_t 
   float bx = p.x + 35 * s;
   if (hooks_.can_rematch) b.push_back({"rematch", "Rematch (R)", SummaryAction::Rematch, 0, bx, by, bw, bh});
   bx += 260 * s;
-  if (hooks_.save) b.push_back({"save", naming_ ? "Save (Enter)" : "Save the record (N)", SummaryAction::Save, 0, bx, by, bw, bh});
+  if (hooks_.save)
+    b.push_back({"save", naming_ ? "Save (Enter)" : "Save the record (N)", SummaryAction::Save, 0, bx, by, bw, bh});
   bx += 260 * s;
   b.push_back({"menu", "Menu (Q)", SummaryAction::Menu, 0, bx, by, bw, bh});
   for (std::size_t i = 0; i < std::min<std::size_t>(hardest, 3); ++i)
-    b.push_back({"hit" + std::to_string(i + 1), "", SummaryAction::WatchHit, int(i), p.x + 470 * s, p.y + (272 + 44 * float(i)) * s,
-                 320 * s, 36 * s});
+    b.push_back({"hit" + std::to_string(i + 1), "", SummaryAction::WatchHit, int(i), p.x + 470 * s,
+                 p.y + (272 + 44 * float(i)) * s, 320 * s, 36 * s});
   return b;
 }
 
@@ -154,10 +155,10 @@ void MatchSummary::draw(sf::RenderTarget& t, const Viewport& v, const SummaryInp
   const int me = in.local, them = 1 - in.local;
   const MatchResult r = in.state.result;
   const int winner = r == MatchResult::FirstWins ? 0 : r == MatchResult::SecondWins ? 1 : -1;
-  const std::string title = r == MatchResult::Running ? "MATCH STOPPED"
-                            : winner < 0              ? "DRAW"
+  const std::string title = r == MatchResult::Running        ? "MATCH STOPPED"
+                            : winner < 0                     ? "DRAW"
                             : winner == me && !in.spectating ? "YOU WIN"
-                                                      : in.names[winner] + " WINS";
+                                                             : in.names[winner] + " WINS";
   const Rgb tc = winner < 0 ? in.palette.text : winner == me ? in.palette.player : in.palette.opponent;
   hud.label(t, title, px(kW / 2), py(14), font(40), tc, true, 0.5f);
   const auto& f = in.state.fighters;
@@ -208,8 +209,10 @@ void MatchSummary::draw(sf::RenderTarget& t, const Viewport& v, const SummaryInp
     for (const ScorePoint& q : line_points) {
       const int v2 = who == 0 ? q.first : q.second;
       const float x = cx + float(q.frame / end) * cw;
-      strip.append(sf::Vertex({x, cy + ch - float(prev) / float(top) * ch}, sf(who == me ? in.palette.player : in.palette.opponent)));
-      strip.append(sf::Vertex({x, cy + ch - float(v2) / float(top) * ch}, sf(who == me ? in.palette.player : in.palette.opponent)));
+      strip.append(
+          sf::Vertex({x, cy + ch - float(prev) / float(top) * ch}, sf(who == me ? in.palette.player : in.palette.opponent)));
+      strip.append(
+          sf::Vertex({x, cy + ch - float(v2) / float(top) * ch}, sf(who == me ? in.palette.player : in.palette.opponent)));
       prev = v2;
     }
     // Two pixels wide: draw it again one pixel up.
@@ -232,12 +235,12 @@ void MatchSummary::draw(sf::RenderTarget& t, const Viewport& v, const SummaryInp
     std::string label = b.label;
     if (b.action == SummaryAction::WatchHit) {
       const Hit& h = in.hardest[std::size_t(b.index)];
-      std::snprintf(line, sizeof line, "F%d: %s, %d pts, %.1f m/s (%.1f s)", 5 + b.index, h.fighter == me ? "your hit" : "their hit",
-                    h.points, h.speed, h.frame * in.frame_seconds);
+      std::snprintf(line, sizeof line, "F%d: %s, %d pts, %.1f m/s (%.1f s)", 5 + b.index,
+                    h.fighter == me ? "your hit" : "their hit", h.points, h.speed, h.frame * in.frame_seconds);
       label = line;
     }
-    hud.label(t, label, b.x + b.w / 2, b.y + (main_row ? 11 : 8) * s, font(main_row ? 18 : 15), main_row ? in.palette.text : in.palette.move,
-              main_row, 0.5f);
+    hud.label(t, label, b.x + b.w / 2, b.y + (main_row ? 11 : 8) * s, font(main_row ? 18 : 15),
+              main_row ? in.palette.text : in.palette.move, main_row, 0.5f);
   }
   if (naming_) {
     rect(t, px(470), py(410), 320 * s, 30 * s, sf::Color(0, 0, 0, 200), sf(in.palette.move, 200));

@@ -10,7 +10,8 @@ bool MatchTally::add(const Hit& h) {
   const std::uint64_t key = (std::uint64_t(h.frame) << 2) | std::uint64_t((h.fighter & 1) * 2 + (h.hand & 1));
   if (!seen_.insert(key).second) return false;
   // Hits come in frame order, except those of one frame; keep the list sorted anyway.
-  const auto at = std::upper_bound(hits_.begin(), hits_.end(), h.frame, [](std::uint32_t f, const Hit& x) { return f < x.frame; });
+  const auto at =
+      std::upper_bound(hits_.begin(), hits_.end(), h.frame, [](std::uint32_t f, const Hit& x) { return f < x.frame; });
   hits_.insert(at, h);
   last_frame_ = std::max(last_frame_, h.frame);
   return true;

@@ -83,7 +83,8 @@ std::vector<Menu::Entry> Menu::entries() const {
       break;
     case Page::Join:
     case Page::Spectate:
-      e.push_back({"Address", address_.empty() ? (page_ == Page::Join ? "type HOST[:PORT]" : "type HOST[:PORT] or redis://...") : address_});
+      e.push_back({"Address",
+                   address_.empty() ? (page_ == Page::Join ? "type HOST[:PORT]" : "type HOST[:PORT] or redis://...") : address_});
       for (const auto& h : recent_) e.push_back({h, "used before"});
       e.push_back({"Back", ""});
       break;
@@ -151,7 +152,8 @@ void Menu::type(const std::string& text) {
     const auto u = static_cast<unsigned char>(c);
     if (addressPage()) {
       // Host names, IPv4 and [IPv6]:port: letters, digits and . - : [ ]; a spectator's redis:// URL also '/'
-      if ((std::isalnum(u) || c == '.' || c == '-' || c == ':' || c == '[' || c == ']' || (c == '/' && page_ == Page::Spectate)) &&
+      if ((std::isalnum(u) || c == '.' || c == '-' || c == ':' || c == '[' || c == ']' ||
+           (c == '/' && page_ == Page::Spectate)) &&
           address_.size() < kMaxAddress) {
         address_ += c;
         selected_ = 0;
@@ -304,7 +306,8 @@ std::vector<std::filesystem::path> replayList(const std::filesystem::path& folde
     std::error_code ec;
     dated.emplace_back(std::filesystem::last_write_time(p, ec), p);
   }
-  std::sort(dated.begin(), dated.end(), [](const auto& a, const auto& b) { return a.first != b.first ? a.first > b.first : a.second > b.second; });
+  std::sort(dated.begin(), dated.end(),
+            [](const auto& a, const auto& b) { return a.first != b.first ? a.first > b.first : a.second > b.second; });
   std::vector<std::filesystem::path> out;
   for (std::size_t i = 0; i < dated.size() && i < limit; ++i) out.push_back(dated[i].second);
   return out;
@@ -317,8 +320,8 @@ struct ModeOption {
   const char* name;
   bool value;
 };
-constexpr ModeOption kModeOptions[] = {{"--headless", false}, {"--help", false},    {"-h", false},       {"--ai", true},
-                                       {"--seed", true},      {"--distance", true}, {"--speed", true},   {"--frames", true},
+constexpr ModeOption kModeOptions[] = {{"--headless", false},  {"--help", false},    {"-h", false},        {"--ai", true},
+                                       {"--seed", true},       {"--distance", true}, {"--speed", true},    {"--frames", true},
                                        {"--screenshot", true}, {"--practice", true}, {"--tutorial", false}};
 
 // The local match's own options that name no mode, and the menu's hand-over of the script.

@@ -51,7 +51,8 @@ class MenuWindow {
     if (o.fullscreen)
       window_.create(sf::VideoMode::getDesktopMode(), "Kumite", sf::Style::Fullscreen);
     else
-      window_.create(sf::VideoMode(o.size.width, o.size.height), "Kumite", sf::Style::Titlebar | sf::Style::Close | sf::Style::Resize);
+      window_.create(sf::VideoMode(o.size.width, o.size.height), "Kumite",
+                     sf::Style::Titlebar | sf::Style::Close | sf::Style::Resize);
     sf::err().rdbuf(old);
     window_.setVerticalSyncEnabled(true);
   }
@@ -82,9 +83,7 @@ class MenuWindow {
       case sf::Event::MouseButtonPressed:
         if (ev.mouseButton.button == sf::Mouse::Left) menu_.activate(entryAt(ev.mouseButton.x, ev.mouseButton.y));
         break;
-      case sf::Event::Resized:
-        window_.setView(sf::View(sf::FloatRect(0, 0, float(ev.size.width), float(ev.size.height))));
-        break;
+      case sf::Event::Resized: window_.setView(sf::View(sf::FloatRect(0, 0, float(ev.size.width), float(ev.size.height)))); break;
       default: break;
     }
   }

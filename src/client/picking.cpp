@@ -41,19 +41,25 @@ Pick Picker::opponentAt(const Camera& camera, const Viewport& viewport, const Ei
   double best_t = Camera::kFar;
   for (const auto& [bone, kind] : {std::pair{m.head, PickKind::OpponentHead}, std::pair{m.torso, PickKind::OpponentChest}}) {
     const Capsule c = world_.boneCapsule(1 - local_, bone);
-    auto gap = [&](double t) { return segmentDistance(r.origin + t * r.direction, r.origin + t * r.direction, c.a, c.b) - c.radius; };
+    auto gap = [&](double t) {
+      return segmentDistance(r.origin + t * r.direction, r.origin + t * r.direction, c.a, c.b) - c.radius;
+    };
     double lo = 0, hi = Camera::kFar;
     for (int i = 0; i < 100; ++i) {  // ternary search for the closest approach
       const double a = lo + (hi - lo) / 3, b = hi - (hi - lo) / 3;
-      if (gap(a) < gap(b)) hi = b;
-      else lo = a;
+      if (gap(a) < gap(b))
+        hi = b;
+      else
+        lo = a;
     }
     if (gap(lo) > 0) continue;
     double in = lo, out = 0;
     for (int i = 0; i < 60; ++i) {
       const double mid = 0.5 * (in + out);
-      if (gap(mid) <= 0) in = mid;
-      else out = mid;
+      if (gap(mid) <= 0)
+        in = mid;
+      else
+        out = mid;
     }
     if (in < best_t) best_t = in, best = {kind, bone, -1, r.origin + in * r.direction};
   }

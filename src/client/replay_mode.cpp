@@ -11,8 +11,8 @@ namespace kumite::client {
 namespace {
 
 constexpr double kSeekSeconds = 5;
-constexpr double kPanRate = 1.2;               // m/s of real time, W/S
-constexpr double kDisplaySeconds = 1.0 / 30;   // one display frame of a stepped run
+constexpr double kPanRate = 1.2;              // m/s of real time, W/S
+constexpr double kDisplaySeconds = 1.0 / 30;  // one display frame of a stepped run
 const Rgb kGrey{190, 194, 204};
 
 void box(sf::RenderTarget& t, float x, float y, float w, float h, sf::Color c) {
@@ -41,7 +41,8 @@ std::string taskText(const Task& t) {
   switch (t.kind) {
     case TaskKind::Null: return "guard";
     case TaskKind::Move: return "move";
-    case TaskKind::Punch: return std::string(t.path.curved() ? "curve " : "punch ") + (t.target == HitTarget::Head ? "head" : "chest");
+    case TaskKind::Punch:
+      return std::string(t.path.curved() ? "curve " : "punch ") + (t.target == HitTarget::Head ? "head" : "chest");
   }
   return "?";
 }
@@ -110,9 +111,7 @@ bool ReplayMode::handle(const InputEvent& e, const Viewport& viewport) {
     case InputKind::MouseMove:
       if (dragging_) seek(bar.frameAt(e.x, first, last));
       return dragging_;
-    case InputKind::MouseUp:
-      dragging_ = false;
-      return true;
+    case InputKind::MouseUp: dragging_ = false; return true;
     case InputKind::KeyUp:
       if (e.key == sf::Keyboard::W || e.key == sf::Keyboard::S) {
         move_ = 0;
@@ -189,9 +188,11 @@ void ReplayMode::draw(sf::RenderTarget& t, const Viewport& v) {
   const float span = float(std::max<std::uint32_t>(1, last - first));
   const auto px = [&](std::uint32_t f) { return bar.x + bar.width * float(f - std::min(f, first)) / span; };
   box(t, bar.x, bar.y, px(now) - bar.x, bar.height, colour(palette_.player, 200));
-  for (const auto& k : session_.timeline().keyframes()) box(t, px(k.frame), bar.y + bar.height * 0.65f, 1, bar.height * 0.35f, sf::Color(0, 0, 0, 120));
+  for (const auto& k : session_.timeline().keyframes())
+    box(t, px(k.frame), bar.y + bar.height * 0.65f, 1, bar.height * 0.35f, sf::Color(0, 0, 0, 120));
   for (const StreamEntry& e : session_.timeline().entries())
-    if (const auto* d = std::get_if<StreamDesync>(&e)) box(t, px(d->frame) - 1, bar.y - 3 * s, 3, bar.height + 6 * s, colour(palette_.hit));
+    if (const auto* d = std::get_if<StreamDesync>(&e))
+      box(t, px(d->frame) - 1, bar.y - 3 * s, 3, bar.height + 6 * s, colour(palette_.hit));
   box(t, px(now) - 2 * s, bar.y - 4 * s, 4 * s, bar.height + 8 * s, colour(palette_.text));
 
   const std::string when = clock(now - first, dt) + " / " + clock(last - first, dt);
@@ -199,13 +200,14 @@ void ReplayMode::draw(sf::RenderTarget& t, const Viewport& v) {
   // The other fighter's tasks: the window's own HUD line shows the viewpoint's.
   const int other = 1 - session_.localFighter();
   const auto tasks = session_.tasks()[static_cast<std::size_t>(other)];
-  hud_.label(t, names_[static_cast<std::size_t>(other)] + ": left hand " + taskText(tasks[0]) + ", right hand " + taskText(tasks[1]),
-             bar.x + bar.width, bar.y - 24 * s, unsigned(15 * s), palette_.opponent == Rgb{} ? kGrey : lighter(palette_.opponent, 0.4),
-             false, 1.f);
+  hud_.label(t,
+             names_[static_cast<std::size_t>(other)] + ": left hand " + taskText(tasks[0]) + ", right hand " + taskText(tasks[1]),
+             bar.x + bar.width, bar.y - 24 * s, unsigned(15 * s),
+             palette_.opponent == Rgb{} ? kGrey : lighter(palette_.opponent, 0.4), false, 1.f);
 
   // Banner: what this is, where, how fast.
-  std::string banner = "REPLAY  " + names_[0] + " vs " + names_[1] + "   frame " + std::to_string(now) + "   " +
-                       speedText(session_.gameSpeed());
+  std::string banner =
+      "REPLAY  " + names_[0] + " vs " + names_[1] + "   frame " + std::to_string(now) + "   " + speedText(session_.gameSpeed());
   if (session_.paused()) banner += "  paused";
   banner += "   (played at " + speedText(session_.recordedSpeed()) + ")";
   box(t, W / 2 - 330 * s, 42 * s, 660 * s, 30 * s, sf::Color(10, 12, 20, 170));
@@ -216,8 +218,8 @@ void ReplayMode::draw(sf::RenderTarget& t, const Viewport& v) {
 
 std::string ReplayMode::reportFields() const {
   char buf[200];
-  std::snprintf(buf, sizeof buf, " replay_first=%u replay_last=%u viewpoint=%d seeks=%d slowest_seek_ms=%.2f pan=%.2f", session_.firstFrame(),
-                session_.lastFrame(), session_.localFighter(), seeks_, slowest_seek_ms_, pan_.norm());
+  std::snprintf(buf, sizeof buf, " replay_first=%u replay_last=%u viewpoint=%d seeks=%d slowest_seek_ms=%.2f pan=%.2f",
+                session_.firstFrame(), session_.lastFrame(), session_.localFighter(), seeks_, slowest_seek_ms_, pan_.norm());
   return buf;
 }
 

@@ -57,7 +57,7 @@ class ReplayMode final : public WindowMode {
   std::array<std::string, 2> names_;
   Hud hud_;  // for its font
   bool dragging_ = false;
-  int move_ = 0;          // W/S held: +1 forward, -1 back
+  int move_ = 0;                                   // W/S held: +1 forward, -1 back
   Eigen::Vector3d pan_ = Eigen::Vector3d::Zero();  // the free camera's pivot offset, m
   Eigen::Vector3d forward_ = Eigen::Vector3d::UnitX();
   std::uint32_t display_frames_ = 0;

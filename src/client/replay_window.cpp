@@ -2,16 +2,16 @@
 
 #include <cstdio>
 
-#include "kumite/command_line.h"
 #include "client/client_app.h"
 #include "client/display_check.h"
 #include "client/replay_mode.h"
 #include "game/replay_timeline.h"
+#include "kumite/command_line.h"
 
 namespace kumite::client {
 
-int runReplayWindow(const std::vector<std::string>& window_args, const Model& model, std::shared_ptr<const ReplayTimeline> timeline,
-                    const ReplaySessionConfig& config) {
+int runReplayWindow(const std::vector<std::string>& window_args, const Model& model,
+                    std::shared_ptr<const ReplayTimeline> timeline, const ReplaySessionConfig& config) {
   const ClientOptions o = parseClientOptions(window_args);
   std::vector<ScriptCommand> script;
   if (!o.script.empty()) {

@@ -40,7 +40,7 @@ struct SceneInput {
   std::vector<MoveLine> move_lines;
   const Effects& effects;
   std::optional<std::pair<int, int>> hover;  ///< (fighter, bone) under the mouse, drawn lighter
-  std::vector<PathLine> paths;                ///< curved punches' paths and the path being drawn
+  std::vector<PathLine> paths;               ///< curved punches' paths and the path being drawn
 };
 
 /// The GL drawing of the scene.

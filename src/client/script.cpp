@@ -65,7 +65,8 @@ ScriptCommand parseLine(LineParser& p) {
   if (const std::string first = p.word("'frame N'"); first != "frame")
     p.fail("a line starts with 'frame N', got '" + first + "'");
   c.frame = static_cast<std::uint32_t>(p.integer("the frame", 0, 100'000'000));
-  const std::string verb = p.oneOf("a command", {"click", "drag", "key", "press", "wheel", "report", "screenshot", "wait", "quit"});
+  const std::string verb =
+      p.oneOf("a command", {"click", "drag", "key", "press", "wheel", "report", "screenshot", "wait", "quit"});
   if (verb == "click") {
     c.kind = ScriptCommand::Kind::Click;
     c.button = p.oneOf("the mouse button", {"left", "right"}) == "left" ? sf::Mouse::Left : sf::Mouse::Right;

@@ -37,9 +37,9 @@
 // Blank lines and '#' comments are ignored. Key names: A-Z, 0-9, F1-F15, Esc, Space, Enter,
 // Up, Down, Left, Right, Tab, Shift, Home, End, Backspace, ',', '.', + (or Plus), - (or Minus).
 
+#include <Eigen/Core>
 #include <SFML/Window/Keyboard.hpp>
 #include <SFML/Window/Mouse.hpp>
-#include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
 #include <stdexcept>

@@ -17,13 +17,13 @@ namespace kumite::client {
 
 /// What the tutorial looks at, once per window frame.
 struct TutorialView {
-  std::uint32_t frame = 0;           ///< the match's frame
-  std::vector<Hit> hits;             ///< scoring hits since the last look
-  FighterTasks tasks{};              ///< the player's tasks
+  std::uint32_t frame = 0;                                                                 ///< the match's frame
+  std::vector<Hit> hits;                                                                   ///< scoring hits since the last look
+  FighterTasks tasks{};                                                                    ///< the player's tasks
   std::array<Eigen::Vector3d, 2> hands{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  ///< the player's hands, world m
-  double rail = 0;                   ///< the player's rail position, m (positive towards the opponent)
-  double camera_yaw = 0;             ///< rad
-  double camera_pitch = 0;           ///< rad
+  double rail = 0;          ///< the player's rail position, m (positive towards the opponent)
+  double camera_yaw = 0;    ///< rad
+  double camera_pitch = 0;  ///< rad
   double game_speed = 0.2;
 };
 

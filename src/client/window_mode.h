@@ -3,8 +3,8 @@
 // learns what it is: the replay window's timeline and seek keys, the local window's
 // instant replay. The window gives it every input first and lets it draw over the HUD.
 
-#include <SFML/Graphics/RenderTarget.hpp>
 #include <Eigen/Core>
+#include <SFML/Graphics/RenderTarget.hpp>
 #include <cstdint>
 #include <string>
 

@@ -26,7 +26,9 @@ constexpr double kStrikeLead = 0.06;  // m
 
 }  // namespace
 
-std::uint64_t aiSeed(std::uint64_t match_seed, int fighter) { return match_seed * 0x100000001b3ull + static_cast<std::uint64_t>(10 + fighter) + 1; }
+std::uint64_t aiSeed(std::uint64_t match_seed, int fighter) {
+  return match_seed * 0x100000001b3ull + static_cast<std::uint64_t>(10 + fighter) + 1;
+}
 
 SeenThreat readThreat(const SeenFighter& seen, int hand, const SeenFighter& own, double ahead_s) {
   const double min_speed = kThreatSpeed;
@@ -81,13 +83,16 @@ void AiCommander::decide(const Screen& screen, FighterTasks& tasks, double& rail
   const SeenFighter& opp = seen.fighters[them];
   const SeenFighter& own = screen.fighters[me];
   const double delay_s = static_cast<double>(frame - seen.frame) * model_.paper.dt;
-  auto punching = [&](int hand) { return tasks[static_cast<std::size_t>(hand)].kind == TaskKind::Punch && active(tasks[static_cast<std::size_t>(hand)]); };
+  auto punching = [&](int hand) {
+    return tasks[static_cast<std::size_t>(hand)].kind == TaskKind::Punch && active(tasks[static_cast<std::size_t>(hand)]);
+  };
   const bool busy = punching(0) || punching(1);
   // A cover for own hand h: on the line from its head to the opponent's shoulder facing it,
   // the line the opponent's straight punch from that side takes.
   auto cover = [&](int h) {
     const int their_hand = model_.hand[static_cast<std::size_t>(1 - h)];
-    const auto shoulder = static_cast<std::size_t>(model_.bones[static_cast<std::size_t>(model_.bones[static_cast<std::size_t>(their_hand)].parent)].parent);
+    const auto shoulder = static_cast<std::size_t>(
+        model_.bones[static_cast<std::size_t>(model_.bones[static_cast<std::size_t>(their_hand)].parent)].parent);
     return Task::move(own.head + 0.2 * (opp.pivot[shoulder] - own.head).normalized(), frame);
   };
 
@@ -137,8 +142,10 @@ void AiCommander::decide(const Screen& screen, FighterTasks& tasks, double& rail
   };
   auto recovered = [&](int h) { return since(h) >= model_.score.recovery_frames; };
   const bool due = !busy && frame >= next_punch_frame_ && (recovered(0) || recovered(1));
-  if (!due) due_since_ = -1;
-  else if (due_since_ < 0) due_since_ = frame;
+  if (!due)
+    due_since_ = -1;
+  else if (due_since_ < 0)
+    due_since_ = frame;
   // Counter: a level with counter_wait waits at home up to that long for the opponent to
   // throw. The moment it sees a fist fly at it (seen reaction_frames late), it steps in to
   // strike on that side, where the extended arm has left the head open; at home the fist
@@ -185,16 +192,19 @@ void AiCommander::decide(const Screen& screen, FighterTasks& tasks, double& rail
   if (stepping_in_ && !busy && gap < lv.strike_gap + kStrikeLead) {
     double guard_height = 0;
     for (int h = 0; h < 2; ++h) guard_height += opp.hand[static_cast<std::size_t>(h)].z() / 2;
-    const HitTarget target = counter_hand_ >= 0 || guard_height < opp.head.z() - 0.12 || roll(21) < 0.5 ? HitTarget::Head : HitTarget::Chest;
+    const HitTarget target =
+        counter_hand_ >= 0 || guard_height < opp.head.z() - 0.12 || roll(21) < 0.5 ? HitTarget::Head : HitTarget::Chest;
     int hand = counter_hand_ >= 0 ? counter_hand_ : next_hand_;
     // A hand still recovering from its last hit scores less: take the other one if it has had longer.
     if (!recovered(hand) && since(1 - hand) > since(hand)) hand = 1 - hand;
-    if (tasks[static_cast<std::size_t>(hand)].kind == TaskKind::Move && active(tasks[static_cast<std::size_t>(hand)])) hand = 1 - hand;
+    if (tasks[static_cast<std::size_t>(hand)].kind == TaskKind::Move && active(tasks[static_cast<std::size_t>(hand)]))
+      hand = 1 - hand;
     tasks[static_cast<std::size_t>(hand)] = Task::punch(target, frame);
     // A fighter strikes with one hand and keeps the other up: it covers the line of the
     // opponent's punch on that side while its own arm is out (strike_cover, per attack).
     Task& other = tasks[static_cast<std::size_t>(1 - hand)];
-    if (strike_cover_ && !(other.kind == TaskKind::Move && active(other) && frame < other.start_frame + 10)) other = cover(1 - hand);
+    if (strike_cover_ && !(other.kind == TaskKind::Move && active(other) && frame < other.start_frame + 10))
+      other = cover(1 - hand);
     next_hand_ = roll(31) < 0.6 ? 1 - hand : hand;
     next_punch_frame_ = frame + static_cast<std::uint32_t>(lv.punch_interval * (0.7 + 0.6 * roll(41)));
     stepping_in_ = false;

@@ -81,10 +81,11 @@ void reachArm(const World& world, int f, int hand, const Eigen::Vector3d& point,
                      &m.bones[static_cast<std::size_t>(hand_bone)], pp.orientation.conjugate() * (point - pp.position)};
   const Plan::Targets guard = m.guardTargets();
   const int s0 = arm.shoulder->first_dof, e0 = arm.elbow->first_dof;
-  Eigen::Vector4d x(guard[static_cast<std::size_t>(s0)], guard[static_cast<std::size_t>(s0 + 1)], guard[static_cast<std::size_t>(s0 + 2)],
-                    guard[static_cast<std::size_t>(e0)]);
+  Eigen::Vector4d x(guard[static_cast<std::size_t>(s0)], guard[static_cast<std::size_t>(s0 + 1)],
+                    guard[static_cast<std::size_t>(s0 + 2)], guard[static_cast<std::size_t>(e0)]);
   Eigen::Vector4d lo, hi;
-  for (int d = 0; d < 3; ++d) lo[d] = arm.shoulder->lower[static_cast<std::size_t>(d)], hi[d] = arm.shoulder->upper[static_cast<std::size_t>(d)];
+  for (int d = 0; d < 3; ++d)
+    lo[d] = arm.shoulder->lower[static_cast<std::size_t>(d)], hi[d] = arm.shoulder->upper[static_cast<std::size_t>(d)];
   lo[3] = arm.elbow->lower[0], hi[3] = arm.elbow->upper[0];
   auto at = [&](const Eigen::Vector4d& v) { return arm.handCentre(v.head<3>(), v[3]); };
   // Damped least squares: the damping keeps steps short near the arm's full stretch and

@@ -96,8 +96,10 @@ Cmaes::Cmaes(const Eigen::VectorXd& mean, double sigma, const CmaesParams& param
   constants_.c_1 = std::min(1.0, constants_.c_1 * params_.rate_scale);
   constants_.c_mu = std::min(1 - constants_.c_1, constants_.c_mu * params_.rate_scale);
   if (params_.c_1) constants_.c_1 = *params_.c_1;
-  if (params_.c_mu) constants_.c_mu = *params_.c_mu;
-  else constants_.c_mu = std::min(constants_.c_mu, 1 - constants_.c_1);
+  if (params_.c_mu)
+    constants_.c_mu = *params_.c_mu;
+  else
+    constants_.c_mu = std::min(constants_.c_mu, 1 - constants_.c_1);
   if (params_.c_c) constants_.c_c = *params_.c_c;
   if (constants_.c_1 + constants_.c_mu > 1) fail("c_1 + c_mu must not exceed 1");
 

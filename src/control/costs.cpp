@@ -17,7 +17,8 @@ CostModel::CostModel(const Model& model) : lifecycle(model) {
   // An arm is a hand and its ancestors below the torso.
   arm_side.assign(model.bones.size(), -1);
   for (int h = 0; h < 2; ++h)
-    for (int b = model.hand[static_cast<std::size_t>(h)]; b > 0 && b != model.torso; b = model.bones[static_cast<std::size_t>(b)].parent)
+    for (int b = model.hand[static_cast<std::size_t>(h)]; b > 0 && b != model.torso;
+         b = model.bones[static_cast<std::size_t>(b)].parent)
       arm_side[static_cast<std::size_t>(b)] = h;
 }
 
@@ -89,7 +90,8 @@ StateCost stateCost(const CostModel& costs, const World& world, int f, const Fig
     }
     bool now = false;
     for (const Hit& hit : events.hits)
-      if (hit.fighter == f && hit.hand == h && hit.target == task.target && !memory.punched[static_cast<std::size_t>(h)] && along_path) {
+      if (hit.fighter == f && hit.hand == h && hit.target == task.target && !memory.punched[static_cast<std::size_t>(h)] &&
+          along_path) {
         c.punch -= punchPower(m, hit.speed);
         now = true;
       }
@@ -109,7 +111,8 @@ StateCost stateCost(const CostModel& costs, const World& world, int f, const Fig
         c.path += e_path * e_path;
       }
       const Eigen::Vector3d to = punchAim(world, f, task, hand, m.planner.path_lookahead) - hand;
-      const Eigen::Vector3d v_des = to.norm() > 1e-9 ? Eigen::Vector3d(to.normalized() * m.planner.punch_speed) : Eigen::Vector3d::Zero();
+      const Eigen::Vector3d v_des =
+          to.norm() > 1e-9 ? Eigen::Vector3d(to.normalized() * m.planner.punch_speed) : Eigen::Vector3d::Zero();
       const double e = (world.boneVelocity(f, m.hand[static_cast<std::size_t>(h)]).linear - v_des).norm() / p.sigma_hand_velocity;
       c.punch += e * e;
     }

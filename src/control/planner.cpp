@@ -32,20 +32,29 @@ struct Planner::Impl {
   int points, dim, horizon_frames;
   Eigen::VectorXd scale;
   Model rollout_model;  // the model with the planner's own substeps and solver iterations; the worlds use it
-  std::vector<std::unique_ptr<World>> worlds;  // one per worker; the opponent follows a track in them unless [planner] rollout_opponent = simulate
-  std::unique_ptr<World> predictor;           // simulates both fighters once per frame to record the opponent's track
+  std::vector<std::unique_ptr<World>>
+      worlds;  // one per worker; the opponent follows a track in them unless [planner] rollout_opponent = simulate
+  std::unique_ptr<World> predictor;  // simulates both fighters once per frame to record the opponent's track
   std::optional<Cmaes> cma;
   std::optional<Plan> best;
   FighterTasks last_tasks{};
 
   Impl(const Model& m, int f, ThreadPool& p, std::uint64_t s)
-      : model(m), fighter(f), pool(p), seed(s), costs(m), points(m.paper.n_spline_points), dim(points * kBlock), rollout_model(m) {
+      : model(m),
+        fighter(f),
+        pool(p),
+        seed(s),
+        costs(m),
+        points(m.paper.n_spline_points),
+        dim(points * kBlock),
+        rollout_model(m) {
     rollout_model.physics.substeps = m.planner.rollout_substeps;
     rollout_model.physics.solver_iterations = m.planner.rollout_solver_iterations;
     timing.dt = m.paper.dt;
     timing.min_interval = m.planner.min_interval;
     timing.max_interval = m.planner.max_interval;
-    horizon_frames = static_cast<int>(std::lround(m.planner.rollout_horizon / m.paper.dt));  // the paper's τ_Horizon unless [rollouts] says less
+    horizon_frames = static_cast<int>(
+        std::lround(m.planner.rollout_horizon / m.paper.dt));  // the paper's τ_Horizon unless [rollouts] says less
     scale.resize(dim);
     for (int k = 0; k < points; ++k) {
       scale.segment(k * kBlock, kActuatedDof).setConstant(m.paper.sigma_pose);
@@ -71,7 +80,9 @@ struct Planner::Impl {
   // Candidates per generation: the paper's n_Population unless the [rollouts] configuration runs fewer.
   int population() const { return model.planner.rollout_population; }
 
-  Cmaes makeCma(const Eigen::VectorXd& mean_params) const { return Cmaes(mean_params.cwiseQuotient(scale), model.planner.cmaes_sigma_null, cmaParams()); }
+  Cmaes makeCma(const Eigen::VectorXd& mean_params) const {
+    return Cmaes(mean_params.cwiseQuotient(scale), model.planner.cmaes_sigma_null, cmaParams());
+  }
 
   // A hand with a new task is a new search problem: the CMA-ES step size restarts at the
   // task kind's σ, and for a punch or a move the mean of that arm's coordinates moves to its
@@ -104,7 +115,9 @@ struct Planner::Impl {
     if (sigma > 0) cma->setSigma(sigma);
   }
 
-  Plan::Targets startTargets(const MatchState& s) const { return s.fighters[static_cast<std::size_t>(fighter)].action.targetsRadians(); }
+  Plan::Targets startTargets(const MatchState& s) const {
+    return s.fighters[static_cast<std::size_t>(fighter)].action.targetsRadians();
+  }
 
   // Carries the plan and the CMA-ES distribution one frame forward.
   void shiftForward(const MatchState& s) {
@@ -142,8 +155,8 @@ struct Planner::Impl {
 
   // The opponent's motion over the horizon, predicted once: both fighters simulated, the
   // opponent by its shared plan then held targets, this fighter by `own` (the shifted best).
-  std::shared_ptr<const FighterTrack> predictOpponent(const MatchState& s, const Plan& own, double rail, const std::vector<Action>& opponent,
-                                                      double& physics_ms) const {
+  std::shared_ptr<const FighterTrack> predictOpponent(const MatchState& s, const Plan& own, double rail,
+                                                      const std::vector<Action>& opponent, double& physics_ms) const {
     World& w = *predictor;
     w.load(s);
     w.recordTrack(1 - fighter);
@@ -194,7 +207,8 @@ struct Planner::Impl {
     // The default pose: the guard, with the arms of hands with tasks posed for them
     // (control/aim.h).
     worlds[0]->load(s);
-    const Eigen::VectorXd default_params = Plan::constant(taskDefaultPose(*worlds[0], fighter, tasks), points, model.paper.tau_horizon, timing).params();
+    const Eigen::VectorXd default_params =
+        Plan::constant(taskDefaultPose(*worlds[0], fighter, tasks), points, model.paper.tau_horizon, timing).params();
     restartOnNewTask(tasks, default_params);
     const Plan::Targets start = startTargets(s);
     const Plan shifted_best = *best;
@@ -223,8 +237,10 @@ struct Planner::Impl {
         Rng rng = rngFor(static_cast<int>(x.size()));
         const Eigen::VectorXd& mean = k < model.paper.n_last_best ? best_params : default_params;
         // The first default-pose candidate of the first generation is the pose itself.
-        if (g == 0 && k == model.paper.n_last_best) x.push_back(mean);
-        else x.push_back(mean + standardNormal(rng, dim).cwiseProduct(scale));
+        if (g == 0 && k == model.paper.n_last_best)
+          x.push_back(mean);
+        else
+          x.push_back(mean + standardNormal(rng, dim).cwiseProduct(scale));
         injected.push_back(true);
       }
       const int first_cma = static_cast<int>(x.size());
@@ -238,7 +254,8 @@ struct Planner::Impl {
         const auto ui = static_cast<std::size_t>(i);
         bool exploded = false;
         const Plan p = Plan::fromParams(start, x[ui], timing);
-        cost[ui] = rollout(*worlds[static_cast<std::size_t>(worker)], s, p, tasks, rail, opponent, physics[static_cast<std::size_t>(worker)], exploded);
+        cost[ui] = rollout(*worlds[static_cast<std::size_t>(worker)], s, p, tasks, rail, opponent,
+                           physics[static_cast<std::size_t>(worker)], exploded);
         blew[ui] = exploded;
       });
       for (std::size_t i = 0; i < x.size(); ++i) {
@@ -296,7 +313,8 @@ int Planner::opponentFrames() const {
 }
 
 const Plan& Planner::best() const {
-  if (!impl_->best) impl_->best = Plan::constant(impl_->model.guardTargets(), impl_->points, impl_->model.paper.tau_horizon, impl_->timing);
+  if (!impl_->best)
+    impl_->best = Plan::constant(impl_->model.guardTargets(), impl_->points, impl_->model.paper.tau_horizon, impl_->timing);
   return *impl_->best;
 }
 

@@ -44,7 +44,8 @@ PathNearest nearestOnPath(const WorldPath& path, const Eigen::Vector3d& p) {
 Eigen::Vector3d pointAlong(const WorldPath& path, double along) {
   for (std::size_t k = 0; k + 1 < path.size(); ++k) {
     const double len = (path[k + 1] - path[k]).norm();
-    if (along <= len) return len > 0 ? Eigen::Vector3d(path[k] + (path[k + 1] - path[k]) * (std::max(0.0, along) / len)) : path[k];
+    if (along <= len)
+      return len > 0 ? Eigen::Vector3d(path[k] + (path[k + 1] - path[k]) * (std::max(0.0, along) / len)) : path[k];
     along -= len;
   }
   return path.back();

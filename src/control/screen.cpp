@@ -21,7 +21,9 @@ Screen Screen::of(const World& world) {
       v.hand[static_cast<std::size_t>(h)] = world.handPosition(f, h);
       v.hand_velocity[static_cast<std::size_t>(h)] = world.boneVelocity(f, m.hand[static_cast<std::size_t>(h)]).linear;
     }
-    for (int h = 0; h < 2; ++h) v.last_hit_frame[static_cast<std::size_t>(h)] = state.fighters[static_cast<std::size_t>(f)].hands[static_cast<std::size_t>(h)].last_hit_frame;
+    for (int h = 0; h < 2; ++h)
+      v.last_hit_frame[static_cast<std::size_t>(h)] =
+          state.fighters[static_cast<std::size_t>(f)].hands[static_cast<std::size_t>(h)].last_hit_frame;
     v.head = punchPoint(world, f, HitTarget::Head);
     v.chest = punchPoint(world, f, HitTarget::Chest);
   }

@@ -38,7 +38,8 @@ void SparringCommander::decide(const World& world, FighterTasks& tasks, double& 
       break;
     case SparringKind::Block:
       for (std::size_t h = 0; h < 2; ++h)
-        if (tasks[h].kind == TaskKind::Punch && !(before[h].kind == TaskKind::Punch && before[h].start_frame == tasks[h].start_frame))
+        if (tasks[h].kind == TaskKind::Punch &&
+            !(before[h].kind == TaskKind::Punch && before[h].start_frame == tasks[h].start_frame))
           tasks[h] = before[h];  // a new punch: not given
       break;
     case SparringKind::Punch: {

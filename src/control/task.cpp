@@ -26,10 +26,12 @@ PunchPath PunchPath::through(const std::vector<Eigen::Vector3d>& points) {
   return path;
 }
 
-TaskLifecycle::TaskLifecycle(const Model& model) : frames_(static_cast<int>(std::lround(model.paper.tau_max_task / model.paper.dt))) {}
+TaskLifecycle::TaskLifecycle(const Model& model)
+    : frames_(static_cast<int>(std::lround(model.paper.tau_max_task / model.paper.dt))) {}
 
 bool TaskLifecycle::active(const Task& task, std::uint32_t frame) const {
-  return task.kind != TaskKind::Null && frame >= task.start_frame && frame < task.start_frame + static_cast<std::uint32_t>(frames_);
+  return task.kind != TaskKind::Null && frame >= task.start_frame &&
+         frame < task.start_frame + static_cast<std::uint32_t>(frames_);
 }
 
 FighterTasks TaskLifecycle::activeAt(const FighterTasks& tasks, std::uint32_t frame) const {
@@ -40,7 +42,8 @@ FighterTasks TaskLifecycle::activeAt(const FighterTasks& tasks, std::uint32_t fr
 }
 
 bool TaskLifecycle::landed(const Task& task, const HandState& hand) {
-  return task.kind == TaskKind::Punch && hand.last_hit_frame >= static_cast<std::int32_t>(task.start_frame) && hand.last_hit_target == task.target;
+  return task.kind == TaskKind::Punch && hand.last_hit_frame >= static_cast<std::int32_t>(task.start_frame) &&
+         hand.last_hit_target == task.target;
 }
 
 bool TaskLifecycle::ended(const Task& task, const HandState& hand, std::uint32_t frame) const {

@@ -36,7 +36,8 @@ PunchPath readPunchPath(ByteReader& r, const std::string& where) {
 
 std::string punchPathProblem(const Task& task) {
   const PunchPath& path = task.path;
-  if (path.size != 0 && path.size != kPathPoints) return "path size " + std::to_string(path.size) + " is not 0 or " + std::to_string(kPathPoints);
+  if (path.size != 0 && path.size != kPathPoints)
+    return "path size " + std::to_string(path.size) + " is not 0 or " + std::to_string(kPathPoints);
   for (const auto& p : path.mm)
     for (std::int16_t c : p) {
       if (c < -kMaxPathMm || c > kMaxPathMm) return "path waypoint " + std::to_string(c) + " mm is outside ±30000";
@@ -67,7 +68,8 @@ FighterTasks decodeHudTasks(std::span<const std::uint8_t, net::kHudBytes> bytes)
     Task& t = tasks[h];
     const std::string hand = h == 0 ? "left hand" : "right hand";
     const std::uint8_t kind = r.u8();
-    if (kind > static_cast<std::uint8_t>(TaskKind::Punch)) r.fail(hand + ": task kind " + std::to_string(kind) + " is not Null, Move or Punch");
+    if (kind > static_cast<std::uint8_t>(TaskKind::Punch))
+      r.fail(hand + ": task kind " + std::to_string(kind) + " is not Null, Move or Punch");
     t.kind = static_cast<TaskKind>(kind);
     const std::uint8_t target = r.u8();
     if (target > static_cast<std::uint8_t>(HitTarget::Chest))

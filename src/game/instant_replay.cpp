@@ -33,7 +33,9 @@ bool InstantReplaySession::startReplay(std::uint32_t from, std::uint32_t to) {
   c.start_frame = from;
   replay_ = std::make_unique<ReplaySession>(live_.model(), timeline_, c);
   stop_at_ = to;
-  events_.push_back({SessionEvent::Kind::Message, {}, now.frame,
+  events_.push_back({SessionEvent::Kind::Message,
+                     {},
+                     now.frame,
                      "instant replay: frames " + std::to_string(from) + " to " + std::to_string(to) + " at 1.0x"});
   return true;
 }
@@ -70,7 +72,8 @@ void InstantReplaySession::update(double wall_seconds) {
 std::vector<SessionEvent> InstantReplaySession::pollEvents() {
   if (!replay_) {
     for (SessionEvent& e : live_.pollEvents()) {
-      if (auto_ && e.kind == SessionEvent::Kind::Hit && e.hit.fighter == live_.localFighter()) auto_at_ = e.frame + kAfterHitFrames;
+      if (auto_ && e.kind == SessionEvent::Kind::Hit && e.hit.fighter == live_.localFighter())
+        auto_at_ = e.frame + kAfterHitFrames;
       if (e.kind == SessionEvent::Kind::Hit) {
         hardest_.push_back(e.hit);
         std::stable_sort(hardest_.begin(), hardest_.end(), [](const Hit& a, const Hit& b) { return a.speed > b.speed; });

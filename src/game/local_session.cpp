@@ -78,8 +78,8 @@ struct LocalSession::Impl {
       planners[static_cast<std::size_t>(f)] = std::make_unique<Planner>(m, f, pool, mix(c.seed, f));
       if (c.sparring && f != c.local_fighter) continue;  // start() makes the sparring partner
       if (f != c.local_fighter || c.player_is_ai)
-        ai[static_cast<std::size_t>(f)] =
-            std::make_unique<AiCommander>(m, f, f != c.local_fighter && c.ai_level_second > 0 ? c.ai_level_second : c.ai_level, aiSeed(c.seed, f));
+        ai[static_cast<std::size_t>(f)] = std::make_unique<AiCommander>(
+            m, f, f != c.local_fighter && c.ai_level_second > 0 ? c.ai_level_second : c.ai_level, aiSeed(c.seed, f));
     }
     thread = std::thread([this] { planLoop(); });
     start();
@@ -94,7 +94,9 @@ struct LocalSession::Impl {
     thread.join();
   }
 
-  static std::uint64_t mix(std::uint64_t seed, int salt) { return seed * 0x100000001b3ull + static_cast<std::uint64_t>(salt) + 1; }
+  static std::uint64_t mix(std::uint64_t seed, int salt) {
+    return seed * 0x100000001b3ull + static_cast<std::uint64_t>(salt) + 1;
+  }
 
   void start() {
     cur = initialState(model, config.start_distance);
@@ -105,7 +107,8 @@ struct LocalSession::Impl {
     rail = {};
     shared = {};
     // A new partner for each match: its punch rate counts from the match's start.
-    if (config.sparring) sparring = std::make_unique<SparringCommander>(model, 1 - config.local_fighter, *config.sparring, mix(config.seed, 20));
+    if (config.sparring)
+      sparring = std::make_unique<SparringCommander>(model, 1 - config.local_fighter, *config.sparring, mix(config.seed, 20));
     accum = 0;
     if (observer) observer->started(cur, speed, is_paused);
     launch();
@@ -129,8 +132,10 @@ struct LocalSession::Impl {
         r.action[fi] = r.stats[fi].action;
         r.prediction[fi] = planners[fi]->prediction(planners[fi]->opponentFrames(), j.rail[fi]);
       };
-      if (side) side->parallelFor(2, planOne);
-      else for (int f = 0; f < 2; ++f) planOne(0, f);
+      if (side)
+        side->parallelFor(2, planOne);
+      else
+        for (int f = 0; f < 2; ++f) planOne(0, f);
       {
         std::lock_guard lock(mutex);
         result = std::move(r);
@@ -143,7 +148,8 @@ struct LocalSession::Impl {
 
   PlanBudget budgetFor(int f) const {
     PlanBudget b;
-    b.generations = ai[static_cast<std::size_t>(f)] ? ai[static_cast<std::size_t>(f)]->generations() : model.paper.n_cmaes_updates;
+    b.generations =
+        ai[static_cast<std::size_t>(f)] ? ai[static_cast<std::size_t>(f)]->generations() : model.paper.n_cmaes_updates;
     if (sparring && f != config.local_fighter) b.generations = sparring->generations();
     // Live play: the planners share the frame's wall time (side by side each has nearly all
     // of it); headless runs count generations only.
@@ -258,7 +264,8 @@ void LocalSession::setTask(int hand, const Task& task) {
   // The session stamps the start: the frame under way is already being planned, so the task
   // first shapes the next one and its τ_MaxTask starts there.
   Impl& s = *impl_;
-  s.tasks[static_cast<std::size_t>(s.config.local_fighter)][static_cast<std::size_t>(hand)] = TaskLifecycle::given(task, s.cur.frame + 1);
+  s.tasks[static_cast<std::size_t>(s.config.local_fighter)][static_cast<std::size_t>(hand)] =
+      TaskLifecycle::given(task, s.cur.frame + 1);
 }
 
 void LocalSession::setRail(double fraction) {

@@ -14,7 +14,6 @@ constexpr std::size_t kMaxText = 4096;
 // allocated: a corrupted count cannot ask for gigabytes.
 constexpr std::size_t kActionBytes = 2 * (kActuatedDof + 1);
 
-
 std::uint32_t readCount(ByteReader& r, std::size_t min_bytes_each, const char* what) {
   const std::uint32_t n = r.u32();
   if (static_cast<std::uint64_t>(n) * min_bytes_each > r.remaining())

@@ -49,7 +49,8 @@ void MatchRecorder::take() {
   }
 }
 
-void MatchRecorder::stepped(const std::array<Action, 2>& actions, const std::array<FighterTasks, 2>& tasks, const MatchState& after) {
+void MatchRecorder::stepped(const std::array<Action, 2>& actions, const std::array<FighterTasks, 2>& tasks,
+                            const MatchState& after) {
   if (!builder_ || finished_) return;
   if (tail_.empty()) tail_first_ = last_.frame;
   tail_.push_back({actions, tasks});

@@ -127,7 +127,8 @@ void read(ByteReader& r, StreamHeader& e) {
   if (r.u32() != kStreamMagic) r.fail("not a Kumite match stream (bad magic)");
   e.version = r.u16();
   if (e.version < kStreamVersion)
-    r.fail("match stream version " + num(e.version) + " was written by an earlier Kumite (its tasks have no curved-punch paths); this program reads version " +
+    r.fail("match stream version " + num(e.version) +
+           " was written by an earlier Kumite (its tasks have no curved-punch paths); this program reads version " +
            num(kStreamVersion) + " only");
   if (e.version != kStreamVersion)
     r.fail("match stream version " + num(e.version) + ", this program reads version " + num(kStreamVersion));
@@ -203,7 +204,8 @@ void read(ByteReader& r, StreamFrames& e) {
     if (tasks) {
       for (FighterTasks& ft : f.tasks)
         for (Task& t : ft) t = readTask(r);
-      if (k > 0 && f.tasks == e.frames[k - 1].tasks) r.fail("frame " + num(k) + " repeats unchanged tasks (not the canonical encoding)");
+      if (k > 0 && f.tasks == e.frames[k - 1].tasks)
+        r.fail("frame " + num(k) + " repeats unchanged tasks (not the canonical encoding)");
     } else {
       f.tasks = e.frames[k - 1].tasks;
     }
@@ -334,10 +336,14 @@ std::uint32_t frameOf(const StreamEntry& entry) {
   return std::visit(
       [](const auto& e) -> std::uint32_t {
         using T = std::decay_t<decltype(e)>;
-        if constexpr (std::is_same_v<T, StreamHeader>) return 0;
-        else if constexpr (std::is_same_v<T, StreamFrames>) return e.first_frame;
-        else if constexpr (std::is_same_v<T, StreamEnd>) return e.final_frame;
-        else return e.frame;
+        if constexpr (std::is_same_v<T, StreamHeader>)
+          return 0;
+        else if constexpr (std::is_same_v<T, StreamFrames>)
+          return e.first_frame;
+        else if constexpr (std::is_same_v<T, StreamEnd>)
+          return e.final_frame;
+        else
+          return e.frame;
       },
       entry);
 }
@@ -352,8 +358,8 @@ std::vector<std::uint8_t> encodeStreamEntry(const StreamEntry& entry) {
         w.u8(static_cast<std::uint8_t>(T::kKind));
         write(w, e);
         if (w.bytes().size() > kMaxStreamEntryBytes)
-          throw std::invalid_argument("cannot encode a match stream " + std::string(nameOf<T>()) + " entry: " +
-                                      num(w.bytes().size()) + " bytes, more than " + num(kMaxStreamEntryBytes));
+          throw std::invalid_argument("cannot encode a match stream " + std::string(nameOf<T>()) +
+                                      " entry: " + num(w.bytes().size()) + " bytes, more than " + num(kMaxStreamEntryBytes));
         return w.take();
       },
       entry);

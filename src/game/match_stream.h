@@ -96,12 +96,12 @@ struct StreamHeader {
   std::string program_version;             ///< e.g. "kumite 0.1.0", filled by the caller
   std::uint64_t model_hash = 0;            ///< Model::hash of the players' model
   std::uint64_t seed = 0;
-  double start_distance = 0;               ///< m, 0 for the model's default
-  std::array<std::string, 2> names;        ///< [0] the host's fighter
-  std::uint16_t hash_interval = 30;        ///< frames between Hash entries
-  std::uint8_t input_delay = 0;            ///< the players' input delay, frames
-  float game_speed = 1.0f;                 ///< in force at frame 0
-  bool paused = false;                     ///< in force at frame 0
+  double start_distance = 0;         ///< m, 0 for the model's default
+  std::array<std::string, 2> names;  ///< [0] the host's fighter
+  std::uint16_t hash_interval = 30;  ///< frames between Hash entries
+  std::uint8_t input_delay = 0;      ///< the players' input delay, frames
+  float game_speed = 1.0f;           ///< in force at frame 0
+  bool paused = false;               ///< in force at frame 0
 
   friend bool operator==(const StreamHeader&, const StreamHeader&) = default;
 };
@@ -117,8 +117,8 @@ struct StreamSnapshot {
 
 /// One confirmed frame: what both fighters did and what both players had asked for.
 struct StreamFrame {
-  std::array<Action, 2> actions;     ///< [0] fighter 0's
-  std::array<FighterTasks, 2> tasks; ///< both players' tasks as their HUD draws them
+  std::array<Action, 2> actions;      ///< [0] fighter 0's
+  std::array<FighterTasks, 2> tasks;  ///< both players' tasks as their HUD draws them
 
   friend bool operator==(const StreamFrame&, const StreamFrame&) = default;
 };

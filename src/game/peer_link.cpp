@@ -47,7 +47,8 @@ std::string shortHash(std::uint64_t h) { return hashHex(h); }
 
 PeerLink::PeerLink(const LinkConfig& config)
     : config_(config),
-      transport_(config.host ? Transport::listen(config.port, transportConfig(config)) : Transport::client(transportConfig(config))),
+      transport_(config.host ? Transport::listen(config.port, transportConfig(config))
+                             : Transport::client(transportConfig(config))),
       start_(Clock::now()) {
   if (config_.host || config_.rendezvous.peer) rendezvous_ = std::make_unique<Rendezvous>(config_.rendezvous, transport_);
   if (!config_.host && !config_.rendezvous.peer) {
@@ -207,7 +208,9 @@ void PeerLink::loseSilentOpponent(std::vector<LinkEvent>& out) {
   out.push_back(std::move(ev));
 }
 
-std::string PeerLink::silenceText() const { return "the opponent stopped answering for " + std::to_string(config_.timeout_ms) + " ms"; }
+std::string PeerLink::silenceText() const {
+  return "the opponent stopped answering for " + std::to_string(config_.timeout_ms) + " ms";
+}
 
 void PeerLink::dropSilent(std::vector<LinkEvent>& out) {
   const auto now = Clock::now();
@@ -277,11 +280,11 @@ void PeerLink::onStrangerMessage(PeerId id, Conn& conn, const Message& m, std::v
     conn.said_hello = true;
     const std::string who = "'" + hello->name + "'";
     if (hello->role == Role::Spectator) return onSpectatorHello(id, conn, *hello, out);
-    if (opponent_ != 0)
-      return refuse(id, "the match is full: " + config_.name + " is already playing another player", out);
+    if (opponent_ != 0) return refuse(id, "the match is full: " + config_.name + " is already playing another player", out);
     if (hello->model_hash != config_.model_hash)
-      return refuse(id, "the game data differ: the host's model hash is " + shortHash(config_.model_hash) + ", " + who +
-                            " has " + shortHash(hello->model_hash) + " (both need the same data/ folder and version)",
+      return refuse(id,
+                    "the game data differ: the host's model hash is " + shortHash(config_.model_hash) + ", " + who + " has " +
+                        shortHash(hello->model_hash) + " (both need the same data/ folder and version)",
                     out);
     opponent_ = id;
     opponent_address_ = conn.address;
@@ -312,12 +315,14 @@ void PeerLink::onSpectatorHello(PeerId id, Conn& conn, const Hello& hello, std::
   const std::string who = "'" + hello.name + "'";
   if (!config_.host || config_.max_spectators <= 0) return refuse(id, "this host takes no spectators", out);
   if (hello.model_hash != config_.model_hash)
-    return refuse(id, "the game data differ: the host's model hash is " + shortHash(config_.model_hash) + ", spectator " + who +
-                          " has " + shortHash(hello.model_hash) + " (both need the same data/ folder and version)",
+    return refuse(id,
+                  "the game data differ: the host's model hash is " + shortHash(config_.model_hash) + ", spectator " + who +
+                      " has " + shortHash(hello.model_hash) + " (both need the same data/ folder and version)",
                   out);
   if (spectators_.size() >= static_cast<std::size_t>(config_.max_spectators))
-    return refuse(id, "the host is full: " + std::to_string(spectators_.size()) + " spectators are watching (at most " +
-                          std::to_string(config_.max_spectators) + ")",
+    return refuse(id,
+                  "the host is full: " + std::to_string(spectators_.size()) + " spectators are watching (at most " +
+                      std::to_string(config_.max_spectators) + ")",
                   out);
   spectators_.insert(id);
   sendTo(id, ownHello());
@@ -365,7 +370,9 @@ void PeerLink::finishHostHandshake(std::vector<LinkEvent>& out) {
   w.fighter = 1;
   w.seed = config_.seed;
   w.start_distance = config_.start_distance;
-  if (w.input_delay == 0) w.input_delay = static_cast<std::uint8_t>(neededDelay({rtt_.smoothed(), rtt_.deviation(), config_.plan_ms, config_.frame_ms}));
+  if (w.input_delay == 0)
+    w.input_delay =
+        static_cast<std::uint8_t>(neededDelay({rtt_.smoothed(), rtt_.deviation(), config_.plan_ms, config_.frame_ms}));
   sendTo(opponent_, w);
   started_ = true;
   candidate_since_.reset();
@@ -457,8 +464,7 @@ void PeerLink::onDisconnected(const TransportEvent& e, std::vector<LinkEvent>& o
                          : "the host closed the connection";
   } else {
     ev.kind = LinkEvent::Kind::Lost;
-    ev.text = ev.timeout ? silenceText()
-                         : "the opponent closed the connection without a goodbye";
+    ev.text = ev.timeout ? silenceText() : "the opponent closed the connection without a goodbye";
   }
   out.push_back(std::move(ev));
 }

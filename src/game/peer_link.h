@@ -40,30 +40,30 @@ struct LinkConfig {
   Endpoint join;                      ///< joiner: where the host is
   std::string name;
   std::uint64_t model_hash = 0;
-  std::uint64_t seed = 0;             ///< host: sent in its Hello and Welcome
-  double start_distance = 0;          ///< host
-  Welcome welcome;                    ///< host: the match settings (input_delay 0: measure and choose)
-  double frame_ms = 33.3;             ///< host: wall time of a frame at the start speed, for the first delay
-  double plan_ms = 0;                 ///< host: expected planning time of a frame, for the first delay
+  std::uint64_t seed = 0;     ///< host: sent in its Hello and Welcome
+  double start_distance = 0;  ///< host
+  Welcome welcome;            ///< host: the match settings (input_delay 0: measure and choose)
+  double frame_ms = 33.3;     ///< host: wall time of a frame at the start speed, for the first delay
+  double plan_ms = 0;         ///< host: expected planning time of a frame, for the first delay
   int timeout_ms = 5000;
   /// Port mapping, STUN, hole punching. A joiner with `rendezvous.peer` set connects only once
   /// a punched path to the host is open; a host always answers probes.
   RendezvousConfig rendezvous;
-  Role role = Role::Player;           ///< joiner: play, or only watch
-  int max_spectators = 32;            ///< host: more are refused ("the host is full")
+  Role role = Role::Player;  ///< joiner: play, or only watch
+  int max_spectators = 32;   ///< host: more are refused ("the host is full")
 };
 
 /// What service() reports.
 struct LinkEvent {
   /// The kind of event.
   enum class Kind : std::uint8_t {
-    Log,            ///< something worth a line (a refusal, a dropped stranger, ...)
-    Started,        ///< the handshake completed: `welcome`, `hello` (the opponent's) are set
-    Received,       ///< a message from the opponent
-    Refused,        ///< joiner: the host turned us away (`text`); the link is closed
-    Failed,         ///< the handshake could not complete (`text`); the link is closed
-    Lost,           ///< the opponent went away without a goodbye (`text`; `timeout` if silent)
-    ProtocolError,  ///< the opponent sent something undecodable (`text`); a Bye was sent
+    Log,               ///< something worth a line (a refusal, a dropped stranger, ...)
+    Started,           ///< the handshake completed: `welcome`, `hello` (the opponent's) are set
+    Received,          ///< a message from the opponent
+    Refused,           ///< joiner: the host turned us away (`text`); the link is closed
+    Failed,            ///< the handshake could not complete (`text`); the link is closed
+    Lost,              ///< the opponent went away without a goodbye (`text`; `timeout` if silent)
+    ProtocolError,     ///< the opponent sent something undecodable (`text`); a Bye was sent
     SpectatorJoined,   ///< host: a spectator was welcomed (`peer`, `hello`, `text` its address)
     SpectatorMessage,  ///< host: `message` from spectator `peer`
     SpectatorLeft,     ///< host: spectator `peer` is gone (`text` why)
@@ -146,7 +146,7 @@ class PeerLink {
   std::chrono::steady_clock::time_point start_;
   std::map<PeerId, Conn> conns_;
   std::set<PeerId> spectators_;  // host: welcomed spectators
-  PeerId opponent_ = 0;  // the joiner's host, or the host's candidate/joiner
+  PeerId opponent_ = 0;          // the joiner's host, or the host's candidate/joiner
   std::string opponent_address_;
   Hello opponent_hello_;
   bool started_ = false, closed_ = false, leaving_ = false;

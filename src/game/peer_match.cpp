@@ -53,11 +53,10 @@ PeerMatch::PeerMatch(PeerContext& ctx, const net::LinkEvent& started, const Peer
       hashes_(ctx.config.host),
       schedule_(started.welcome.game_speed, started.welcome.paused),
       // The joiner's own delay starts where its own figures put it, never below the common start.
-      delay_(config_.input_delay > 0
-                 ? config_.input_delay
-                 : std::max(int(started.welcome.input_delay),
-                            net::neededDelay({ctx.link->rtt().smoothed(), ctx.link->rtt().deviation(), ctx.plan_ms,
-                                              ctx.frameMs(started.welcome.game_speed)})),
+      delay_(config_.input_delay > 0 ? config_.input_delay
+                                     : std::max(int(started.welcome.input_delay),
+                                                net::neededDelay({ctx.link->rtt().smoothed(), ctx.link->rtt().deviation(),
+                                                                  ctx.plan_ms, ctx.frameMs(started.welcome.game_speed)})),
              config_.input_delay > 0),
       tasks_(waiting.tasks),
       rail_(waiting.rail) {
@@ -228,7 +227,8 @@ bool PeerMatch::stepOne() {
   const int needed = net::neededDelay({rtt.smoothed(), rtt.deviation(), ctx_.plan_ms + plan_dev_ms_, ctx_.frameMs(speedNow())});
   delay_.update(needed, std::chrono::duration<double>(Clock::now() - started_at_).count());
   inputs_dirty_ = true;
-  if (cur_.result != MatchResult::Running) beginEnding(RecordEnd::MatchOver, "the match is over");
+  if (cur_.result != MatchResult::Running)
+    beginEnding(RecordEnd::MatchOver, "the match is over");
   else if (config_.stop_frame > 0 && cur_.frame >= config_.stop_frame)
     beginEnding(RecordEnd::FrameLimit, "stopped after frame " + std::to_string(cur_.frame));
   return true;
@@ -278,8 +278,10 @@ void PeerMatch::onControl(const net::Control& c) {
   if (config_.host) return message("ignored a game-speed change from the joiner (the host decides)");
   const net::Control before = schedule_.latest();
   schedule_.add(c);
-  if (c.paused != before.paused) message(c.paused ? "the host pauses the match" : "the host resumes the match");
-  else message("the host sets the game speed to " + std::to_string(c.game_speed).substr(0, 4));
+  if (c.paused != before.paused)
+    message(c.paused ? "the host pauses the match" : "the host resumes the match");
+  else
+    message("the host sets the game speed to " + std::to_string(c.game_speed).substr(0, 4));
   inputs_dirty_ = true;
 }
 
@@ -301,12 +303,18 @@ void PeerMatch::onLinkEvent(const net::LinkEvent& e) {
 
 void PeerMatch::onMessage(const net::Message& m) {
   if (phase_ != PeerSession::Phase::Playing && phase_ != PeerSession::Phase::Ending) return;
-  if (const auto* a = std::get_if<net::Actions>(&m)) onActions(*a);
-  else if (const auto* ack = std::get_if<net::Ack>(&m)) channel_.receive(*ack);
-  else if (const auto* h = std::get_if<net::StateHash>(&m)) onStateHash(*h);
-  else if (const auto* s = std::get_if<net::Snapshot>(&m)) onSnapshot(*s);
-  else if (const auto* c = std::get_if<net::Control>(&m)) onControl(*c);
-  else if (const auto* b = std::get_if<net::Bye>(&m)) onBye(*b);
+  if (const auto* a = std::get_if<net::Actions>(&m))
+    onActions(*a);
+  else if (const auto* ack = std::get_if<net::Ack>(&m))
+    channel_.receive(*ack);
+  else if (const auto* h = std::get_if<net::StateHash>(&m))
+    onStateHash(*h);
+  else if (const auto* s = std::get_if<net::Snapshot>(&m))
+    onSnapshot(*s);
+  else if (const auto* c = std::get_if<net::Control>(&m))
+    onControl(*c);
+  else if (const auto* b = std::get_if<net::Bye>(&m))
+    onBye(*b);
   else if (const auto* au = std::get_if<net::Audience>(&m)) {
     if (!config_.host) status_.spectators = au->spectators;
   }

@@ -25,7 +25,8 @@ MatchState predictState(World& world, const MatchState& confirmed, std::uint32_t
   return world.save();
 }
 
-PeerPlanner::PeerPlanner(const Model& model, int fighter, int ai_level, std::uint64_t seed, int threads, const Prefill& own_prefill)
+PeerPlanner::PeerPlanner(const Model& model, int fighter, int ai_level, std::uint64_t seed, int threads,
+                         const Prefill& own_prefill)
     : model_(model),
       fighter_(fighter),
       lifecycle_(model),

@@ -14,29 +14,29 @@
 #include <thread>
 #include <vector>
 
-#include "net/lockstep.h"
 #include "kumite/control/ai.h"
 #include "kumite/control/planner.h"
+#include "net/lockstep.h"
 
 namespace kumite::net {
 
 /// What a plan is made from; the session replaces it whenever something changes.
 struct PlanInputs {
-  MatchState confirmed;              ///< the newest confirmed state (frame c)
-  ActionStream::View opponent;       ///< the opponent's actions from frame c on
-  FighterTasks tasks;                ///< the player's tasks (ignored when an AI commands)
-  double rail = 0;                   ///< the player's rail command
-  std::uint32_t cap = 0;             ///< plan frames up to this one (c + D)
+  MatchState confirmed;         ///< the newest confirmed state (frame c)
+  ActionStream::View opponent;  ///< the opponent's actions from frame c on
+  FighterTasks tasks;           ///< the player's tasks (ignored when an AI commands)
+  double rail = 0;              ///< the player's rail command
+  std::uint32_t cap = 0;        ///< plan frames up to this one (c + D)
   PlanBudget budget;
 };
 
 /// One planned frame.
 struct PlannedFrame {
-  FrameAction frame;      ///< the action, its predictions and the tasks it pursued
-  FighterTasks tasks;     ///< those tasks at full precision
-  PlanResult stats;       ///< the planner's figures (zero when skipped)
-  bool skipped = false;   ///< behind schedule: the previous plan shifted was sent
-  double ms = 0;          ///< wall time, prediction included
+  FrameAction frame;     ///< the action, its predictions and the tasks it pursued
+  FighterTasks tasks;    ///< those tasks at full precision
+  PlanResult stats;      ///< the planner's figures (zero when skipped)
+  bool skipped = false;  ///< behind schedule: the previous plan shifted was sent
+  double ms = 0;         ///< wall time, prediction included
 };
 
 /// Steps `world` from `confirmed` to frame `target` (> confirmed.frame) with fighter
@@ -73,8 +73,8 @@ class PeerPlanner {
   std::unique_ptr<AiCommander> ai_;
   FighterTasks ai_tasks_{};
   double ai_rail_ = 0;
-  World world_;               // the predicted state lives here
-  std::vector<Action> own_;   // every own action so far, frame 0 first (the thread's copy)
+  World world_;              // the predicted state lives here
+  std::vector<Action> own_;  // every own action so far, frame 0 first (the thread's copy)
 
   std::mutex mutex_;
   std::condition_variable wake_;

@@ -80,10 +80,12 @@ PeerSession::Impl::Impl(const Model& m, const PeerSessionConfig& c) : ctx(m, c),
       [&link](net::PeerId id, const net::Message& msg) { return id == 0 ? link.send(msg) : link.sendToSpectator(id, msg); },
       [&link](net::PeerId id, const std::string& why) { link.dropSpectator(id, why); });
   if (c.host) ctx.hub->setSink(c.delayed_stream);
-  if (c.host) ctx.event(SessionEvent::Kind::Message, "waiting for a joiner on UDP port " + std::to_string(ctx.link->port()));
+  if (c.host)
+    ctx.event(SessionEvent::Kind::Message, "waiting for a joiner on UDP port " + std::to_string(ctx.link->port()));
   else if (lc.rendezvous.peer)
     ctx.event(SessionEvent::Kind::Message, "probing the host at " + lc.join.text() + " to open a path through the routers");
-  else ctx.event(SessionEvent::Kind::Message, "connecting to " + lc.join.text());
+  else
+    ctx.event(SessionEvent::Kind::Message, "connecting to " + lc.join.text());
 }
 
 bool PeerContext::onSpectatorEvent(const net::LinkEvent& e) {
@@ -110,8 +112,8 @@ void PeerContext::fillSpectatorSummary() {
   sum.spectator_resyncs = t.resyncs;
   sum.spectators.clear();
   for (const net::SpectatorFigures& f : t.finished)
-    sum.spectators.push_back({f.name, f.address, f.seconds, f.seconds > 0 ? double(f.payload_bytes) / f.seconds : 0.0,
-                              f.snapshots, f.ignored});
+    sum.spectators.push_back(
+        {f.name, f.address, f.seconds, f.seconds > 0 ? double(f.payload_bytes) / f.seconds : 0.0, f.snapshots, f.ignored});
 }
 
 void PeerSession::Impl::onConnectingEvent(PeerConnecting& c, const net::LinkEvent& e) {
@@ -262,7 +264,9 @@ double PeerSession::gameSpeed() const {
   return m ? m->speedNow() : impl_->ctx.config.game_speed;
 }
 
-void PeerSession::restart() { impl_->ctx.event(SessionEvent::Kind::Message, "a network match cannot be restarted", current().frame); }
+void PeerSession::restart() {
+  impl_->ctx.event(SessionEvent::Kind::Message, "a network match cannot be restarted", current().frame);
+}
 PeerSession::Phase PeerSession::phase() const { return impl_->phase(); }
 void PeerSession::quit(const std::string& reason) { impl_->quit(reason); }
 std::uint16_t PeerSession::listeningPort() const { return impl_->ctx.link->port(); }

@@ -24,9 +24,9 @@
 
 #include "game/hash_checks.h"
 #include "game/match_record.h"
-#include "game/record_file.h"
 #include "game/peer_link.h"
 #include "game/peer_planner.h"
+#include "game/record_file.h"
 #include "game/spectator_hub.h"
 #include "kumite/game/peer_session.h"
 #include "net/channel.h"
@@ -36,9 +36,7 @@ namespace kumite {
 using PeerClock = std::chrono::steady_clock;
 
 /// Milliseconds since `t`.
-inline double msSince(PeerClock::time_point t) {
-  return std::chrono::duration<double, std::milli>(PeerClock::now() - t).count();
-}
+inline double msSince(PeerClock::time_point t) { return std::chrono::duration<double, std::milli>(PeerClock::now() - t).count(); }
 
 /// Generations a frame's plan gets: --generations, else the AI level's, else the paper's.
 inline int planGenerations(const Model& m, const PeerSessionConfig& c) {
@@ -55,7 +53,7 @@ struct PeerContext {
   std::unique_ptr<net::PeerLink> link;
   std::vector<SessionEvent> events;
   PeerSummary sum;
-  double plan_ms = 0;  // the warm-up plan's time, then the match's smoothed figure
+  double plan_ms = 0;                 // the warm-up plan's time, then the match's smoothed figure
   std::unique_ptr<SpectatorHub> hub;  // the host's spectators (a joiner never has any)
   const PeerClock::time_point born = PeerClock::now();
 
@@ -76,10 +74,10 @@ struct PeerContext {
 
 /// The connecting phase: the handshake is under way.
 struct PeerConnecting {
-  MatchState start;       // shown while waiting
-  FighterTasks tasks{};   // what the player set meanwhile, handed to the match
+  MatchState start;      // shown while waiting
+  FighterTasks tasks{};  // what the player set meanwhile, handed to the match
   double rail = 0;
-  bool ended = false;     // refused, unreachable or quit before the match began
+  bool ended = false;  // refused, unreachable or quit before the match began
   SessionStatus status;
 };
 

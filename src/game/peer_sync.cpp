@@ -62,8 +62,10 @@ void PeerMatch::onDesync(const net::HashEvent& ev) {
   open_since_ = Clock::now();
   std::string text = "desync at frame " + std::to_string(ev.frame) + " (seen at frame " + std::to_string(cur_.frame) +
                      "): hash here " + hex(ev.own) + ", opponent's " + hex(ev.peer);
-  if (config_.host) text += "; sending the host's snapshot";
-  else text += "; waiting for the host's snapshot";
+  if (config_.host)
+    text += "; sending the host's snapshot";
+  else
+    text += "; waiting for the host's snapshot";
   logDesync(ev.frame, text);
   ctx_.event(SessionEvent::Kind::DesyncDetected, text, ev.frame);
   if (const MatchState* s = stateAt(ev.frame)) dumpState(*s, config_.host ? "host" : "join");
@@ -91,7 +93,8 @@ void PeerMatch::logDesync(std::uint32_t frame, const std::string& text) {
 }
 
 void PeerMatch::sendSnapshot(std::uint32_t frame) {
-  if (!config_.send_snapshots) return message("debug: no snapshot sent for frame " + std::to_string(frame) + " (snapshots are off)");
+  if (!config_.send_snapshots)
+    return message("debug: no snapshot sent for frame " + std::to_string(frame) + " (snapshots are off)");
   const MatchState* s = stateAt(frame);
   if (!s) {
     message("cannot correct the desync: the state of frame " + std::to_string(frame) + " is no longer kept");
@@ -146,7 +149,9 @@ void PeerMatch::onSnapshot(const net::Snapshot& snap) {
   } catch (const DecodeError& e) {
     return protocolError(std::string("the host's snapshot could not be decoded: ") + e.what());
   }
-  if (s.frame != snap.frame) return protocolError("the host's snapshot of frame " + std::to_string(snap.frame) + " holds frame " + std::to_string(s.frame));
+  if (s.frame != snap.frame)
+    return protocolError("the host's snapshot of frame " + std::to_string(snap.frame) + " holds frame " +
+                         std::to_string(s.frame));
   const MatchState* mine = stateAt(snap.frame);
   if (!mine || snap.frame > cur_.frame)
     return message("ignored the host's snapshot of frame " + std::to_string(snap.frame) + ": this peer is at frame " +
@@ -190,7 +195,8 @@ void PeerMatch::onSnapshot(const net::Snapshot& snap) {
                                    " frames; differences: " + (diffs.empty() ? std::string("none") : join(diffs, "; ")));
   inputs_dirty_ = true;
   // The repaired history decides the ending too.
-  if (phase_ == PeerSession::Phase::Ending && cur_.result == MatchResult::Running && !(config_.stop_frame && cur_.frame >= config_.stop_frame)) {
+  if (phase_ == PeerSession::Phase::Ending && cur_.result == MatchResult::Running &&
+      !(config_.stop_frame && cur_.frame >= config_.stop_frame)) {
     phase_ = PeerSession::Phase::Playing;
     end_frame_.reset();
   } else if (phase_ == PeerSession::Phase::Playing && cur_.result != MatchResult::Running) {
@@ -215,7 +221,9 @@ void PeerMatch::onBye(const net::Bye& b) {
   }
   const RecordEnd kind = cur_.result != MatchResult::Running ? RecordEnd::MatchOver : RecordEnd::FrameLimit;
   const std::string where = last ? " after frame " + std::to_string(*last) : "";
-  finish(kind, agreed ? "the opponent ended the match" + where : "the opponent ended the match" + where + " before the final states agreed",
+  finish(kind,
+         agreed ? "the opponent ended the match" + where
+                : "the opponent ended the match" + where + " before the final states agreed",
          agreed, SessionEvent::Kind::MatchOver);
 }
 
@@ -234,7 +242,8 @@ void PeerMatch::beginEnding(RecordEnd kind, const std::string& reason) {
 
 // While the opponent makes progress it is worth waiting for its final hash.
 void PeerMatch::keepEndingAlive() {
-  if (phase_ == PeerSession::Phase::Ending && !leaving_) ending_deadline_ = Clock::now() + std::chrono::milliseconds(config_.timeout_ms);
+  if (phase_ == PeerSession::Phase::Ending && !leaving_)
+    ending_deadline_ = Clock::now() + std::chrono::milliseconds(config_.timeout_ms);
 }
 
 void PeerMatch::maybeConclude() {

@@ -1,19 +1,17 @@
 #include "game/record_file.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <map>
 #include <system_error>
+#include <unistd.h>
 
 #include "kumite/sim/bytes.h"
 #include "kumite/sim/hash.h"
 #include "kumite/version.h"
 #include "net/wire.h"
-
 
 namespace kumite {
 namespace {
@@ -57,7 +55,8 @@ Record decodeV2(std::span<const std::uint8_t> bytes, const std::string& name) {
       if (r.remaining() < 4)
         throw RecordError(name + ": truncated after entry " + std::to_string(i) + " of " + std::to_string(count));
       const std::uint32_t length = r.u32();
-      if (length == 0 || length > kMaxStreamEntryBytes) r.fail("entry " + std::to_string(i) + " has length " + std::to_string(length));
+      if (length == 0 || length > kMaxStreamEntryBytes)
+        r.fail("entry " + std::to_string(i) + " has length " + std::to_string(length));
       if (length > r.remaining())
         throw RecordError(name + ": truncated inside entry " + std::to_string(i) + " of " + std::to_string(count));
       try {
@@ -115,7 +114,8 @@ Record decodeRecord(std::span<const std::uint8_t> bytes, const std::string& name
   const std::uint32_t magic = prefix.u32();
   const std::uint16_t version = prefix.u16();
   if (magic != MatchRecord::kMagic)
-    throw RecordError(name + ": not a Kumite match record (it starts with " + hex(bytes.first(4)) + ", a record with 4b4d5243 \"KMRC\")");
+    throw RecordError(name + ": not a Kumite match record (it starts with " + hex(bytes.first(4)) +
+                      ", a record with 4b4d5243 \"KMRC\")");
   if (version == 0 || version > kRecordVersion)
     throw RecordError(name + ": record version " + std::to_string(version) + " is newer than this build reads (1 to " +
                       std::to_string(kRecordVersion) + "); a later Kumite wrote it");
@@ -228,7 +228,8 @@ Record convertV1(const MatchRecord& v1, const Model* model, const std::map<std::
     for (; next_desync != v1.desyncs.end() && next_desync->frame <= frame; ++next_desync)
       rec.entries.emplace_back(StreamDesync{next_desync->frame, streamText(next_desync->text, kMaxStreamTextBytes)});
     for (; model && next_key != keyframes.end() && next_key->first <= frame; ++next_key)
-      if (next_key->first == frame && next_key->second.frame == frame) rec.entries.emplace_back(snapshotOf(next_key->second, *model));
+      if (next_key->first == frame && next_key->second.frame == frame)
+        rec.entries.emplace_back(snapshotOf(next_key->second, *model));
   };
   const std::size_t n = v1.actions.size();
   for (std::size_t first = 0; first < n;) {
@@ -280,13 +281,14 @@ std::string modelMismatch(const Model& model, const Record& record, std::uint64_
     if (const auto* s = std::get_if<StreamSnapshot>(&e)) {
       const int v = MatchState::versionOf(s->state);
       if (v >= 0 && v != MatchState::kVersion)
-        why = "its states are state version " + std::to_string(v) + ", this build reads " + std::to_string(MatchState::kVersion) + " (it was written by " +
-              (record.program_version.empty() ? std::string("another build") : record.program_version) + (v < MatchState::kVersion ? ", an older build" : "") +
-              "); ";
+        why = "its states are state version " + std::to_string(v) + ", this build reads " + std::to_string(MatchState::kVersion) +
+              " (it was written by " + (record.program_version.empty() ? std::string("another build") : record.program_version) +
+              (v < MatchState::kVersion ? ", an older build" : "") + "); ";
       break;
     }
-  return why + "the record was played with another model (hash " + hashHex(hash) + "; this program's data has " + hashHex(model.hash()) +
-         "): use --data with the data folder it was played with" + (why.empty() ? "" : ", and a build that reads its states");
+  return why + "the record was played with another model (hash " + hashHex(hash) + "; this program's data has " +
+         hashHex(model.hash()) + "): use --data with the data folder it was played with" +
+         (why.empty() ? "" : ", and a build that reads its states");
 }
 
 std::string programVersion() { return versionLine("kumite"); }

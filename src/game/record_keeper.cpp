@@ -4,7 +4,8 @@
 
 namespace kumite {
 
-RecordKeeper::RecordKeeper(const Model& model, RecorderSetup setup, RecordDestinations to, std::function<void(const std::string&)> log)
+RecordKeeper::RecordKeeper(const Model& model, RecorderSetup setup, RecordDestinations to,
+                           std::function<void(const std::string&)> log)
     : recorder_(model, std::move(setup)), to_(std::move(to)), log_(std::move(log)) {}
 
 RecordKeeper::~RecordKeeper() = default;
@@ -15,7 +16,8 @@ void RecordKeeper::started(const MatchState& state, double game_speed, bool paus
   match_started_ = std::time(nullptr);
 }
 
-void RecordKeeper::stepped(const std::array<Action, 2>& actions, const std::array<FighterTasks, 2>& tasks, const MatchState& after) {
+void RecordKeeper::stepped(const std::array<Action, 2>& actions, const std::array<FighterTasks, 2>& tasks,
+                           const MatchState& after) {
   recorder_.stepped(actions, tasks, after);
   if (after.result != MatchResult::Running) keep(RecordEnd::MatchOver, "the match is over");
 }

@@ -1,8 +1,7 @@
 #include "game/redis_publisher.h"
 
-#include <hiredis/hiredis.h>
-
 #include <algorithm>
+#include <hiredis/hiredis.h>
 #include <iostream>
 
 #include "game/redis_connection.h"
@@ -67,7 +66,8 @@ void RedisPublisher::close(std::chrono::milliseconds drain) {
   wake_.notify_all();
   {
     std::unique_lock lock(mutex_);
-    drained_.wait_until(lock, deadline, [&] { return (queue_.empty() && in_flight_ == 0) || status_.state == RedisLinkState::Stopped; });
+    drained_.wait_until(lock, deadline,
+                        [&] { return (queue_.empty() && in_flight_ == 0) || status_.state == RedisLinkState::Stopped; });
   }
   {
     // Past the deadline a command may still wait for a stalled server: cut it short.
@@ -84,13 +84,16 @@ RedisPublisherStatus RedisPublisher::status() const {
 }
 
 void RedisPublisher::log(const std::string& text) {
-  if (options_.log) options_.log(text);
-  else std::cerr << "kumite: redis: " << text << '\n';
+  if (options_.log)
+    options_.log(text);
+  else
+    std::cerr << "kumite: redis: " << text << '\n';
 }
 
 void RedisPublisher::waitBackoff(std::chrono::milliseconds d) {
   std::unique_lock lock(mutex_);
-  const auto until = std::min(std::chrono::steady_clock::now() + d, stopping_ ? drain_deadline_ : std::chrono::steady_clock::time_point::max());
+  const auto until =
+      std::min(std::chrono::steady_clock::now() + d, stopping_ ? drain_deadline_ : std::chrono::steady_clock::time_point::max());
   wake_.wait_until(lock, until, [&] { return stopping_ && std::chrono::steady_clock::now() >= drain_deadline_; });
 }
 
@@ -112,7 +115,8 @@ bool RedisPublisher::prepareStream(RedisConnection& conn) {
   const RedisReply len = conn.command({"XLEN", target_.key()});
   if (!len) return false;
   if (len->type != REDIS_REPLY_INTEGER) {
-    markDown("Redis at " + target_.host + ":" + std::to_string(target_.port) + " refused XLEN " + target_.key() + ": " + describeReply(len.get()));
+    markDown("Redis at " + target_.host + ":" + std::to_string(target_.port) + " refused XLEN " + target_.key() + ": " +
+             describeReply(len.get()));
     return false;
   }
   const std::lock_guard lock(mutex_);
@@ -129,8 +133,8 @@ bool RedisPublisher::sendBatch(RedisConnection& conn, std::vector<Item>& batch) 
   std::vector<std::vector<std::string_view>> commands;
   for (const Item& item : batch) {
     frames.push_back(std::to_string(item.frame));
-    commands.push_back({"XADD", key, "*", "kind", streamKindName(item.kind), "frame", frames.back(),
-                        "data", std::string_view(reinterpret_cast<const char*>(item.bytes.data()), item.bytes.size())});
+    commands.push_back({"XADD", key, "*", "kind", streamKindName(item.kind), "frame", frames.back(), "data",
+                        std::string_view(reinterpret_cast<const char*>(item.bytes.data()), item.bytes.size())});
   }
   std::vector<RedisReply> replies;
   const bool ok = conn.pipeline(commands, replies);

@@ -30,10 +30,10 @@ class RedisConnection;
 
 /// How a RedisPublisher behaves.
 struct RedisPublisherOptions {
-  std::size_t max_queued = 8192;                           ///< entries held while Redis is away
+  std::size_t max_queued = 8192;  ///< entries held while Redis is away
   std::chrono::milliseconds connect_timeout{1000};
   std::chrono::milliseconds command_timeout{1000};
-  std::chrono::milliseconds retry_min{100};                ///< first back-off, doubled up to retry_max
+  std::chrono::milliseconds retry_min{100};  ///< first back-off, doubled up to retry_max
   std::chrono::milliseconds retry_max{2000};
   /// Where messages go (default: stderr, "kumite: redis: ..."); called on the publisher's thread.
   std::function<void(const std::string&)> log;
@@ -53,11 +53,11 @@ const char* redisLinkStateName(RedisLinkState s);
 /// A publisher's figures.
 struct RedisPublisherStatus {
   RedisLinkState state = RedisLinkState::Connecting;
-  std::uint64_t sent = 0;        ///< entries Redis acknowledged
-  std::uint64_t queued = 0;      ///< entries waiting
-  std::uint64_t dropped = 0;     ///< entries lost to a full queue
-  std::uint64_t outages = 0;     ///< times the link went down
-  std::string last_error;        ///< why it is (or last was) down
+  std::uint64_t sent = 0;     ///< entries Redis acknowledged
+  std::uint64_t queued = 0;   ///< entries waiting
+  std::uint64_t dropped = 0;  ///< entries lost to a full queue
+  std::uint64_t outages = 0;  ///< times the link went down
+  std::string last_error;     ///< why it is (or last was) down
 };
 
 /// Publishes one match stream to `target`.
@@ -103,9 +103,9 @@ class RedisPublisher {
   std::condition_variable wake_;     ///< entries queued, or stop
   std::condition_variable drained_;  ///< queue emptied
   std::deque<Item> queue_;
-  std::optional<Item> header_;       ///< re-sent first to a stream found empty
+  std::optional<Item> header_;  ///< re-sent first to a stream found empty
   bool header_sent_ = false;
-  std::size_t in_flight_ = 0;        ///< taken from the queue, not acknowledged yet
+  std::size_t in_flight_ = 0;  ///< taken from the queue, not acknowledged yet
   bool stopping_ = false;
   std::chrono::steady_clock::time_point drain_deadline_;
   RedisPublisherStatus status_;

@@ -1,8 +1,7 @@
 #include "game/redis_reader.h"
 
-#include <hiredis/hiredis.h>
-
 #include <algorithm>
+#include <hiredis/hiredis.h>
 #include <iostream>
 #include <optional>
 #include <span>
@@ -12,9 +11,9 @@
 namespace kumite {
 namespace {
 
-constexpr std::size_t kReadCount = 256;   // entries per XREAD
-constexpr std::size_t kPageCount = 64;    // entries per XREVRANGE page looking for a snapshot
-constexpr int kMaxPages = 2000;           // give up looking after this many entries' worth
+constexpr std::size_t kReadCount = 256;  // entries per XREAD
+constexpr std::size_t kPageCount = 64;   // entries per XREVRANGE page looking for a snapshot
+constexpr int kMaxPages = 2000;          // give up looking after this many entries' worth
 
 std::string text(const redisReply* r) { return std::string(r->str, r->len); }
 
@@ -31,8 +30,10 @@ std::optional<std::array<std::string, 3>> parseEntry(const redisReply* e) {
     const redisReply* v = fields->element[i + 1];
     if (f->type != REDIS_REPLY_STRING || v->type != REDIS_REPLY_STRING) return std::nullopt;
     const std::string name = text(f);
-    if (name == "kind") out[1] = text(v);
-    else if (name == "data") out[2] = text(v);
+    if (name == "kind")
+      out[1] = text(v);
+    else if (name == "data")
+      out[2] = text(v);
   }
   return out;
 }
@@ -90,8 +91,10 @@ RedisReaderStatus RedisReader::status() const {
 }
 
 void RedisReader::log(const std::string& message) {
-  if (options_.log) options_.log(message);
-  else std::cerr << "kumite: redis: " << message << '\n';
+  if (options_.log)
+    options_.log(message);
+  else
+    std::cerr << "kumite: redis: " << message << '\n';
 }
 
 void RedisReader::setState(RedisReadState s) {
@@ -279,8 +282,10 @@ void RedisReader::run() {
         continue;
       }
     }
-    if (position_.empty()) ok = locate(*conn);
-    else ok = readMore(*conn);
+    if (position_.empty())
+      ok = locate(*conn);
+    else
+      ok = readMore(*conn);
     if (ok) checkStall();
     if (!ok) {
       if (!conn->usable()) markDown(conn->error());

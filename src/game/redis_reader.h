@@ -26,9 +26,9 @@ class RedisConnection;
 
 /// How a RedisReader behaves.
 struct RedisReaderOptions {
-  bool from_start = false;                       ///< frame 0 instead of the latest snapshot
-  std::chrono::milliseconds block{250};          ///< XREAD BLOCK time (also how fast it stops)
-  std::chrono::milliseconds stall_after{3000};   ///< nothing new for this long: "stalled"
+  bool from_start = false;                      ///< frame 0 instead of the latest snapshot
+  std::chrono::milliseconds block{250};         ///< XREAD BLOCK time (also how fast it stops)
+  std::chrono::milliseconds stall_after{3000};  ///< nothing new for this long: "stalled"
   std::chrono::milliseconds connect_timeout{1000};
   std::chrono::milliseconds command_timeout{1000};  ///< on top of `block` for XREAD
   std::chrono::milliseconds retry_min{100};
@@ -56,10 +56,10 @@ const char* redisReadStateName(RedisReadState s);
 /// A reader's figures.
 struct RedisReaderStatus {
   RedisReadState state = RedisReadState::Connecting;
-  std::uint64_t entries = 0;   ///< entries decoded
-  std::uint64_t refused = 0;   ///< entries that did not decode
-  std::string last_id;         ///< Redis id of the newest entry read
-  double idle_seconds = 0;     ///< since the last entry arrived
+  std::uint64_t entries = 0;  ///< entries decoded
+  std::uint64_t refused = 0;  ///< entries that did not decode
+  std::string last_id;        ///< Redis id of the newest entry read
+  double idle_seconds = 0;    ///< since the last entry arrived
   std::string last_error;
 };
 

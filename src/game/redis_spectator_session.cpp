@@ -97,8 +97,10 @@ struct RedisSpectatorSession::Impl {
         accum = std::min(accum, dt);
         break;
       }
-      if (accum >= dt) accum -= dt;
-      else --extra;
+      if (accum >= dt)
+        accum -= dt;
+      else
+        --extra;
     }
   }
 
@@ -121,7 +123,8 @@ struct RedisSpectatorSession::Impl {
       if (rs.state == RedisReadState::Down) ++sum.outages;
       last_state = rs.state;
     }
-    status.waiting = follower.phase() != FollowPhase::Following || rs.state == RedisReadState::Stalled || rs.state == RedisReadState::Down;
+    status.waiting =
+        follower.phase() != FollowPhase::Following || rs.state == RedisReadState::Stalled || rs.state == RedisReadState::Down;
     status.stalls = sum.stalls;
     status.desyncs = follower.desyncs();
     status.spectating = true;

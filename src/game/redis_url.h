@@ -15,9 +15,9 @@ inline constexpr std::size_t kMaxRedisMatchName = 64;
 
 /// A Redis server and the match stream on it.
 struct RedisTarget {
-  std::string host;                       ///< host name or IPv4 address
+  std::string host;  ///< host name or IPv4 address
   std::uint16_t port = kDefaultRedisPort;
-  std::string match;                      ///< 1..64 of [A-Za-z0-9_.-]
+  std::string match;  ///< 1..64 of [A-Za-z0-9_.-]
 
   /// The stream's key: "kumite:" + match (what `redis-cli XRANGE` takes).
   std::string key() const { return "kumite:" + match; }

@@ -12,8 +12,10 @@ bool isRecordName(const std::filesystem::path& p) { return p.extension() == ".km
 }  // namespace
 
 std::optional<std::filesystem::path> replayFolder() {
-  if (const char* xdg = std::getenv("XDG_DATA_HOME"); xdg && *xdg == '/') return std::filesystem::path(xdg) / "kumite" / "replays";
-  if (const char* home = std::getenv("HOME"); home && *home) return std::filesystem::path(home) / ".local" / "share" / "kumite" / "replays";
+  if (const char* xdg = std::getenv("XDG_DATA_HOME"); xdg && *xdg == '/')
+    return std::filesystem::path(xdg) / "kumite" / "replays";
+  if (const char* home = std::getenv("HOME"); home && *home)
+    return std::filesystem::path(home) / ".local" / "share" / "kumite" / "replays";
   return std::nullopt;
 }
 
@@ -38,7 +40,8 @@ std::vector<std::filesystem::path> listReplays(const std::filesystem::path& fold
   return files;
 }
 
-std::filesystem::path saveToReplayFolder(const std::filesystem::path& folder, const Record& record, std::time_t when, std::size_t keep) {
+std::filesystem::path saveToReplayFolder(const std::filesystem::path& folder, const Record& record, std::time_t when,
+                                         std::size_t keep) {
   std::error_code ec;
   std::filesystem::create_directories(folder, ec);
   if (ec) throw std::runtime_error("cannot create the replays folder " + folder.string() + ": " + ec.message());

@@ -8,7 +8,8 @@
 
 namespace kumite {
 
-ReplaySession::ReplaySession(const Model& model, std::shared_ptr<const ReplayTimeline> timeline, const ReplaySessionConfig& config)
+ReplaySession::ReplaySession(const Model& model, std::shared_ptr<const ReplayTimeline> timeline,
+                             const ReplaySessionConfig& config)
     : model_(model),
       player_(std::make_unique<ReplayPlayer>(model, timeline)),
       speed_(std::clamp(config.speed, kMinSpeed, kMaxSpeed)),

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-
 namespace kumite {
 
 ReplayTimeline::ReplayTimeline(const Model& model, std::shared_ptr<const Record> record) : record_(std::move(record)) {
@@ -13,17 +12,20 @@ ReplayTimeline::ReplayTimeline(const Model& model, std::shared_ptr<const Record>
     const StreamEntry& e = record_->entries[i];
     if (const auto* s = std::get_if<StreamSnapshot>(&e)) {
       if (next && s->frame != *next)
-        throw RecordError("the snapshot at frame " + std::to_string(s->frame) + " does not follow frame " + std::to_string(*next));
+        throw RecordError("the snapshot at frame " + std::to_string(s->frame) + " does not follow frame " +
+                          std::to_string(*next));
       if (!next) next = s->frame;
       keyframes_.push_back({s->frame, i});
     } else if (const auto* f = std::get_if<StreamFrames>(&e)) {
       if (!next) {
-        if (f->first_frame != 0) throw RecordError("the record's frames start at frame " + std::to_string(f->first_frame) + " without a snapshot");
+        if (f->first_frame != 0)
+          throw RecordError("the record's frames start at frame " + std::to_string(f->first_frame) + " without a snapshot");
         next = 0;
         keyframes_.push_back({0, 0});  // version 1: from the header's seed and distance
       }
       if (f->first_frame != *next)
-        throw RecordError("the record's frames jump from frame " + std::to_string(*next) + " to frame " + std::to_string(f->first_frame));
+        throw RecordError("the record's frames jump from frame " + std::to_string(*next) + " to frame " +
+                          std::to_string(f->first_frame));
       next = f->endFrame();
     } else if (const auto* end = std::get_if<StreamEnd>(&e)) {
       end_ = *end;

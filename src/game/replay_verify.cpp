@@ -30,7 +30,8 @@ VerifyReport verifyStream(const Model& model, std::span<const StreamEntry> entri
     }
   };
   for (const StreamEntry& e : entries) {
-    if (const auto* d = std::get_if<StreamDesync>(&e)) rep.recorded_desyncs.push_back("frame " + std::to_string(d->frame) + ": " + d->text);
+    if (const auto* d = std::get_if<StreamDesync>(&e))
+      rep.recorded_desyncs.push_back("frame " + std::to_string(d->frame) + ": " + d->text);
     follower.push(e);
     if (!started && follower.phase() == FollowPhase::Following) {
       started = true;
@@ -85,8 +86,8 @@ std::string verifyText(const VerifyReport& r, const Model& model) {
   }
   if (r.end)
     o << "verify: the record ends at frame " << r.end->final_frame << " hash=" << hashHex(r.end->final_hash) << " ("
-      << recordEndName(r.end->end) << ", " << (r.end->agreed ? "both players agreed" : "not confirmed by both players") << "): "
-      << (r.end_matches ? "reached exactly" : "NOT reached: the final state differs") << "\n";
+      << recordEndName(r.end->end) << ", " << (r.end->agreed ? "both players agreed" : "not confirmed by both players")
+      << "): " << (r.end_matches ? "reached exactly" : "NOT reached: the final state differs") << "\n";
   else
     o << "verify: the record has no end entry (the match was cut short)\n";
   o << "verify: " << (r.ok() ? "OK" : "FAILED") << " (" << hashHex(r.final_state.hash(model)) << ")\n";
@@ -98,8 +99,11 @@ nlohmann::ordered_json verifyJson(const VerifyReport& r, const Model& model) {
   for (const auto& d : r.disagreements) disagreements.push_back({{"frame", d.frame}, {"text", d.text}});
   nlohmann::ordered_json end;  // null: the record has no end entry
   if (r.end)
-    end = {{"frame", r.end->final_frame}, {"hash", hashHex(r.end->final_hash)}, {"kind", recordEndName(r.end->end)},
-           {"agreed", r.end->agreed}, {"reached", r.end_matches}};
+    end = {{"frame", r.end->final_frame},
+           {"hash", hashHex(r.end->final_hash)},
+           {"kind", recordEndName(r.end->end)},
+           {"agreed", r.end->agreed},
+           {"reached", r.end_matches}};
   return {{"ok", r.ok()},
           {"frame", r.final_state.frame},
           {"hash", hashHex(r.final_state.hash(model))},

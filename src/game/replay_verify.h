@@ -7,12 +7,11 @@
 
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "game/record_file.h"
 #include "kumite/sim/match_state.h"
@@ -28,17 +27,17 @@ struct VerifyReport {
     std::string text;  ///< what differed: the hashes, or the fields of a snapshot
   };
 
-  std::uint32_t first_frame = 0;        ///< the state it started from
-  std::uint32_t frames = 0;             ///< frames stepped
-  int hashes_checked = 0;               ///< Hash entries compared
-  std::vector<Disagreement> disagreements;  ///< in frame order (at most kMaxListed)
-  int disagreement_count = 0;           ///< all of them
+  std::uint32_t first_frame = 0;                   ///< the state it started from
+  std::uint32_t frames = 0;                        ///< frames stepped
+  int hashes_checked = 0;                          ///< Hash entries compared
+  std::vector<Disagreement> disagreements;         ///< in frame order (at most kMaxListed)
+  int disagreement_count = 0;                      ///< all of them
   std::vector<std::uint32_t> disagreement_frames;  ///< the frame of each one, listed or not
-  std::vector<std::string> recorded_desyncs;  ///< the desyncs the players themselves logged
-  std::optional<StreamEnd> end;         ///< the record's End, if any
-  bool end_matches = false;             ///< the final state is the End's frame and hash
-  MatchState final_state;               ///< the last state stepped
-  std::string error;                    ///< why the stream could not be followed (empty: it could)
+  std::vector<std::string> recorded_desyncs;       ///< the desyncs the players themselves logged
+  std::optional<StreamEnd> end;                    ///< the record's End, if any
+  bool end_matches = false;                        ///< the final state is the End's frame and hash
+  MatchState final_state;                          ///< the last state stepped
+  std::string error;                               ///< why the stream could not be followed (empty: it could)
 
   /// Disagreements listed in full; the rest are counted.
   static constexpr std::size_t kMaxListed = 20;

@@ -151,7 +151,7 @@ void SpectatorHub::send(Spectator& s, double now_s) {
       if (s.header_sent) continue;  // a resync needs only the snapshot
       s.header_sent = true;
     }
-    const std::uint32_t end_frame = std::holds_alternative<StreamFrames>(e) ? std::get<StreamFrames>(e).endFrame()
+    const std::uint32_t end_frame = std::holds_alternative<StreamFrames>(e)     ? std::get<StreamFrames>(e).endFrame()
                                     : std::holds_alternative<StreamSnapshot>(e) ? std::get<StreamSnapshot>(e).frame
                                                                                 : s.channel.sentFrame();
     StreamPayload p = packStreamEntry(e);

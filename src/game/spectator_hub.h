@@ -30,20 +30,20 @@ namespace kumite {
 
 /// How the host serves spectators.
 struct SpectatorHubConfig {
-  double delay_s = 2.0;        ///< wall time between a frame being played and a spectator getting it
-  double max_lag_s = 2.0;      ///< a spectator silent on the stream this long is dropped
-  double min_resync_s = 1.0;   ///< at most one new snapshot per spectator this often
+  double delay_s = 2.0;                 ///< wall time between a frame being played and a spectator getting it
+  double max_lag_s = 2.0;               ///< a spectator silent on the stream this long is dropped
+  double min_resync_s = 1.0;            ///< at most one new snapshot per spectator this often
   StreamBuilderConfig stream{30, 900};  ///< 1 s batches; snapshots only on joining and on request
   StreamBuilderConfig published{};      ///< the sink's stream: 0.5 s batches, a snapshot every 5 s
 };
 
 /// What the host's summary says about its spectators.
 struct SpectatorTotals {
-  int served = 0;        ///< spectators welcomed
+  int served = 0;  ///< spectators welcomed
   int most_at_once = 0;
-  int dropped = 0;       ///< for falling behind
-  int ignored = 0;       ///< messages a spectator may not send
-  int resyncs = 0;       ///< snapshots sent after a spectator reported drift
+  int dropped = 0;                              ///< for falling behind
+  int ignored = 0;                              ///< messages a spectator may not send
+  int resyncs = 0;                              ///< snapshots sent after a spectator reported drift
   std::vector<net::SpectatorFigures> finished;  ///< every spectator that left, with its figures
 };
 
@@ -127,8 +127,8 @@ class SpectatorHub {
   std::deque<Held> held_;
   bool started_ = false, ended_ = false;
   StreamHeader header_;
-  MatchState released_;       // the newest released state
-  StreamControl in_force_;    // the newest released control
+  MatchState released_;           // the newest released state
+  StreamControl in_force_;        // the newest released control
   std::optional<StreamEnd> end_;  // once released
   SpectatorTotals totals_;
   std::vector<std::string> log_;

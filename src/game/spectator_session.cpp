@@ -22,8 +22,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
-constexpr auto kAckInterval = 100ms;           // acknowledgements keep the host's bound of this spectator fresh
-constexpr std::uint32_t kCatchUpFrames = 45;   // more frames waiting than this: step faster to catch up
+constexpr auto kAckInterval = 100ms;          // acknowledgements keep the host's bound of this spectator fresh
+constexpr std::uint32_t kCatchUpFrames = 45;  // more frames waiting than this: step faster to catch up
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -175,8 +175,10 @@ struct SpectatorSession::Impl {
         accum = std::min(accum, dt);
         break;
       }
-      if (accum >= dt) accum -= dt;
-      else --extra;
+      if (accum >= dt)
+        accum -= dt;
+      else
+        --extra;
       sampleBehind();
     }
   }

@@ -18,7 +18,8 @@ StreamBuilder::StreamBuilder(const Model& model, const StreamHeader& header, con
   batch_.first_frame = frame_;
 }
 
-void StreamBuilder::addFrame(const std::array<Action, 2>& actions, const std::array<FighterTasks, 2>& tasks, const MatchState& after) {
+void StreamBuilder::addFrame(const std::array<Action, 2>& actions, const std::array<FighterTasks, 2>& tasks,
+                             const MatchState& after) {
   if (finished_) throw std::logic_error("StreamBuilder::addFrame after finish");
   if (after.frame != frame_ + 1)
     throw std::invalid_argument("StreamBuilder::addFrame: state of frame " + std::to_string(after.frame) + " after frame " +

@@ -15,8 +15,8 @@ namespace kumite {
 
 /// How often a StreamBuilder cuts batches and takes snapshots.
 struct StreamBuilderConfig {
-  std::size_t batch_frames = 15;           ///< frames per Frames entry (0.5 s), 1..kMaxStreamBatch
-  std::uint32_t snapshot_interval = 150;   ///< frames between snapshots (5 s), at least 1
+  std::size_t batch_frames = 15;          ///< frames per Frames entry (0.5 s), 1..kMaxStreamBatch
+  std::uint32_t snapshot_interval = 150;  ///< frames between snapshots (5 s), at least 1
 };
 
 /// Builds the entries of one match, in stream order.

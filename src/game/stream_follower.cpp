@@ -17,8 +17,8 @@ std::string joinDifferences(const MatchState& a, const MatchState& b) {
 
 // The headless final line's fields, for the match-over event.
 std::string finalLine(const MatchState& s, const Model& m) {
-  return "frame=" + std::to_string(s.frame) + " hash=" + hashHex(s.hash(m)) + " score=" + std::to_string(s.fighters[0].score) + ":" +
-         std::to_string(s.fighters[1].score);
+  return "frame=" + std::to_string(s.frame) + " hash=" + hashHex(s.hash(m)) + " score=" + std::to_string(s.fighters[0].score) +
+         ":" + std::to_string(s.fighters[1].score);
 }
 
 }  // namespace
@@ -43,11 +43,16 @@ void StreamFollower::push(const StreamEntry& entry) {
   std::visit(
       [this](const auto& e) {
         using T = std::decay_t<decltype(e)>;
-        if constexpr (std::is_same_v<T, StreamHeader>) onHeader(e);
-        else if constexpr (std::is_same_v<T, StreamSnapshot>) onSnapshot(e);
-        else if constexpr (std::is_same_v<T, StreamFrames>) onFrames(e);
-        else if constexpr (std::is_same_v<T, StreamHash>) onHash(e);
-        else if constexpr (std::is_same_v<T, StreamEnd>) onEnd(e);
+        if constexpr (std::is_same_v<T, StreamHeader>)
+          onHeader(e);
+        else if constexpr (std::is_same_v<T, StreamSnapshot>)
+          onSnapshot(e);
+        else if constexpr (std::is_same_v<T, StreamFrames>)
+          onFrames(e);
+        else if constexpr (std::is_same_v<T, StreamHash>)
+          onHash(e);
+        else if constexpr (std::is_same_v<T, StreamEnd>)
+          onEnd(e);
         else if constexpr (std::is_same_v<T, StreamControl>) {
           controls_[e.frame] = e;
           if (phase_ == FollowPhase::Following) applyControls();
@@ -88,7 +93,8 @@ void StreamFollower::onSnapshot(const StreamSnapshot& s) {
     return;
   }
   if (state.frame != s.frame) {
-    message(s.frame, "the snapshot at frame " + std::to_string(s.frame) + " holds frame " + std::to_string(state.frame) + ": refused");
+    message(s.frame,
+            "the snapshot at frame " + std::to_string(s.frame) + " holds frame " + std::to_string(state.frame) + ": refused");
     return;
   }
   if (phase_ != FollowPhase::Following) {
@@ -96,7 +102,8 @@ void StreamFollower::onSnapshot(const StreamSnapshot& s) {
     startAt(state);
     if (repair) {
       desynced_ = false;
-      events_.push_back({SessionEvent::Kind::DesyncCorrected, {}, s.frame, "restarted from the snapshot at frame " + std::to_string(s.frame)});
+      events_.push_back(
+          {SessionEvent::Kind::DesyncCorrected, {}, s.frame, "restarted from the snapshot at frame " + std::to_string(s.frame)});
     }
     return;
   }
@@ -108,7 +115,8 @@ void StreamFollower::onSnapshot(const StreamSnapshot& s) {
   // Behind us: check it against the hash we had then; repair by replaying what came since.
   const auto own = own_hashes_.find(s.frame);
   if (own != own_hashes_.end() && own->second == state.hash(model_) && !desynced_) return;
-  if (!replaySince(state)) message(s.frame, "the snapshot at frame " + std::to_string(s.frame) + " is too old to repair from: ignored");
+  if (!replaySince(state))
+    message(s.frame, "the snapshot at frame " + std::to_string(s.frame) + " is too old to repair from: ignored");
 }
 
 bool StreamFollower::replaySince(const MatchState& state) {
@@ -125,15 +133,20 @@ bool StreamFollower::replaySince(const MatchState& state) {
   if (repaired == before) return true;
   if (!desynced_) {
     ++desyncs_;
-    events_.push_back({SessionEvent::Kind::DesyncDetected, {}, state.frame,
-                       "the snapshot at frame " + std::to_string(state.frame) + " differs: " + joinDifferences(before, repaired)});
+    events_.push_back(
+        {SessionEvent::Kind::DesyncDetected,
+         {},
+         state.frame,
+         "the snapshot at frame " + std::to_string(state.frame) + " differs: " + joinDifferences(before, repaired)});
   }
   desynced_ = false;
   prev_ = std::move(p);
   cur_ = std::move(repaired);
   own_hashes_.clear();
   own_hashes_[cur_.frame] = cur_.hash(model_);
-  events_.push_back({SessionEvent::Kind::DesyncCorrected, {}, cur_.frame,
+  events_.push_back({SessionEvent::Kind::DesyncCorrected,
+                     {},
+                     cur_.frame,
                      "repaired from the snapshot at frame " + std::to_string(state.frame)});
   return true;
 }
@@ -264,33 +277,43 @@ void StreamFollower::checkHash(std::uint32_t frame, std::uint64_t theirs) {
   ++desyncs_;
   if (desynced_) return;  // reported once until the next snapshot repairs it
   desynced_ = true;
-  events_.push_back({SessionEvent::Kind::DesyncDetected, {}, frame,
-                     "desync at frame " + std::to_string(frame) + ": the stream's hash is " + hashHex(theirs) + ", this state's " +
-                         hashHex(ours)});
+  events_.push_back({SessionEvent::Kind::DesyncDetected,
+                     {},
+                     frame,
+                     "desync at frame " + std::to_string(frame) + ": the stream's hash is " + hashHex(theirs) +
+                         ", this state's " + hashHex(ours)});
 }
 
 void StreamFollower::checkPendingSnapshot() {
-  while (!snapshots_ahead_.empty() && snapshots_ahead_.begin()->first < cur_.frame) snapshots_ahead_.erase(snapshots_ahead_.begin());
+  while (!snapshots_ahead_.empty() && snapshots_ahead_.begin()->first < cur_.frame)
+    snapshots_ahead_.erase(snapshots_ahead_.begin());
   if (snapshots_ahead_.empty() || snapshots_ahead_.begin()->first != cur_.frame) return;
   MatchState snap = std::move(snapshots_ahead_.begin()->second);
   snapshots_ahead_.erase(snapshots_ahead_.begin());
   if (snap == cur_) {
     if (desynced_) {
       desynced_ = false;  // a later state agrees again: nothing to repair
-      events_.push_back({SessionEvent::Kind::DesyncCorrected, {}, cur_.frame, "the snapshot at frame " + std::to_string(cur_.frame) + " agrees"});
+      events_.push_back({SessionEvent::Kind::DesyncCorrected,
+                         {},
+                         cur_.frame,
+                         "the snapshot at frame " + std::to_string(cur_.frame) + " agrees"});
     }
     return;
   }
   if (!desynced_) {
     ++desyncs_;
-    events_.push_back({SessionEvent::Kind::DesyncDetected, {}, cur_.frame,
+    events_.push_back({SessionEvent::Kind::DesyncDetected,
+                       {},
+                       cur_.frame,
                        "the snapshot at frame " + std::to_string(cur_.frame) + " differs: " + joinDifferences(cur_, snap)});
   }
   desynced_ = false;
   world_->load(snap);
   cur_ = snap;
   own_hashes_[cur_.frame] = cur_.hash(model_);
-  events_.push_back({SessionEvent::Kind::DesyncCorrected, {}, cur_.frame,
+  events_.push_back({SessionEvent::Kind::DesyncCorrected,
+                     {},
+                     cur_.frame,
                      "state replaced by the snapshot at frame " + std::to_string(cur_.frame)});
 }
 
@@ -300,9 +323,11 @@ void StreamFollower::checkFinished() {
   const std::uint64_t ours = cur_.hash(model_);
   if (cur_.frame != end_->final_frame || ours != end_->final_hash) {
     ++desyncs_;
-    events_.push_back({SessionEvent::Kind::DesyncDetected, {}, cur_.frame,
-                       "the final state differs from the players': theirs frame=" + std::to_string(end_->final_frame) + " hash=" +
-                           hashHex(end_->final_hash) + ", this one " + finalLine(cur_, model_)});
+    events_.push_back({SessionEvent::Kind::DesyncDetected,
+                       {},
+                       cur_.frame,
+                       "the final state differs from the players': theirs frame=" + std::to_string(end_->final_frame) +
+                           " hash=" + hashHex(end_->final_hash) + ", this one " + finalLine(cur_, model_)});
   }
   events_.push_back({SessionEvent::Kind::MatchOver, {}, cur_.frame, finalLine(cur_, model_)});
 }

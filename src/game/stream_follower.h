@@ -132,12 +132,12 @@ class StreamFollower {
   bool desynced_ = false;
   int hashes_checked_ = 0;
   int desyncs_ = 0;
-  std::deque<StreamFrame> pending_;  ///< frames pending_first_, pending_first_ + 1, ... not stepped
-  std::uint32_t pending_first_ = 0;  ///< == cur_.frame while following
-  std::deque<StreamFrame> history_;  ///< the last stepped frames, ending at cur_.frame - 1 (late repairs)
-  std::map<std::uint32_t, std::uint64_t> hashes_;      ///< the stream's hashes not checked yet
-  std::map<std::uint32_t, std::uint64_t> own_hashes_;  ///< own hashes of recent frames
-  std::map<std::uint32_t, StreamControl> controls_;    ///< announced, not yet in force
+  std::deque<StreamFrame> pending_;                      ///< frames pending_first_, pending_first_ + 1, ... not stepped
+  std::uint32_t pending_first_ = 0;                      ///< == cur_.frame while following
+  std::deque<StreamFrame> history_;                      ///< the last stepped frames, ending at cur_.frame - 1 (late repairs)
+  std::map<std::uint32_t, std::uint64_t> hashes_;        ///< the stream's hashes not checked yet
+  std::map<std::uint32_t, std::uint64_t> own_hashes_;    ///< own hashes of recent frames
+  std::map<std::uint32_t, StreamControl> controls_;      ///< announced, not yet in force
   std::map<std::uint32_t, MatchState> snapshots_ahead_;  ///< snapshots of frames not reached yet
   std::vector<SessionEvent> events_;
 };

@@ -1,8 +1,7 @@
 #include "game/stream_payload.h"
 
-#include <zlib.h>
-
 #include <string>
+#include <zlib.h>
 
 #include "kumite/sim/errors.h"
 

@@ -47,11 +47,12 @@ Stop limitStop(double x, double rate, double lo, double hi, double k, double d, 
 
 }  // namespace
 
-JointDrive ballDrive(const Bone& bone, const PhysicsParams& physics, const Eigen::Quaterniond& q,
-                     const Eigen::Vector3d& omega, Eigen::Vector3d target, double h) {
+JointDrive ballDrive(const Bone& bone, const PhysicsParams& physics, const Eigen::Quaterniond& q, const Eigen::Vector3d& omega,
+                     Eigen::Vector3d target, double h) {
   JointDrive d;
   d.dofs = 3;
-  for (int i = 0; i < 3; ++i) target[i] = std::clamp(target[i], bone.lower[static_cast<std::size_t>(i)], bone.upper[static_cast<std::size_t>(i)]);
+  for (int i = 0; i < 3; ++i)
+    target[i] = std::clamp(target[i], bone.lower[static_cast<std::size_t>(i)], bone.upper[static_cast<std::size_t>(i)]);
   const Eigen::Quaterniond q_pred = (q * expMap(omega * h)).normalized();
   const Eigen::Vector3d error = logMap(q_pred.conjugate() * expMap(target));  // child frame
   for (int i = 0; i < 3; ++i) {

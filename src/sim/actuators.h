@@ -21,19 +21,19 @@ Eigen::Quaterniond expMap(const Eigen::Vector3d& r);
 
 /// One joint's drive (1 or 3 coordinates; for a ball joint in the child bone's frame).
 struct JointDrive {
-  int dofs = 0;                                        ///< 1 (hinge, rail) or 3 (ball)
-  Eigen::Vector3d muscle = Eigen::Vector3d::Zero();    ///< actuator torque at the predicted position, unclamped
-  Eigen::Vector3d muscle_h = Eigen::Vector3d::Zero();  ///< actuator's h*kd + h^2*kp per coordinate (diagonal)
+  int dofs = 0;                                          ///< 1 (hinge, rail) or 3 (ball)
+  Eigen::Vector3d muscle = Eigen::Vector3d::Zero();      ///< actuator torque at the predicted position, unclamped
+  Eigen::Vector3d muscle_h = Eigen::Vector3d::Zero();    ///< actuator's h*kd + h^2*kp per coordinate (diagonal)
   Eigen::Vector3d muscle_max = Eigen::Vector3d::Zero();  ///< actuator torque limit per coordinate
-  Eigen::Vector3d limit = Eigen::Vector3d::Zero();     ///< joint-limit torque (never clamped: anatomy, not muscle)
-  Eigen::Matrix3d limit_h = Eigen::Matrix3d::Zero();   ///< joint-limit's h*d + h^2*k, in the joint's coordinates
+  Eigen::Vector3d limit = Eigen::Vector3d::Zero();       ///< joint-limit torque (never clamped: anatomy, not muscle)
+  Eigen::Matrix3d limit_h = Eigen::Matrix3d::Zero();     ///< joint-limit's h*d + h^2*k, in the joint's coordinates
 };
 
 /// Drive of a ball joint at orientation `q` (child relative to parent) with angular velocity
 /// `omega` (child frame), tracking rotation vector `target` (parent frame, clamped to the
 /// bone's limits). Limits bound the parent-frame rotation-vector components.
-JointDrive ballDrive(const Bone& bone, const PhysicsParams& physics, const Eigen::Quaterniond& q,
-                     const Eigen::Vector3d& omega, Eigen::Vector3d target, double h);
+JointDrive ballDrive(const Bone& bone, const PhysicsParams& physics, const Eigen::Quaterniond& q, const Eigen::Vector3d& omega,
+                     Eigen::Vector3d target, double h);
 
 /// Drive of a hinge at angle `q`, rate `qdot`, tracking `target` (clamped to limits).
 JointDrive hingeDrive(const Bone& bone, const PhysicsParams& physics, double q, double qdot, double target, double h);

@@ -6,18 +6,22 @@ namespace kumite {
 
 int armOf(const Model& model, int bone) {
   for (int a = 0; a < 2; ++a)
-    for (int b = model.hand[static_cast<std::size_t>(a)]; b > 0 && b != model.torso; b = model.bones[static_cast<std::size_t>(b)].parent)
+    for (int b = model.hand[static_cast<std::size_t>(a)]; b > 0 && b != model.torso;
+         b = model.bones[static_cast<std::size_t>(b)].parent)
       if (b == bone) return a;
   return -1;
 }
 
-bool takesArmHits(const Model& model, int bone) { return armOf(model, bone) >= 0 && bone != model.hand[0] && bone != model.hand[1]; }
+bool takesArmHits(const Model& model, int bone) {
+  return armOf(model, bone) >= 0 && bone != model.hand[0] && bone != model.hand[1];
+}
 
 bool hardArmHit(const ArmHitParams& rules, double speed) { return rules.frames > 0 && speed >= rules.speed_min; }
 
 void weakenArm(const ArmHitParams& rules, FighterState& f, int arm, std::uint32_t frame) {
   // Weak for the rest of this frame and rules.frames more: until (exclusive) frame + 1 + frames.
-  const auto until = static_cast<std::int32_t>(std::min<std::int64_t>(static_cast<std::int64_t>(frame) + 1 + rules.frames, INT32_MAX));
+  const auto until =
+      static_cast<std::int32_t>(std::min<std::int64_t>(static_cast<std::int64_t>(frame) + 1 + rules.frames, INT32_MAX));
   std::int32_t& u = f.arm_weak_until[static_cast<std::size_t>(arm)];
   u = std::max(u, until);
 }
@@ -27,7 +31,8 @@ bool armWeak(const FighterState& f, int arm, std::uint32_t frame) {
 }
 
 int armWeakFramesLeft(const FighterState& f, int arm, std::uint32_t frame) {
-  return static_cast<int>(std::max<std::int64_t>(0, f.arm_weak_until[static_cast<std::size_t>(arm)] - static_cast<std::int64_t>(frame)));
+  return static_cast<int>(
+      std::max<std::int64_t>(0, f.arm_weak_until[static_cast<std::size_t>(arm)] - static_cast<std::int64_t>(frame)));
 }
 
 double torqueScale(const Model& model, const FighterState& f, int bone, std::uint32_t frame) {

@@ -14,7 +14,8 @@ void ByteWriter::str(const std::string& s) {
 
 void ByteReader::need(std::size_t n) const {
   if (remaining() < n)
-    fail("truncated at byte " + std::to_string(pos_) + " (needs " + std::to_string(n) + " more, has " + std::to_string(remaining()) + ")");
+    fail("truncated at byte " + std::to_string(pos_) + " (needs " + std::to_string(n) + " more, has " +
+         std::to_string(remaining()) + ")");
 }
 
 double ByteReader::f64() {

@@ -113,7 +113,8 @@ const CoordVector& JointSpace::solve(const std::vector<JointDrive>& drives) {
     }
     if (!changed) break;
   }
-  for (int i = 0; i < kCoords; ++i) torque_[i] = clamped_[static_cast<std::size_t>(i)] ? held_[i] : muscle_[i] - muscle_h_[i] * accel_[i];
+  for (int i = 0; i < kCoords; ++i)
+    torque_[i] = clamped_[static_cast<std::size_t>(i)] ? held_[i] : muscle_[i] - muscle_h_[i] * accel_[i];
   // The joint limits' share: tau_lim - H_lim * qddot, joint by joint.
   for (std::size_t b = 0; b < drives.size(); ++b) {
     const JointDrive& d = drives[b];

@@ -82,7 +82,8 @@ KvFile KvFile::parse(const std::string& text, const std::string& name) {
     if (e.value.empty()) throw DataError(name, line, e.key, "has no value");
     auto& cur = f.sections_.back();
     for (const auto& other : cur.entries)
-      if (other.key == e.key) throw DataError(name, line, f.field(cur, e.key), "given twice (first on line " + std::to_string(other.line) + ")");
+      if (other.key == e.key)
+        throw DataError(name, line, f.field(cur, e.key), "given twice (first on line " + std::to_string(other.line) + ")");
     cur.entries.push_back(std::move(e));
   }
   return f;
@@ -141,7 +142,8 @@ std::vector<double> KvFile::numbers(const KvSection& s, const std::string& key, 
     fail(s, key, "needs " + std::to_string(n) + " number" + (n == 1 ? "" : "s") + ", got " + std::to_string(words.size()));
   std::vector<double> out(n);
   for (std::size_t i = 0; i < n; ++i)
-    if (!parseDouble(words[i], out[i])) fail(s, key, "value " + std::to_string(i + 1) + " must be a finite number, got '" + words[i] + "'");
+    if (!parseDouble(words[i], out[i]))
+      fail(s, key, "value " + std::to_string(i + 1) + " must be a finite number, got '" + words[i] + "'");
   return out;
 }
 

@@ -67,7 +67,8 @@ MatchState MatchState::fromBytes(std::span<const std::uint8_t> bytes, const Mode
   ByteReader r(bytes, "match state");
   if (r.u32() != kMagic) r.fail("not a match state (bad magic)");
   const auto version = r.u16();
-  if (version != kVersion) r.fail("state version " + std::to_string(version) + ", this build reads " + std::to_string(kVersion) +
+  if (version != kVersion)
+    r.fail("state version " + std::to_string(version) + ", this build reads " + std::to_string(kVersion) +
            (version < kVersion ? " (written by an older build of Kumite)" : " (written by a newer build of Kumite)"));
   if (r.u64() != model.simulationHash()) r.fail("written for a different character model or parameters (model hash mismatch)");
   MatchState s;
@@ -138,7 +139,8 @@ void setFighterPose(const Model& model, FighterState& f, const std::array<double
       Eigen::Vector3d rv;
       for (int i = 0; i < 3; ++i) rv[i] = f.action.targetRadians(b.first_dof + i);
       const double angle = rv.norm();
-      const Eigen::Quaterniond q = angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, rv / angle)) : Eigen::Quaterniond::Identity();
+      const Eigen::Quaterniond q =
+          angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, rv / angle)) : Eigen::Quaterniond::Identity();
       for (double v : {q.x(), q.y(), q.z(), q.w()}) f.joint_pos.push_back(v);
     } else if (b.joint == JointType::Hinge) {
       f.joint_pos.push_back(f.action.targetRadians(b.first_dof));

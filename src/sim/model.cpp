@@ -3,9 +3,9 @@
 #include "kumite/sim/model.h"
 
 #include <cmath>
-#include <stdexcept>
 #include <numbers>
 #include <set>
+#include <stdexcept>
 
 #include "kumite/sim/bytes.h"
 #include "kumite/sim/errors.h"
@@ -77,7 +77,8 @@ Bone parseBone(const KvFile& f, const KvSection& s, const std::vector<Bone>& ear
     b.guard[k] = guard[k] * kDeg;
     if (!(lo[k] < hi[k])) f.fail(s, "upper_deg", "value " + std::to_string(i + 1) + " must be above lower_deg");
     if (lo[k] < -180 || hi[k] > 180) f.fail(s, "upper_deg", "limits must lie within [-180, 180] degrees");
-    if (guard[k] < lo[k] || guard[k] > hi[k]) f.fail(s, "guard_deg", "value " + std::to_string(i + 1) + " lies outside the joint limits");
+    if (guard[k] < lo[k] || guard[k] > hi[k])
+      f.fail(s, "guard_deg", "value " + std::to_string(i + 1) + " lies outside the joint limits");
   }
   const auto kp = f.numbers(s, "kp", static_cast<std::size_t>(n));
   const auto kd = f.numbers(s, "kd", static_cast<std::size_t>(n));
@@ -97,7 +98,8 @@ Rail parseRail(const KvFile& f, const KvSection& s) {
   Rail r;
   r.lower = f.number(s, "lower");
   r.upper = f.number(s, "upper");
-  if (!(r.lower <= 0 && r.upper >= 0 && r.lower < r.upper)) f.fail(s, "upper", "rail limits must satisfy lower <= 0 <= upper, lower < upper");
+  if (!(r.lower <= 0 && r.upper >= 0 && r.lower < r.upper))
+    f.fail(s, "upper", "rail limits must satisfy lower <= 0 <= upper, lower < upper");
   r.speed_max = f.number(s, "speed_max");
   requirePositive(f, s, "speed_max", r.speed_max);
   r.gain = f.number(s, "gain");
@@ -135,7 +137,9 @@ void loadCharacter(Model& m, const std::filesystem::path& path) {
     dof += actuatedDof(b.joint);
   }
   if (dof != kActuatedDof)
-    throw DataError(path.string(), 0, "bone", "the joints add up to " + std::to_string(dof) + " actuated DOF; Kumite's actions carry exactly " + std::to_string(kActuatedDof));
+    throw DataError(path.string(), 0, "bone",
+                    "the joints add up to " + std::to_string(dof) + " actuated DOF; Kumite's actions carry exactly " +
+                        std::to_string(kActuatedDof));
   auto role = [&](const char* name) {
     const int i = m.boneIndex(name);
     if (i < 0) throw DataError(path.string(), 0, std::string("bone ") + name, "missing: this role is required");
@@ -152,7 +156,8 @@ void loadCharacter(Model& m, const std::filesystem::path& path) {
 void loadParams(Model& m, const std::filesystem::path& path) {
   const KvFile f = KvFile::read(path);
   for (const auto& s : f.sections())
-    if (!s.type.empty() && s.type != "paper" && s.type != "physics" && s.type != "score" && s.type != "arm_hit" && s.type != "planner" && s.type != "ai" && s.type != "rollouts")
+    if (!s.type.empty() && s.type != "paper" && s.type != "physics" && s.type != "score" && s.type != "arm_hit" &&
+        s.type != "planner" && s.type != "ai" && s.type != "rollouts")
       throw DataError(path.string(), s.line, "", "unknown section [" + s.type + "]");
   const KvSection& p = f.section("paper");
   auto positive = [&](const KvSection& s, const char* key) {
@@ -162,7 +167,8 @@ void loadParams(Model& m, const std::filesystem::path& path) {
   };
   auto count = [&](const KvSection& s, const char* key, int lo, int hi) {
     const int v = f.integer(s, key);
-    if (v < lo || v > hi) f.fail(s, key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
+    if (v < lo || v > hi)
+      f.fail(s, key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
     return v;
   };
   PaperParams& a = m.paper;
@@ -171,13 +177,15 @@ void loadParams(Model& m, const std::filesystem::path& path) {
   a.tau_max_task = positive(p, "tau_max_task_s");
   a.tau_horizon = positive(p, "tau_horizon_s");
   a.tau_opponent_horizon = positive(p, "tau_opponent_horizon_s");
-  if (a.tau_opponent_horizon >= a.tau_horizon) f.fail(p, "tau_opponent_horizon_s", "must be shorter than tau_horizon_s (the paper: τ_OpponentHorizon < τ_Horizon)");
+  if (a.tau_opponent_horizon >= a.tau_horizon)
+    f.fail(p, "tau_opponent_horizon_s", "must be shorter than tau_horizon_s (the paper: τ_OpponentHorizon < τ_Horizon)");
   a.n_cmaes_updates = count(p, "n_cmaes_updates", 1, 100);
   a.n_population = count(p, "n_population_size", 4, 1024);
   a.n_last_best = count(p, "n_last_best", 0, 1024);
   a.n_default_pose = count(p, "n_default_pose", 0, 1024);
   if (a.n_last_best + a.n_default_pose + 1 >= a.n_population)
-    f.fail(p, "n_default_pose", "n_last_best + n_default_pose + 1 (the shifted best) must leave room for CMA-ES samples in n_population_size");
+    f.fail(p, "n_default_pose",
+           "n_last_best + n_default_pose + 1 (the shifted best) must leave room for CMA-ES samples in n_population_size");
   a.n_spline_points = count(p, "n_spline_points", 2, 16);
   a.sigma_pose = positive(p, "sigma_pose_deg") * kDeg;
   a.sigma_move = positive(p, "sigma_move_cm") / 100.0;
@@ -257,7 +265,8 @@ void loadParams(Model& m, const std::filesystem::path& path) {
     c.opponent_track = opp == "track";
     const std::string pairs = f.word(s, "collisions");
     if (pairs != "all" && pairs != "needed") f.fail(s, "collisions", "must be all or needed, got '" + pairs + "'");
-    if (pairs == "needed" && !c.opponent_track) f.fail(s, "collisions", "needed works with opponent = track only (the pairs are those against the track)");
+    if (pairs == "needed" && !c.opponent_track)
+      f.fail(s, "collisions", "needed works with opponent = track only (the pairs are those against the track)");
     c.needed_pairs = pairs == "needed";
     c.population = count(s, "population", a.n_last_best + a.n_default_pose + 2, a.n_population);
     c.horizon = positive(s, "horizon_s");
@@ -348,7 +357,8 @@ int Model::jointCoordCount() const {
 std::array<double, kActuatedDof> Model::guardTargets() const {
   std::array<double, kActuatedDof> t{};
   for (const auto& b : bones)
-    for (int i = 0; i < actuatedDof(b.joint); ++i) t[static_cast<std::size_t>(b.first_dof + i)] = b.guard[static_cast<std::size_t>(i)];
+    for (int i = 0; i < actuatedDof(b.joint); ++i)
+      t[static_cast<std::size_t>(b.first_dof + i)] = b.guard[static_cast<std::size_t>(i)];
   return t;
 }
 
@@ -404,7 +414,8 @@ void writeSimulation(const Model& m, ByteWriter& w) {
       w.f64(b.torque_max[k]);
     }
   }
-  for (double v : {rail.lower, rail.upper, rail.speed_max, rail.gain, rail.force_max, rail.limit_stiffness, rail.limit_damping}) w.f64(v);
+  for (double v : {rail.lower, rail.upper, rail.speed_max, rail.gain, rail.force_max, rail.limit_stiffness, rail.limit_damping})
+    w.f64(v);
   w.f64(paper.dt);
   w.i32(physics.substeps);
   w.i32(physics.solver_iterations);
@@ -426,9 +437,12 @@ void writeControl(const Model& m, ByteWriter& w) {
   for (double v : {paper.tau_max_task, paper.tau_horizon, paper.tau_opponent_horizon, paper.sigma_pose, paper.sigma_move,
                    paper.sigma_hand_velocity, paper.sigma_hand_relax})
     w.f64(v);
-  for (int v : {paper.n_cmaes_updates, paper.n_population, paper.n_last_best, paper.n_default_pose, paper.n_spline_points}) w.i32(v);
-  for (double v : {planner.punch_speed, planner.punch_power_min, planner.punch_power_max, planner.sigma_time, planner.min_interval,
-                   planner.max_interval, planner.cmaes_sigma_punch, planner.cmaes_sigma_move, planner.cmaes_sigma_null, planner.cmaes_rate_scale, planner.hand_relax_sigma_scale, planner.sigma_path, planner.path_lookahead})
+  for (int v : {paper.n_cmaes_updates, paper.n_population, paper.n_last_best, paper.n_default_pose, paper.n_spline_points})
+    w.i32(v);
+  for (double v :
+       {planner.punch_speed, planner.punch_power_min, planner.punch_power_max, planner.sigma_time, planner.min_interval,
+        planner.max_interval, planner.cmaes_sigma_punch, planner.cmaes_sigma_move, planner.cmaes_sigma_null,
+        planner.cmaes_rate_scale, planner.hand_relax_sigma_scale, planner.sigma_path, planner.path_lookahead})
     w.f64(v);
   w.u8(planner.cmaes_diagonal ? 1 : 0);
   w.i32(planner.explode_frames);

@@ -96,8 +96,8 @@ Action sparring(const Model& m, int fighter, std::uint32_t frame) {
     double rail;
   };
   static constexpr Beat kBeats[] = {
-      {10, KeyPose::Guard, 1.0},         {18, KeyPose::PunchHeadRight, 0.5}, {28, KeyPose::Guard, 0.0},
-      {36, KeyPose::PunchChestLeft, 0.5}, {46, KeyPose::Block, -0.3},        {52, KeyPose::PunchHeadLeft, 0.2},
+      {10, KeyPose::Guard, 1.0},          {18, KeyPose::PunchHeadRight, 0.5}, {28, KeyPose::Guard, 0.0},
+      {36, KeyPose::PunchChestLeft, 0.5}, {46, KeyPose::Block, -0.3},         {52, KeyPose::PunchHeadLeft, 0.2},
       {60, KeyPose::Guard, -0.8},
   };
   for (const Beat& b : kBeats)

@@ -83,7 +83,8 @@ std::string describeDifference(const FieldDifference& d) {
          (f.unit.empty() ? "" : " " + f.unit) + ")";
 }
 
-std::vector<std::string> describeDifferences(const MatchState& a, const MatchState& b, const Model& model, std::size_t max_lines) {
+std::vector<std::string> describeDifferences(const MatchState& a, const MatchState& b, const Model& model,
+                                             std::size_t max_lines) {
   const std::vector<FieldDifference> d = stateDifferences(a, b, model);
   std::vector<std::string> out;
   for (std::size_t i = 0; i < d.size() && i < max_lines; ++i) out.push_back(describeDifference(d[i]));
@@ -117,7 +118,8 @@ std::vector<std::string> describeDifferences(const MatchState& a, const MatchSta
   for (const Group& g : groups) {
     char buf[200];
     if (g.array)
-      std::snprintf(buf, sizeof buf, "%s: %d value%s, max |diff| %.3g", g.name.c_str(), g.count, g.count == 1 ? "" : "s", g.worst->size());
+      std::snprintf(buf, sizeof buf, "%s: %d value%s, max |diff| %.3g", g.name.c_str(), g.count, g.count == 1 ? "" : "s",
+                    g.worst->size());
     else
       std::snprintf(buf, sizeof buf, "%s: %.17g vs %.17g (diff %.3g)", g.name.c_str(), g.worst->field.value, g.worst->other,
                     g.worst->other - g.worst->field.value);

@@ -5,9 +5,9 @@
 
 #include <array>
 #include <charconv>
+#include <cmath>
 #include <limits>
 #include <optional>
-#include <cmath>
 #include <stdexcept>
 #include <variant>
 
@@ -23,9 +23,12 @@ double read(const Slot& slot) {
   return std::visit(
       [](auto* p) -> double {
         using T = std::remove_pointer_t<decltype(p)>;
-        if constexpr (std::is_enum_v<T>) return static_cast<double>(static_cast<int>(*p));
-        else if constexpr (std::is_same_v<T, bool>) return *p ? 1.0 : 0.0;
-        else return static_cast<double>(*p);
+        if constexpr (std::is_enum_v<T>)
+          return static_cast<double>(static_cast<int>(*p));
+        else if constexpr (std::is_same_v<T, bool>)
+          return *p ? 1.0 : 0.0;
+        else
+          return static_cast<double>(*p);
       },
       slot);
 }
@@ -108,12 +111,15 @@ void walkState(MatchState& s, const Model* model, F&& f) {
       const int n = b.joint == JointType::Ball ? 4 : b.joint == JointType::Hinge ? 1 : 0;
       for (int i = 0; i < n && c < fs.joint_pos.size(); ++i, ++c) {
         const std::string path = p + "joint_pos[" + std::to_string(c) + "]";
-        if (n == 4) add(k + b.name + ".q." + kAxis[i], path, fi, b.name, std::string("quaternion ") + kAxis[i], "", &fs.joint_pos[c]);
-        else add(k + b.name + ".angle", path, fi, b.name, "angle", "rad", &fs.joint_pos[c]);
+        if (n == 4)
+          add(k + b.name + ".q." + kAxis[i], path, fi, b.name, std::string("quaternion ") + kAxis[i], "", &fs.joint_pos[c]);
+        else
+          add(k + b.name + ".angle", path, fi, b.name, "angle", "rad", &fs.joint_pos[c]);
       }
     }
     for (; c < fs.joint_pos.size(); ++c)  // a state that does not fit the model keeps the rest nameless
-      add(k + "joint_pos." + std::to_string(c), p + "joint_pos[" + std::to_string(c) + "]", fi, "", "joint coordinate", "", &fs.joint_pos[c]);
+      add(k + "joint_pos." + std::to_string(c), p + "joint_pos[" + std::to_string(c) + "]", fi, "", "joint coordinate", "",
+          &fs.joint_pos[c]);
     auto perDof = [&](const std::string& leaf, const std::string& quantity, const std::string& unit, auto&& slotOf,
                       std::size_t count, const std::string& vec) {
       std::vector<bool> named(count, false);
@@ -129,13 +135,17 @@ void walkState(MatchState& s, const Model* model, F&& f) {
         }
       }
       for (std::size_t d = 0; d < count; ++d)
-        if (!named[d]) add(k + leaf + "." + std::to_string(d), p + vec + "[" + std::to_string(d) + "]", fi, "", quantity, unit, slotOf(d));
+        if (!named[d])
+          add(k + leaf + "." + std::to_string(d), p + vec + "[" + std::to_string(d) + "]", fi, "", quantity, unit, slotOf(d));
     };
     // Velocities and targets are stored by DOF, bone by bone in DOF order (the model gives
     // first_dof in increasing order), so this walk is also toBytes() order.
-    perDof("vel", "angular velocity", "rad/s", [&](std::size_t d) { return Slot(&fs.joint_vel[d]); }, fs.joint_vel.size(), "joint_vel");
-    perDof("target", "target", "1e-4 rad", [&](std::size_t d) { return Slot(&fs.action.target[d]); }, fs.action.target.size(),
-           "action.target");
+    perDof(
+        "vel", "angular velocity", "rad/s", [&](std::size_t d) { return Slot(&fs.joint_vel[d]); }, fs.joint_vel.size(),
+        "joint_vel");
+    perDof(
+        "target", "target", "1e-4 rad", [&](std::size_t d) { return Slot(&fs.action.target[d]); }, fs.action.target.size(),
+        "action.target");
     add(k + "rail.command", p + "action.rail", fi, "rail", "command", "1/1000 of the speed limit", &fs.action.rail);
     for (std::size_t h = 0; h < 2; ++h) {
       HandState& hs = fs.hands[h];

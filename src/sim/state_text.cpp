@@ -31,8 +31,10 @@ std::string stateText(const MatchState& s, const Model& model) {
     << "# one field per line: key = value   # unit; kumite-desync diff compares two of these\n";
   for (const StateField& f : stateFields(s, model)) {
     char value[64];
-    if (f.integer) std::snprintf(value, sizeof value, "%.0f", f.value);
-    else std::snprintf(value, sizeof value, "%.17g", f.value);
+    if (f.integer)
+      std::snprintf(value, sizeof value, "%.0f", f.value);
+    else
+      std::snprintf(value, sizeof value, "%.17g", f.value);
     o << f.key << " = " << value;
     if (!f.unit.empty()) o << "   # " << f.unit;
     o << "\n";
@@ -46,7 +48,9 @@ MatchState parseStateText(const std::string& text, const Model& model) {
   std::istringstream in(text);
   std::string raw;
   int line = 0;
-  auto fail = [&](const std::string& problem) { throw DecodeError("match state text, line " + std::to_string(line) + ": " + problem); };
+  auto fail = [&](const std::string& problem) {
+    throw DecodeError("match state text, line " + std::to_string(line) + ": " + problem);
+  };
   while (std::getline(in, raw)) {
     ++line;
     const std::string l = trim(raw.substr(0, raw.find('#')));

@@ -39,7 +39,8 @@ void validateState(const MatchState& s, const Model& model, const std::string& w
     if (!std::isfinite(f.value)) fail(f, "not a finite number");
     const std::string& q = f.quantity;
     if (f.fighter < 0) {
-      if (f.key == "frame") within(f, 0, 1e9, "");
+      if (f.key == "frame")
+        within(f, 0, 1e9, "");
       else if (f.key == "start_distance") {
         if (!(f.value > 0 && f.value <= 20)) fail(f, "above 0, at most 20 m");
       }
@@ -47,9 +48,12 @@ void validateState(const MatchState& s, const Model& model, const std::string& w
     }
     const Bone* bone = boneOf(f);
     if (f.part == "rail") {
-      if (q == "position") within(f, model.rail.lower - 1, model.rail.upper + 1, "m");
-      else if (q == "velocity") within(f, -20 * model.rail.speed_max, 20 * model.rail.speed_max, "m/s");
-      else if (q == "command") within(f, -Action::kRailScale, Action::kRailScale, "");
+      if (q == "position")
+        within(f, model.rail.lower - 1, model.rail.upper + 1, "m");
+      else if (q == "velocity")
+        within(f, -20 * model.rail.speed_max, 20 * model.rail.speed_max, "m/s");
+      else if (q == "command")
+        within(f, -Action::kRailScale, Action::kRailScale, "");
     } else if (q.rfind("target", 0) == 0) {
       // An action's joint targets may be any int16, as on the wire: the planner's samples reach
       // past the joint limits (quantized to the int16 ends) and the drives clamp them.

@@ -11,13 +11,12 @@
 
 #include "kumite/sim/world.h"
 
-#include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
-
 #include <algorithm>
+#include <btBulletDynamicsCommon.h>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -64,9 +63,9 @@ struct World::Impl {
   btAlignedObjectArray<btVector3> scratch_m;
   mutable btAlignedObjectArray<btVector3> link_omega, link_vel;  // scratch of computeLinkVelocities
   std::array<detail::JointSpace, 2> joint_space;
-  std::vector<detail::BoneFrame> frames;    // scratch of updateJointSpace
-  std::vector<detail::JointDrive> drives;   // scratch of applyActuators
-  MatchState book;  // the non-physics part of the state: frame, result, actions, hands, score
+  std::vector<detail::BoneFrame> frames;   // scratch of updateJointSpace
+  std::vector<detail::JointDrive> drives;  // scratch of applyActuators
+  MatchState book;                         // the non-physics part of the state: frame, result, actions, hands, score
   // The track fighter (-1: none) is out of the dynamics: its multibody only computes its
   // links' transforms and velocities from the track, and kinematic copies of its bones (the
   // obstacles) stand in its place in the collision world.
@@ -84,8 +83,12 @@ struct World::Impl {
   std::array<std::vector<BodyVel>, 2> arm_pre;
 
   Impl(const Model& m, const WorldDef& def)
-      : model(m), joint_space{detail::JointSpace(m), detail::JointSpace(m)}, frames(m.bones.size()), drives(m.bones.size()),
-        track_fighter(def.track_fighter), needed_pairs_only(def.needed_pairs_only) {
+      : model(m),
+        joint_space{detail::JointSpace(m), detail::JointSpace(m)},
+        frames(m.bones.size()),
+        drives(m.bones.size()),
+        track_fighter(def.track_fighter),
+        needed_pairs_only(def.needed_pairs_only) {
     for (int i = 0; i < static_cast<int>(m.bones.size()); ++i)
       if (takesArmHits(m, i)) arm_bones.push_back(i);
     for (auto& p : arm_pre) p.resize(arm_bones.size());
@@ -150,7 +153,8 @@ struct World::Impl {
       c->setUserIndex(f * kBoneSlots + i);
       if (simulated && needed_pairs_only) {
         const bool arm = isArm(i);
-        world.addCollisionObject(c.get(), arm ? kArmGroup : kTrunkGroup, kRayMask | (arm ? kArmGroup | kTrunkGroup | btBroadphaseProxy::StaticFilter : kArmGroup));
+        world.addCollisionObject(c.get(), arm ? kArmGroup : kTrunkGroup,
+                                 kRayMask | (arm ? kArmGroup | kTrunkGroup | btBroadphaseProxy::StaticFilter : kArmGroup));
       } else if (simulated) {
         world.addCollisionObject(c.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
       }
@@ -159,13 +163,15 @@ struct World::Impl {
       if (simulated) continue;
       // Kinematic: the solver treats it as immovable but moving with the track's velocity; the
       // filter keeps obstacle pairs out.
-      auto o = std::make_unique<btRigidBody>(btRigidBody::btRigidBodyConstructionInfo(0, nullptr, shapes[static_cast<std::size_t>(i)].get()));
+      auto o = std::make_unique<btRigidBody>(
+          btRigidBody::btRigidBodyConstructionInfo(0, nullptr, shapes[static_cast<std::size_t>(i)].get()));
       o->setFriction(model.physics.friction);
       o->setCollisionFlags(o->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
       o->setActivationState(DISABLE_DEACTIVATION);
       o->setUserIndex(f * kBoneSlots + i);
-      world.addRigidBody(o.get(), btBroadphaseProxy::StaticFilter,
-                         needed_pairs_only ? kRayMask | kArmGroup : btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+      world.addRigidBody(
+          o.get(), btBroadphaseProxy::StaticFilter,
+          needed_pairs_only ? kRayMask | kArmGroup : btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
       obstacles.push_back(std::move(o));
     }
     bodies[fi] = std::move(mb);
@@ -341,10 +347,12 @@ struct World::Impl {
         const btScalar* p = mb.getJointPosMultiDof(link);
         const btScalar* w = mb.getJointVelMultiDof(link);
         const Eigen::Quaterniond q(p[3], p[0], p[1], p[2]);
-        const Eigen::Vector3d target(a.targetRadians(b.first_dof), a.targetRadians(b.first_dof + 1), a.targetRadians(b.first_dof + 2));
+        const Eigen::Vector3d target(a.targetRadians(b.first_dof), a.targetRadians(b.first_dof + 1),
+                                     a.targetRadians(b.first_dof + 2));
         drives[i] = detail::ballDrive(b, model.physics, q, Eigen::Vector3d(w[0], w[1], w[2]), target, h);
       } else {
-        drives[i] = detail::hingeDrive(b, model.physics, mb.getJointPos(link), mb.getJointVel(link), a.targetRadians(b.first_dof), h);
+        drives[i] =
+            detail::hingeDrive(b, model.physics, mb.getJointPos(link), mb.getJointVel(link), a.targetRadians(b.first_dof), h);
       }
       // A weakened arm's muscles give less (arm_hits.h); the joint limits stay as they are.
       if (b.joint != JointType::Rail) drives[i].muscle_max *= torqueScale(model, book.fighters[fi], link, book.frame);
@@ -456,7 +464,8 @@ struct World::Impl {
         const Eigen::Vector3d towards_arm = hand_is_0 ? -eig(pt.m_normalWorldOnB) : eig(pt.m_normalWorldOnB);
         closing = std::max(closing, (v_hand - v_arm).dot(towards_arm));
       }
-      if (hardArmHit(model.arm_hit, closing)) weakenArm(model.arm_hit, book.fighters[static_cast<std::size_t>(1 - f)], armOf(model, ab), book.frame);
+      if (hardArmHit(model.arm_hit, closing))
+        weakenArm(model.arm_hit, book.fighters[static_cast<std::size_t>(1 - f)], armOf(model, ab), book.frame);
     }
   }
 
@@ -515,7 +524,8 @@ struct World::Impl {
         const Touch& t = touch[f][h];
         if (!hs.touching && t.touching) {
           hs.touching = true;
-          const std::int32_t last = recoveryStart(model.score, {fs.hands[0].last_hit_frame, fs.hands[1].last_hit_frame}, static_cast<int>(h));
+          const std::int32_t last =
+              recoveryStart(model.score, {fs.hands[0].last_hit_frame, fs.hands[1].last_hit_frame}, static_cast<int>(h));
           const int since = last < 0 ? -1 : static_cast<int>(static_cast<std::int64_t>(book.frame) - last);
           const int points = hitPoints(model.score, t.closing, since);
           if (points > 0) {
@@ -539,7 +549,8 @@ World::World(const Model& model, int track_fighter) : World(model, WorldDef{trac
 World::World(const Model& model, const WorldDef& def) : model_(model) {
   if (def.track_fighter < -1 || def.track_fighter > 1)
     throw std::invalid_argument("World: track fighter must be 0, 1 or -1, got " + std::to_string(def.track_fighter));
-  if (def.needed_pairs_only && def.track_fighter < 0) throw std::invalid_argument("World: needed_pairs_only needs a track fighter");
+  if (def.needed_pairs_only && def.track_fighter < 0)
+    throw std::invalid_argument("World: needed_pairs_only needs a track fighter");
   impl_ = std::make_unique<Impl>(model, def);
   load(initialState(model));
 }
@@ -617,11 +628,14 @@ FighterTrack World::takeTrack() {
 void World::followTrack(std::shared_ptr<const FighterTrack> track) {
   Impl& w = *impl_;
   if (track) {
-    if (w.track_fighter < 0) throw std::invalid_argument("World::followTrack: this World simulates both fighters (no track fighter)");
+    if (w.track_fighter < 0)
+      throw std::invalid_argument("World::followTrack: this World simulates both fighters (no track fighter)");
     if (track->fighter != w.track_fighter)
-      throw std::invalid_argument("World::followTrack: the track is fighter " + std::to_string(track->fighter) + "'s, this World's track fighter is " + std::to_string(w.track_fighter));
+      throw std::invalid_argument("World::followTrack: the track is fighter " + std::to_string(track->fighter) +
+                                  "'s, this World's track fighter is " + std::to_string(w.track_fighter));
     if (track->substeps != model_.physics.substeps)
-      throw std::invalid_argument("World::followTrack: the track has " + std::to_string(track->substeps) + " substeps per frame, this World steps " + std::to_string(model_.physics.substeps));
+      throw std::invalid_argument("World::followTrack: the track has " + std::to_string(track->substeps) +
+                                  " substeps per frame, this World steps " + std::to_string(model_.physics.substeps));
     if (track->stride != w.trackStride() || track->coords.size() % static_cast<std::size_t>(w.trackStride()) != 0)
       throw std::invalid_argument("World::followTrack: the track's entries do not fit this model");
   }

@@ -1,9 +1,9 @@
 // Camera: projection and ray casting agree, presets frame both fighters, A/D-style orbits.
 
+#include "client/camera.h"
+
 #include <catch2/catch.hpp>
 #include <numbers>
-
-#include "client/camera.h"
 
 using namespace kumite::client;
 using Eigen::Vector2d;

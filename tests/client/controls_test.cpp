@@ -1,15 +1,16 @@
 // Controls: every input goes through Controls::handle; the tests check the commands the
 // Session receives, exactly as a player's mouse and keys would produce them.
 
+#include "client/controls.h"
+
 #include <catch2/catch.hpp>
 #include <numbers>
 
-#include "client/controls.h"
+#include "../support.h"
 #include "client/script_input.h"
 #include "kumite/control/punch_path.h"
 #include "kumite/sim/geometry.h"
 #include "recording_session.h"
-#include "../support.h"
 
 using namespace kumite;
 using namespace kumite::client;
@@ -260,7 +261,8 @@ std::vector<Vector2d> drawUppercut(Rig& rig, const Vector2d& release) {
 
 }  // namespace
 
-TEST_CASE("a drag from your own hand released on the opponent's head is a curved punch along the path drawn", "[controls][curve]") {
+TEST_CASE("a drag from your own hand released on the opponent's head is a curved punch along the path drawn",
+          "[controls][curve]") {
   Rig rig;
   const Vector2d head = rig.visible(1, rig.model.head);
   const std::vector<Vector2d> drawn = drawUppercut(rig, head);
@@ -283,7 +285,9 @@ TEST_CASE("a drag from your own hand released on the opponent's head is a curved
     const auto s = rig.camera.project(p, rig.viewport);
     REQUIRE(s);
     double nearest = 1e9;
-    for (int i = 0; i <= 200; ++i) nearest = std::min(nearest, (*s - bezier(drawn.front(), 0.5 * (drawn.front() + head) + Vector2d(0, 220), head, i / 200.0)).norm());
+    for (int i = 0; i <= 200; ++i)
+      nearest = std::min(nearest,
+                         (*s - bezier(drawn.front(), 0.5 * (drawn.front() + head) + Vector2d(0, 220), head, i / 200.0)).norm());
     CHECK(nearest < 12);
   }
   CHECK(rig.camera.project(path[kPathPoints / 2], rig.viewport)->y() > drawn.front().y() + 40);

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "../support.h"
 #include "client/capsule_mesh.h"
 #include "client/effects.h"
 #include "client/game_speed.h"
@@ -11,7 +12,6 @@
 #include "client/highlights.h"
 #include "client/hit_sound.h"
 #include "client/hud.h"
-#include "../support.h"
 
 using namespace kumite;
 using namespace kumite::client;

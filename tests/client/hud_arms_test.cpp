@@ -1,8 +1,8 @@
 // The HUD's weakened-arms line.
 
-#include <catch2/catch.hpp>
-
 #include "client/hud_arms.h"
+
+#include <catch2/catch.hpp>
 
 using namespace kumite;
 

@@ -1,12 +1,13 @@
 // Interpolating between two confirmed states for smooth drawing at slow game speeds.
 
-#include <catch2/catch.hpp>
-#include <Eigen/Geometry>
-
 #include "client/interpolate.h"
+
+#include <Eigen/Geometry>
+#include <catch2/catch.hpp>
+
+#include "../support.h"
 #include "kumite/sim/scenario.h"
 #include "kumite/sim/world.h"
-#include "../support.h"
 
 using namespace kumite;
 using kumite::client::interpolateState;

@@ -1,9 +1,9 @@
 // The host's invitation: the friend's commands found in the host's messages, exactly as
 // they were printed, and nothing taken from other messages.
 
-#include <catch2/catch.hpp>
-
 #include "client/invite.h"
+
+#include <catch2/catch.hpp>
 
 using namespace kumite::client;
 using Commands = std::vector<std::string>;

@@ -1,14 +1,13 @@
 // The main menu's logic: every mode is reached with keys and with clicks, and what it
 // chooses is the command line of that mode.
 
-#include <catch2/catch.hpp>
+#include "client/menu.h"
 
-#include <filesystem>
+#include <catch2/catch.hpp>
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <unistd.h>
-
-#include "client/menu.h"
 
 using namespace kumite::client;
 using Key = sf::Keyboard;
@@ -110,8 +109,9 @@ TEST_CASE("the settings page changes every setting and reports only the changes"
   m.key(Key::Enter);  // Back
   CHECK(m.page() == Menu::Page::Main);
   CHECK(m.entries()[static_cast<std::size_t>(m.selected())].label == "Settings");
-  const std::vector<std::pair<std::string, std::string>> want = {{"speed", "0.35"},        {"ai", "1"},      {"palette", "colorblind"},
-                                                                 {"swap-buttons", "true"}, {"volume", "90"}, {"fullscreen", "true"},
+  const std::vector<std::pair<std::string, std::string>> want = {{"speed", "0.35"},         {"ai", "1"},
+                                                                 {"palette", "colorblind"}, {"swap-buttons", "true"},
+                                                                 {"volume", "90"},          {"fullscreen", "true"},
                                                                  {"replay-hits", "true"}};
   CHECK(m.settingChanges() == want);
   CHECK(m.entries().front().value == "level 1");  // the new AI level is the one played
@@ -143,17 +143,18 @@ TEST_CASE("kumite opens the menu only when no mode is named", "[menu]") {
 }
 
 TEST_CASE("the menu after a command-line match keeps the window's options and drops the mode's", "[menu]") {
-  CHECK(windowArgs({"--ai", "2", "--mute", "--frames=400", "--size", "800x600", "--tutorial", "--script", "s.txt", "--script-start", "9"}) ==
-        Args{"--mute", "--size", "800x600", "--script", "s.txt"});
-  CHECK(windowArgs({"--practice", "punch", "--punch-every", "2", "--seed=3", "--data", "d", "--screenshot", "x.png", "--record", "r.kmr"}) ==
-        Args{"--data", "d"});
+  CHECK(windowArgs({"--ai", "2", "--mute", "--frames=400", "--size", "800x600", "--tutorial", "--script", "s.txt",
+                    "--script-start", "9"}) == Args{"--mute", "--size", "800x600", "--script", "s.txt"});
+  CHECK(windowArgs({"--practice", "punch", "--punch-every", "2", "--seed=3", "--data", "d", "--screenshot", "x.png", "--record",
+                    "r.kmr"}) == Args{"--data", "d"});
   CHECK(windowArgs({"--script-start=4", "--palette", "colorblind"}) == Args{"--palette", "colorblind"});
   CHECK(menuFirst(windowArgs({"--ai", "3", "--distance", "0.7", "--speed", "1", "--mute"})));
 }
 
 TEST_CASE("the main page lists every mode", "[menu]") {
   Menu m{ClientOptions{}};
-  for (const char* label : {"Play against the AI", "Practice", "Tutorial", "Host a match", "Join a match", "Watch a match", "Replays", "Settings", "Quit"})
+  for (const char* label : {"Play against the AI", "Practice", "Tutorial", "Host a match", "Join a match", "Watch a match",
+                            "Replays", "Settings", "Quit"})
     CHECK(indexOf(m, label) >= 0);
 }
 

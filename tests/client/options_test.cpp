@@ -2,8 +2,8 @@
 
 #include <catch2/catch.hpp>
 
-#include "kumite/command_line.h"
 #include "client/client_options.h"
+#include "kumite/command_line.h"
 
 using namespace kumite::client;
 using kumite::UsageError;

@@ -1,10 +1,10 @@
 // Palettes: the colour-blind palette keeps the HUD's meanings apart under simulated
 // deuteranopia and protanopia, where the paper's green/red does not.
 
+#include "client/palette.h"
+
 #include <catch2/catch.hpp>
 #include <cmath>
-
-#include "client/palette.h"
 
 using namespace kumite::client;
 

@@ -1,10 +1,11 @@
 // Picking by ray casts against the real collision capsules, and the Move-target geometry.
 
+#include "client/picking.h"
+
 #include <catch2/catch.hpp>
 
-#include "client/picking.h"
-#include "client/script_input.h"
 #include "../support.h"
+#include "client/script_input.h"
 
 using namespace kumite;
 using namespace kumite::client;

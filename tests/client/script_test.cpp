@@ -1,8 +1,8 @@
 // The --script parser: what each line means, and clear errors for bad lines.
 
-#include <catch2/catch.hpp>
-
 #include "client/script.h"
+
+#include <catch2/catch.hpp>
 
 using namespace kumite::client;
 

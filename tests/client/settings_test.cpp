@@ -7,13 +7,13 @@
 #include <fstream>
 #include <set>
 
-#include "kumite/command_line.h"
+#include "../support.h"
 #include "client/client_options.h"
 #include "client/font_lookup.h"
 #include "client/key_bindings.h"
 #include "client/screenshot.h"
 #include "client/settings_file.h"
-#include "../support.h"
+#include "kumite/command_line.h"
 
 using namespace kumite::client;
 using kumite::UsageError;
@@ -95,9 +95,9 @@ TEST_CASE("the settings file is read, and the command line overrides it", "[sett
   CHECK(o.keys.translate(Key::Z) == Key::W);
   CHECK(o.settings_file == conf);
 
-  const ClientOptions c = parseClientOptions(
-      {"--speed", "0.5", "--ai", "1", "--swap-buttons=false", "--fullscreen", "false", "--keys.forward", "Up", "--keys.tilt-up", "I"},
-      conf);
+  const ClientOptions c = parseClientOptions({"--speed", "0.5", "--ai", "1", "--swap-buttons=false", "--fullscreen", "false",
+                                              "--keys.forward", "Up", "--keys.tilt-up", "I"},
+                                             conf);
   CHECK(c.speed == 0.5);
   CHECK(c.ai_level == 1);
   CHECK_FALSE(c.swap_buttons);
@@ -196,9 +196,9 @@ TEST_CASE("fonts come from fontconfig: DejaVu Sans, else any scalable font, else
   std::filesystem::create_directories(dir.path() / "fonts");
   std::filesystem::copy_file(serif, dir.path() / "fonts" / "Other.ttf");
   const auto conf = [&](const std::string& fonts) {
-    writeText(dir.path() / "fonts.conf", "<?xml version=\"1.0\"?>\n<!DOCTYPE fontconfig SYSTEM \"fonts.dtd\">\n<fontconfig><dir>" +
-                                             fonts + "</dir><cachedir>" + (dir.path() / "cache").string() +
-                                             "</cachedir></fontconfig>\n");
+    writeText(dir.path() / "fonts.conf",
+              "<?xml version=\"1.0\"?>\n<!DOCTYPE fontconfig SYSTEM \"fonts.dtd\">\n<fontconfig><dir>" + fonts +
+                  "</dir><cachedir>" + (dir.path() / "cache").string() + "</cachedir></fontconfig>\n");
     return dir.path() / "fonts.conf";
   };
   const auto other = findFont(FontRole::Regular, conf((dir.path() / "fonts").string()));

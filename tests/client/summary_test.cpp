@@ -93,7 +93,8 @@ TEST_CASE("the summary's buttons answer clicks and keys", "[summary]") {
   SummaryAction a = SummaryAction::None;
   int index = -1;
   const auto click = [&](const SummaryButton& b) {
-    return s.handle(InputEvent::mouse(InputKind::MouseDown, sf::Mouse::Left, int(b.x + b.w / 2), int(b.y + b.h / 2)), v, 2, a, index);
+    return s.handle(InputEvent::mouse(InputKind::MouseDown, sf::Mouse::Left, int(b.x + b.w / 2), int(b.y + b.h / 2)), v, 2, a,
+                    index);
   };
   CHECK(click(buttons[0]));
   CHECK(a == SummaryAction::Rematch);

@@ -2,9 +2,9 @@
 // target, a hand dragged and arrived, a step each way, a camera turn, a speed change), in
 // order; doing a later step's action first passes nothing; no timer passes a step.
 
-#include <catch2/catch.hpp>
-
 #include "client/tutorial.h"
+
+#include <catch2/catch.hpp>
 
 using namespace kumite;
 using namespace kumite::client;

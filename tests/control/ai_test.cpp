@@ -1,11 +1,12 @@
 // The AI commander: what it perceives, how it reacts, and AI-against-AI matches through the
 // local session.
 
+#include "kumite/control/ai.h"
+
 #include <catch2/catch.hpp>
 
-#include "kumite/control/ai.h"
-#include "kumite/game/local_session.h"
 #include "../support.h"
+#include "kumite/game/local_session.h"
 
 using namespace kumite;
 
@@ -72,7 +73,8 @@ TEST_CASE("the AI commander holds its home range between attacks and steps out a
 
 TEST_CASE("the AI commander blocks a fist it sees coming, after its reaction time", "[ai]") {
   Model m = test::builtinModel();
-  for (auto& level : m.ai) level.cover_chance = 0.0, level.strike_cover = 0.0, level.block_chance = 1.0;  // a Move here is a block
+  for (auto& level : m.ai)
+    level.cover_chance = 0.0, level.strike_cover = 0.0, level.block_chance = 1.0;  // a Move here is a block
   World w(m);
   w.load(initialState(m, 0.76));
   for (int level : {1, 2, 3}) {
@@ -155,7 +157,8 @@ TEST_CASE("the AI commander strikes with one hand and covers with the other (str
     const Screen sc = Screen::of(w);
     const Eigen::Vector3d head = sc.fighters[1].head;
     const int their_hand = m.hand[static_cast<std::size_t>(puncher)];
-    const auto shoulder = static_cast<std::size_t>(m.bones[static_cast<std::size_t>(m.bones[static_cast<std::size_t>(their_hand)].parent)].parent);
+    const auto shoulder =
+        static_cast<std::size_t>(m.bones[static_cast<std::size_t>(m.bones[static_cast<std::size_t>(their_hand)].parent)].parent);
     const Eigen::Vector3d want = head + 0.2 * (sc.fighters[0].pivot[shoulder] - head).normalized();
     CHECK((other.position - want).norm() < 1e-9);
   }
@@ -181,7 +184,8 @@ TEST_CASE("the AI commander waits no longer than counter_wait for a counter", "[
 
 TEST_CASE("the AI commander ignores fists that are slow or fly elsewhere", "[ai]") {
   Model m = test::builtinModel();
-  for (auto& level : m.ai) level.cover_chance = 0.0, level.strike_cover = 0.0, level.block_chance = 1.0;  // a Move here is a block
+  for (auto& level : m.ai)
+    level.cover_chance = 0.0, level.strike_cover = 0.0, level.block_chance = 1.0;  // a Move here is a block
   World w(m);
   w.load(initialState(m, 0.76));
   AiCommander ai(m, 1, 3, 9);
@@ -248,11 +252,13 @@ TEST_CASE("the AI commander holds a cover on the opponent's punch lines between 
     if (t.kind != TaskKind::Move) continue;
     ++covers;
     // On the line from its head to the opponent's shoulder on that side, 20 cm out.
-    const int shoulder = m.bones[static_cast<std::size_t>(m.bones[static_cast<std::size_t>(m.hand[static_cast<std::size_t>(1 - h)])].parent)].parent;
+    const int shoulder =
+        m.bones[static_cast<std::size_t>(m.bones[static_cast<std::size_t>(m.hand[static_cast<std::size_t>(1 - h)])].parent)]
+            .parent;
     const Eigen::Vector3d line = (w.bonePose(0, shoulder).position - head).normalized();
     CHECK((t.position - (head + 0.2 * line)).norm() < 0.02);
   }
-  CHECK(covers == 1);                        // the punching hand keeps punching
+  CHECK(covers == 1);  // the punching hand keeps punching
   CHECK(tasks[0].kind == TaskKind::Punch);
 
   // With no chance of covering, the free hands stay free.

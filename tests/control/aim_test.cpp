@@ -1,11 +1,12 @@
 // The task default pose: a punching arm aimed, a moving arm reaching.
 
+#include "kumite/control/aim.h"
+
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "kumite/control/aim.h"
-#include "kumite/control/costs.h"
 #include "../support.h"
+#include "kumite/control/costs.h"
 
 using namespace kumite;
 
@@ -18,7 +19,8 @@ double aimError(const Model& m, const Plan::Targets& targets, int hand, HitTarge
   setFighterPose(m, s.fighters[0], targets);
   World w(m);
   w.load(s);
-  const int shoulder = m.bones[static_cast<std::size_t>(m.bones[static_cast<std::size_t>(m.hand[static_cast<std::size_t>(hand)])].parent)].parent;
+  const int shoulder =
+      m.bones[static_cast<std::size_t>(m.bones[static_cast<std::size_t>(m.hand[static_cast<std::size_t>(hand)])].parent)].parent;
   const Eigen::Vector3d from = w.bonePose(0, shoulder).position;
   const Eigen::Vector3d to_hand = (w.handPosition(0, hand) - from).normalized();
   const Eigen::Vector3d to_point = (punchPoint(w, 1, target) - from).normalized();
@@ -51,7 +53,8 @@ TEST_CASE("a reaching arm puts the hand centre on a reachable point", "[aim]") {
   w.load(initialState(m, 1.0));
   const Eigen::Isometry3d frame = w.fighterFrame(0);
   for (int hand = 0; hand < 2; ++hand)
-    for (const Eigen::Vector3d& offset : {Eigen::Vector3d(0.15, 0, 0), Eigen::Vector3d(0.05, 0.1, -0.12), Eigen::Vector3d(0.2, -0.1, 0.1)}) {
+    for (const Eigen::Vector3d& offset :
+         {Eigen::Vector3d(0.15, 0, 0), Eigen::Vector3d(0.05, 0.1, -0.12), Eigen::Vector3d(0.2, -0.1, 0.1)}) {
       const Eigen::Vector3d point = w.handPosition(0, hand) + frame.linear() * offset;
       FighterTasks tasks{};
       tasks[static_cast<std::size_t>(hand)] = Task::move(point, 0);
@@ -94,8 +97,10 @@ TEST_CASE("aiming changes only the punching arm's targets", "[aim]") {
     const Bone& bone = m.bones[b];
     for (int d = 0; d < actuatedDof(bone.joint); ++d) {
       const auto i = static_cast<std::size_t>(bone.first_dof + d);
-      if (costs.arm_side[b] == 1) changed += aimed[i] != guard[i];
-      else CHECK(aimed[i] == guard[i]);
+      if (costs.arm_side[b] == 1)
+        changed += aimed[i] != guard[i];
+      else
+        CHECK(aimed[i] == guard[i]);
     }
   }
   CHECK(changed >= 3);

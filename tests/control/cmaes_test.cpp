@@ -1,17 +1,17 @@
 // CMA-ES and its random streams: the tutorial's constants and update equations, convergence
 // against published figures, invariances, injected and repaired candidates, determinism.
 
-#include <catch2/catch.hpp>
+#include "kumite/control/cmaes.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <set>
 
-#include "kumite/control/cmaes.h"
 #include "kumite/control/rng.h"
 #include "kumite/control/test_functions.h"
 
@@ -65,8 +65,10 @@ Runs runSeeds(const Objective& f, const Cmaes& start, int seeds, long budget) {
   Runs r;
   for (int s = 0; s < seeds; ++s) {
     const long e = evaluationsToTarget(f, start, static_cast<std::uint64_t>(s), budget);
-    if (e < 0) ++r.failed;
-    else ok.push_back(e);
+    if (e < 0)
+      ++r.failed;
+    else
+      ok.push_back(e);
   }
   std::sort(ok.begin(), ok.end());
   if (ok.empty()) return r;
@@ -124,8 +126,8 @@ TEST_CASE("Rng: uniform lies in the half-open unit interval and normal has mean 
   CHECK(hi < 1);
   CHECK(lo < 1e-3);
   CHECK(hi > 1 - 1e-3);
-  CHECK(std::abs(sum / count) < 0.01);                  // standard error 0.0022
-  CHECK(std::abs(sum2 / count - 1) < 0.02);             // standard error 0.0032
+  CHECK(std::abs(sum / count) < 0.01);       // standard error 0.0022
+  CHECK(std::abs(sum2 / count - 1) < 0.02);  // standard error 0.0032
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -225,8 +227,8 @@ CmaesState tutorialGeneration(const CmaesState& s, const CmaesConstants& k, cons
                               const std::vector<double>& f) {
   const int n = k.n;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(s.covariance);
-  const Eigen::MatrixXd inv_sqrt = eig.eigenvectors() * eig.eigenvalues().cwiseSqrt().cwiseInverse().asDiagonal() *
-                                   eig.eigenvectors().transpose();
+  const Eigen::MatrixXd inv_sqrt =
+      eig.eigenvectors() * eig.eigenvalues().cwiseSqrt().cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
   std::vector<int> order(x.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
   std::sort(order.begin(), order.end(),
@@ -237,10 +239,9 @@ CmaesState tutorialGeneration(const CmaesState& s, const CmaesConstants& k, cons
   t.mean = xw;
   const Eigen::VectorXd yw = (t.mean - s.mean) / s.sigma;
   t.p_sigma = (1 - k.c_sigma) * s.p_sigma + std::sqrt(k.c_sigma * (2 - k.c_sigma) * k.mu_eff) * inv_sqrt * yw;
-  const double h = t.p_sigma.norm() / std::sqrt(1 - std::pow(1 - k.c_sigma, 2.0 * (s.generation + 1))) <
-                           (1.4 + 2.0 / (n + 1)) * k.chi_n
-                       ? 1.0
-                       : 0.0;
+  const double h =
+      t.p_sigma.norm() / std::sqrt(1 - std::pow(1 - k.c_sigma, 2.0 * (s.generation + 1))) < (1.4 + 2.0 / (n + 1)) * k.chi_n ? 1.0
+                                                                                                                            : 0.0;
   t.p_c = (1 - k.c_c) * s.p_c + h * std::sqrt(k.c_c * (2 - k.c_c) * k.mu_eff) * yw;
   Eigen::MatrixXd rank_mu = Eigen::MatrixXd::Zero(n, n);
   for (int i = 0; i < k.mu; ++i) {
@@ -369,7 +370,10 @@ TEST_CASE("Cmaes in diagonal mode converges on the separable ellipsoid, faster t
 TEST_CASE("Cmaes is invariant under a strictly monotone transform of f: identical means bit for bit", "[cmaes][invariance]") {
   const Eigen::VectorXd m0 = Eigen::VectorXd::Constant(10, 3);
   Cmaes a(m0, 1.0), b(m0, 1.0);
-  const auto cubed = [](const Eigen::VectorXd& x) { const double f = ellipsoid(x); return f * f * f; };
+  const auto cubed = [](const Eigen::VectorXd& x) {
+    const double f = ellipsoid(x);
+    return f * f * f;
+  };
   for (int g = 0; g < 150; ++g) {
     const auto xa = a.ask(a.populationSize(), streams(3, a));
     const auto xb = b.ask(b.populationSize(), streams(3, b));

@@ -1,11 +1,12 @@
 // The paper's cost terms on hand-made states.
 
+#include "kumite/control/costs.h"
+
 #include <catch2/catch.hpp>
 #include <numbers>
 
-#include "kumite/control/costs.h"
-#include "kumite/control/punch_path.h"
 #include "../support.h"
+#include "kumite/control/punch_path.h"
 
 using namespace kumite;
 
@@ -155,7 +156,8 @@ TEST_CASE("a curved punch's path cost is zero on its path and (distance / sigma_
   CHECK(f.cost(tasks).path == 0);
 }
 
-TEST_CASE("a curved punch's fist is asked to move along its path, then at the target, and its hit scores as a straight one's", "[costs][curve]") {
+TEST_CASE("a curved punch's fist is asked to move along its path, then at the target, and its hit scores as a straight one's",
+          "[costs][curve]") {
   Fixture f;
   f.w.load(f.s);
   const Eigen::Vector3d hand = f.w.handPosition(0, 1);

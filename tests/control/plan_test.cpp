@@ -1,8 +1,9 @@
 // Plan: the spline's meaning as plan.h writes it down.
 
+#include "kumite/control/plan.h"
+
 #include <catch2/catch.hpp>
 
-#include "kumite/control/plan.h"
 #include "../support.h"
 
 using namespace kumite;

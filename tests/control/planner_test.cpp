@@ -1,8 +1,9 @@
 // The planner on real Bullet rollouts: moves, punches, determinism across thread counts.
 
+#include "kumite/control/planner.h"
+
 #include <catch2/catch.hpp>
 
-#include "kumite/control/planner.h"
 #include "../support.h"
 
 using namespace kumite;

@@ -1,10 +1,11 @@
 // The task lifecycle: one rule for when a task is active and when it ends.
 
+#include "kumite/control/task.h"
+
 #include <catch2/catch.hpp>
 
-#include "kumite/control/task.h"
-#include "kumite/game/local_session.h"
 #include "../support.h"
+#include "kumite/game/local_session.h"
 
 using namespace kumite;
 
@@ -69,7 +70,7 @@ TEST_CASE("the local session stamps a task's start frame: the frame it first sha
   REQUIRE(session.stepBlocking());
   const std::uint32_t now = session.current().frame;
   session.setTask(0, Task::punch(HitTarget::Head, 999));  // whatever the caller wrote
-  CHECK(session.tasks()[0][0].start_frame == now + 1);      // the frame under way is already being planned
+  CHECK(session.tasks()[0][0].start_frame == now + 1);    // the frame under way is already being planned
   CHECK(session.tasks()[0][0].kind == TaskKind::Punch);
 }
 

@@ -1,8 +1,7 @@
 // The fuzz targets' seed corpora (tools/fuzz/state_corpus, record_corpus: records of version
-// 1 and of version 2, the match stream in a file): the committed files decode with today's code, so the fuzzers start from valid inputs. The state fuzzer
-// writes the current model's hash into its input (bytes 6-13) before decoding, so a change of
-// parameters does not stale the state seeds; a change of the byte layout does, and then this
-// test fails: regenerate them.
+// 1 and of version 2, the match stream in a file): the committed files decode with today's code, so the fuzzers start from valid
+// inputs. The state fuzzer writes the current model's hash into its input (bytes 6-13) before decoding, so a change of parameters
+// does not stale the state seeds; a change of the byte layout does, and then this test fails: regenerate them.
 
 #include <catch2/catch.hpp>
 #include <fstream>
@@ -86,7 +85,8 @@ TEST_CASE("the committed state and record fuzz seeds decode with today's code", 
 TEST_CASE("regenerate the state and record fuzz corpora", "[.corpus]") {
   for (const auto& [name, bytes] : samples()) {
     std::filesystem::create_directories((fuzzDir() / name).parent_path());
-    std::ofstream(fuzzDir() / name, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    std::ofstream(fuzzDir() / name, std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
   }
 }
 

@@ -98,7 +98,8 @@ TEST_CASE("the text form refuses unknown, repeated and missing fields and bad nu
   CHECK_THROWS_WITH(parseStateText(text + "f9.nose = 1\n", m), Catch::Contains("f9.nose"));
   CHECK_THROWS_WITH(parseStateText(text + "frame = 3\n", m), Catch::Contains("given twice"));
   const auto at = text.find("f1.score = ");
-  CHECK_THROWS_WITH(parseStateText(text.substr(0, at) + text.substr(text.find('\n', at) + 1), m), Catch::Contains("'f1.score' is missing"));
+  CHECK_THROWS_WITH(parseStateText(text.substr(0, at) + text.substr(text.find('\n', at) + 1), m),
+                    Catch::Contains("'f1.score' is missing"));
   std::string bad = text;
   bad.replace(text.find("= ", text.find("f0.rail.vel")) + 2, 1, "x");
   CHECK_THROWS_WITH(parseStateText(bad, m), Catch::Contains("not a finite number"));
@@ -212,11 +213,11 @@ TEST_CASE("decoded states refuse out-of-range whole-number fields by name", "[st
   const Model& m = test::builtinModel();
   const MatchState s = midMatch();
   for (const auto& [key, value] : std::vector<std::pair<std::string, double>>{{"f0.score", 1e6},
-                                                                             {"f1.left_hand.last_hit_frame", s.frame + 5.0},
-                                                                             {"f1.right_hand.last_hit_points", 200},
-                                                                             {"f0.hits", 60000},
-                                                                             {"f1.right_arm.weak_until", s.frame + 1000.0},
-                                                                             {"f0.left_arm.weak_until", -1}}) {
+                                                                              {"f1.left_hand.last_hit_frame", s.frame + 5.0},
+                                                                              {"f1.right_hand.last_hit_points", 200},
+                                                                              {"f0.hits", 60000},
+                                                                              {"f1.right_arm.weak_until", s.frame + 1000.0},
+                                                                              {"f0.left_arm.weak_until", -1}}) {
     MatchState t = s;
     setStateField(t, m, key, value);
     INFO(key);
@@ -240,7 +241,8 @@ TEST_CASE("state files are read as bytes or as text", "[state_text]") {
   test::ScratchDir dir;
   const MatchState s = midMatch();
   const auto bytes = s.toBytes(m);
-  std::ofstream(dir.path() / "s.kms", std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  std::ofstream(dir.path() / "s.kms", std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
   writeStateText(dir.path() / "s.txt", s, m);
   CHECK(readStateFile(dir.path() / "s.kms", m) == s);
   CHECK(readStateFile(dir.path() / "s.txt", m) == s);

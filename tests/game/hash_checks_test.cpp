@@ -1,9 +1,9 @@
 // Hash comparisons and the desync state machine of host and joiner, including the stale
 // hashes a joiner sent before it was corrected.
 
-#include <catch2/catch.hpp>
-
 #include "game/hash_checks.h"
+
+#include <catch2/catch.hpp>
 
 using namespace kumite::net;
 using Kind = HashEvent::Kind;

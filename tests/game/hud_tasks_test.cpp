@@ -1,20 +1,19 @@
 // The HUD's task summary that travels beside each action: round trips and the refusal of
 // every bad field with the hand and the reason (the wire passes these bytes through unread).
 
-#include <catch2/catch.hpp>
+#include "game/hud_tasks.h"
+
 #include <bit>
+#include <catch2/catch.hpp>
 #include <limits>
 
-#include "game/hud_tasks.h"
 #include "kumite/sim/errors.h"
 
 using namespace kumite;
 
 namespace {
 
-HudBytes sample() {
-  return encodeHudTasks({Task::move(Eigen::Vector3d(0.5, -0.25, 1.0), 77), Task::punch(HitTarget::Chest, 9)});
-}
+HudBytes sample() { return encodeHudTasks({Task::move(Eigen::Vector3d(0.5, -0.25, 1.0), 77), Task::punch(HitTarget::Chest, 9)}); }
 
 std::string refusal(HudBytes b) {
   try {
@@ -38,7 +37,8 @@ TEST_CASE("HUD tasks convert to and from Task", "[hud]") {
 namespace {
 
 PunchPath hookPath() {
-  return PunchPath::through({Eigen::Vector3d(0.3, -0.2, 1.4), Eigen::Vector3d(0.5, -0.5, 1.45), Eigen::Vector3d(0.9, -0.05, 1.55)});
+  return PunchPath::through(
+      {Eigen::Vector3d(0.3, -0.2, 1.4), Eigen::Vector3d(0.5, -0.5, 1.45), Eigen::Vector3d(0.9, -0.05, 1.55)});
 }
 
 }  // namespace

@@ -11,21 +11,20 @@
 // when the host reacted as expected, 1 otherwise. Usage: kumite-test-intruder MODE HOST:PORT
 
 #include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdio>
+#include <netinet/in.h>
 #include <random>
 #include <string>
+#include <sys/socket.h>
 #include <thread>
+#include <unistd.h>
 
 #include "game/stream_payload.h"
+#include "kumite/sim/model.h"
 #include "net/endpoint.h"
 #include "net/transport.h"
 #include "net/wire.h"
-#include "kumite/sim/model.h"
 
 using namespace kumite;
 using namespace kumite::net;
@@ -164,7 +163,8 @@ int main(int argc, char** argv) {
     Snapshot snap;
     snap.frame = 1;
     snap.state.assign(64, 0x5a);
-    const std::vector<Message> rogue = {a, snap, Control{0, 0.12f, false}, Control{0, 1.0f, true}, StateHash{30, 0xbad}, Ack{500}};
+    const std::vector<Message> rogue = {a,       snap, Control{0, 0.12f, false}, Control{0, 1.0f, true}, StateHash{30, 0xbad},
+                                        Ack{500}};
     int sent = 0;
     for (int round = 0; round < 5; ++round)
       for (const Message& m : rogue) {
@@ -176,7 +176,8 @@ int main(int argc, char** argv) {
     std::printf("sent %d messages only players may send\n", sent);
     const int before = streamed;
     pumpUntil(t, 3, follow);
-    std::printf("%s; %d stream messages in all, %d after them\n", dropped ? "dropped" : "still connected", streamed, streamed - before);
+    std::printf("%s; %d stream messages in all, %d after them\n", dropped ? "dropped" : "still connected", streamed,
+                streamed - before);
     return !dropped && streamed > before ? 0 : 1;
   }
 

@@ -1,11 +1,12 @@
 // The host's PeerLink against a raw ENet client on 127.0.0.1 (port 0): what it makes of a
 // connection that probes before its Hello, and of one that says nothing.
 
+#include "game/peer_link.h"
+
 #include <catch2/catch.hpp>
 #include <chrono>
 
 #include "../support.h"
-#include "game/peer_link.h"
 
 using namespace kumite;
 using namespace kumite::net;
@@ -70,7 +71,9 @@ struct Probe {
       if (e.text.find(text) != std::string::npos) return true;
     return false;
   }
-  void send(const Message& m, bool reliable) { client.send(peer, reliable ? kReliableChannel : kFastChannel, encode(m), reliable); }
+  void send(const Message& m, bool reliable) {
+    client.send(peer, reliable ? kReliableChannel : kFastChannel, encode(m), reliable);
+  }
 };
 
 }  // namespace

@@ -1,13 +1,14 @@
 // The planning thread's prediction and two peer sessions in one process over 127.0.0.1
 // (port 0, so parallel tests never collide). The real-process tests are peer_test.sh.
 
+#include "kumite/game/peer_session.h"
+
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <thread>
 
 #include "../support.h"
 #include "game/peer_planner.h"
-#include "kumite/game/peer_session.h"
 #include "kumite/sim/scenario.h"
 
 using namespace kumite;
@@ -26,7 +27,8 @@ TEST_CASE("the predicted state is the confirmed one stepped with own and guessed
   World w(m), manual(m);
   const MatchState predicted = net::predictState(w, start, 5, 1, own, opp.view(0));
   manual.load(start);
-  const std::array<Action, 5> theirs{start.fighters[0].action, start.fighters[0].action, fa.action, fa.predicted[0], fa.predicted[0]};
+  const std::array<Action, 5> theirs{start.fighters[0].action, start.fighters[0].action, fa.action, fa.predicted[0],
+                                     fa.predicted[0]};
   for (std::uint32_t f = 0; f < 5; ++f) manual.step(theirs[f], own[f]);
   CHECK(predicted == manual.save());
   CHECK(predicted.frame == 5);

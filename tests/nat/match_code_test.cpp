@@ -1,8 +1,7 @@
-#include <catch2/catch.hpp>
-
-#include <stdexcept>
-
 #include "net/match_code.h"
+
+#include <catch2/catch.hpp>
+#include <stdexcept>
 
 using namespace kumite::net;
 

@@ -3,20 +3,18 @@
 // off here: its SSDP multicast would leave the machine (the namespace tests run it against
 // miniupnpd).
 
-#include <catch2/catch.hpp>
+#include "net/port_mapping.h"
 
 #include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
 #include <atomic>
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <mutex>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <thread>
+#include <unistd.h>
 #include <vector>
-
-#include "net/port_mapping.h"
 
 using namespace kumite::net;
 using namespace std::chrono_literals;

@@ -1,18 +1,17 @@
 // Rendezvous on 127.0.0.1: a STUN server played by the test, a host and a joiner that learn
 // their addresses, exchange match codes, punch and connect ENet over the opened path.
 
-#include <catch2/catch.hpp>
+#include "net/rendezvous.h"
 
 #include <arpa/inet.h>
+#include <atomic>
+#include <catch2/catch.hpp>
+#include <chrono>
 #include <netinet/in.h>
 #include <sys/socket.h>
+#include <thread>
 #include <unistd.h>
 
-#include <atomic>
-#include <chrono>
-#include <thread>
-
-#include "net/rendezvous.h"
 #include "net/stun.h"
 #include "net/transport.h"
 
@@ -114,7 +113,8 @@ TEST_CASE("rendezvous: codes from STUN, a punch both ways, ENet over the path", 
   hc.stun_server = stun.address();
   hc.seed = 1;
   Side host(Transport::listen(0, loopback()), hc);
-  pumpUntil({&host}, [&] { return !host.rendezvous.code().empty(); }, 3s);
+  pumpUntil(
+      {&host}, [&] { return !host.rendezvous.code().empty(); }, 3s);
   INFO(host.text());
   REQUIRE_FALSE(host.rendezvous.code().empty());
   const MatchCode host_code = parseMatchCode(host.rendezvous.code());
@@ -130,7 +130,8 @@ TEST_CASE("rendezvous: codes from STUN, a punch both ways, ENet over the path", 
   jc.peer = host_code;
   jc.seed = 2;
   Side joiner(Transport::client(), jc);
-  pumpUntil({&host, &joiner}, [&] { return joiner.connected && !joiner.rendezvous.code().empty(); }, 5s);
+  pumpUntil(
+      {&host, &joiner}, [&] { return joiner.connected && !joiner.rendezvous.code().empty(); }, 5s);
   INFO(joiner.text());
   CHECK(joiner.has(RendezvousEvent::Kind::Code));
   CHECK(joiner.has(RendezvousEvent::Kind::Connect));
@@ -155,11 +156,14 @@ TEST_CASE("rendezvous: a host with --peer probes the joiner's code until its pat
   RendezvousConfig answering;  // everything off: it only answers probes
   Rendezvous responder(answering, joiner);
   std::vector<RendezvousEvent> seen;
-  pumpUntil({&host}, [&] {
-    joiner.service(1);
-    responder.service(joiner);
-    return host.text().find("path open") != std::string::npos;
-  }, 3s);
+  pumpUntil(
+      {&host},
+      [&] {
+        joiner.service(1);
+        responder.service(joiner);
+        return host.text().find("path open") != std::string::npos;
+      },
+      3s);
   INFO(host.text());
   CHECK_THAT(host.text(), Catch::Contains("path open from local UDP port " + std::to_string(host.transport.port()) +
                                           " to the joiner at 127.0.0.1:" + std::to_string(joiner.port())));
@@ -177,7 +181,8 @@ TEST_CASE("rendezvous: symmetric NATs on both sides fail at once, saying what wi
   hc.seed = 4;
   Side host(Transport::listen(0, loopback()), hc);
   const auto start = std::chrono::steady_clock::now();
-  pumpUntil({&host}, [&] { return host.has(RendezvousEvent::Kind::Failed); }, 4s);
+  pumpUntil(
+      {&host}, [&] { return host.has(RendezvousEvent::Kind::Failed); }, 4s);
   const auto took = std::chrono::steady_clock::now() - start;
   INFO(host.text());
   REQUIRE(host.has(RendezvousEvent::Kind::Failed));
@@ -195,7 +200,8 @@ TEST_CASE("rendezvous: a joiner whose STUN server is silent says --code-out cann
   jc.stun_timeout = 800ms;
   jc.peer = MatchCode{CodeSide::Host, false, 0x7F000001u, 9};
   Side joiner(Transport::client(), jc);
-  pumpUntil({&joiner}, [&] { return joiner.has(RendezvousEvent::Kind::Failed); }, 3s);
+  pumpUntil(
+      {&joiner}, [&] { return joiner.has(RendezvousEvent::Kind::Failed); }, 3s);
   INFO(joiner.text());
   REQUIRE(joiner.has(RendezvousEvent::Kind::Failed));
   CHECK_THAT(joiner.text(), Catch::Contains("did not answer in 800 ms"));

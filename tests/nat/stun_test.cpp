@@ -1,7 +1,8 @@
+#include "net/stun.h"
+
 #include <catch2/catch.hpp>
 
 #include "net/hole_punch.h"
-#include "net/stun.h"
 
 using namespace kumite::net;
 using Clock = std::chrono::steady_clock;

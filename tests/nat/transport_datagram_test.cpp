@@ -2,7 +2,6 @@
 // socket the match uses), beside a live ENet connection on the same socket, over 127.0.0.1.
 
 #include <catch2/catch.hpp>
-
 #include <chrono>
 
 #include "net/hole_punch.h"

@@ -1,9 +1,9 @@
 // The player channel: what it sends, repeats and acknowledges, what it refuses from the other
 // side, and the finished frames it hands over, with a recording Send and a hand-driven clock.
 
-#include <catch2/catch.hpp>
-
 #include "net/channel.h"
+
+#include <catch2/catch.hpp>
 
 using namespace kumite;
 using namespace kumite::net;

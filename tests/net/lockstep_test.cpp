@@ -1,9 +1,9 @@
 // The pure lockstep bookkeeping: action streams, the unacknowledged queue and its packets,
 // the round-trip estimate, the input delay that follows it, and the host's control schedule.
 
-#include <catch2/catch.hpp>
-
 #include "net/lockstep.h"
+
+#include <catch2/catch.hpp>
 
 using namespace kumite;
 using namespace kumite::net;
@@ -74,9 +74,9 @@ TEST_CASE("the out queue repeats every unacknowledged frame, oldest first, withi
   REQUIRE(p);
   REQUIRE(p->frames.size() == 4);
   CHECK(p->frames.front().frame == 2);
-  CHECK(p->frames.front().predicted.empty());       // only the newest carries predictions
+  CHECK(p->frames.front().predicted.empty());  // only the newest carries predictions
   CHECK(p->frames.back().predicted.size() == 2);
-  CHECK(encode(*p).size() == actionsBytes(4, 2));   // the size estimate is the encoded size
+  CHECK(encode(*p).size() == actionsBytes(4, 2));  // the size estimate is the encoded size
   q.ack(3);
   CHECK(q.size() == 2);
   CHECK(q.firstUnacked() == 4);
@@ -113,10 +113,10 @@ TEST_CASE("the round-trip estimator smooths samples and keeps their range", "[lo
 }
 
 TEST_CASE("the needed input delay covers round trip, jitter, planning and one repeat", "[lockstep]") {
-  CHECK(neededDelay({0, 0, 0, 1000.0 / 30}) == 1);          // loopback, instant planning
-  CHECK(neededDelay({1, 0.5, 20, 1000.0 / 30}) == 2);       // a LAN
+  CHECK(neededDelay({0, 0, 0, 1000.0 / 30}) == 1);     // loopback, instant planning
+  CHECK(neededDelay({1, 0.5, 20, 1000.0 / 30}) == 2);  // a LAN
   const int internet = neededDelay({200, 10, 0, 1000.0 / 30});
-  CHECK(internet * 1000.0 / 30 >= 200);                      // the latency is covered
+  CHECK(internet * 1000.0 / 30 >= 200);  // the latency is covered
   CHECK(internet == 8);
   CHECK(neededDelay({200, 10, 0, 1000.0 / 30 / 0.2}) == 3);  // at 0.2x a frame lasts 167 ms
   CHECK(neededDelay({5000, 0, 0, 1000.0 / 30}) == kMaxInputDelay);
@@ -136,7 +136,7 @@ TEST_CASE("the input delay rises a frame at a time and falls only after a steady
   CHECK(d.frames() == 5);
   d.update(2, 4.0);
   CHECK(d.frames() == 3);  // down to the most the period needed, in one go
-  d.update(3, 4.1);         // back in line: the timer restarts
+  d.update(3, 4.1);        // back in line: the timer restarts
   d.update(2, 4.5);
   d.update(2, 7.4);
   CHECK(d.frames() == 3);
@@ -176,7 +176,7 @@ TEST_CASE("round trips that only echo a stall are left out of the estimate", "[l
   CHECK(r.stale() == 11);    // the first one arrives 3 s after the previous: it waits
   CHECK(r.max() == 3000.0);  // the range still shows the stall
   for (int i = 0; i < 12; ++i, now += 250) r.add(1.0, now + 250);
-  CHECK(r.stale() == 12);    // and the next sample does not confirm it
+  CHECK(r.stale() == 12);                        // and the next sample does not confirm it
   CHECK(r.smoothed() + 2 * r.deviation() < 60);  // 3 s later: a LAN's delay again
   // A real change of the path is followed: samples that keep their spacing are taken.
   RttEstimator s;

@@ -3,18 +3,17 @@
 // always gives the same decisions. Every socket binds port 0; every wait has a deadline.
 
 #include <arpa/inet.h>
-#include <netinet/in.h>
-#include <poll.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
 #include <atomic>
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cmath>
+#include <netinet/in.h>
 #include <optional>
+#include <poll.h>
 #include <set>
+#include <sys/socket.h>
 #include <thread>
+#include <unistd.h>
 
 #include "net/transport.h"
 #include "tools/netcond/conditioner.h"
@@ -89,9 +88,10 @@ class Udp {
 // The proxy, polled on its own thread until stop().
 class ProxyThread {
  public:
-  ProxyThread(std::uint16_t target, const Faults& faults) : proxy_(config(target, faults)), thread_([this] {
-    while (!stop_) proxy_.poll(5);
-  }) {}
+  ProxyThread(std::uint16_t target, const Faults& faults)
+      : proxy_(config(target, faults)), thread_([this] {
+          while (!stop_) proxy_.poll(5);
+        }) {}
   ~ProxyThread() { stop(); }
   std::uint16_t port() const { return proxy_.port(); }
   /// Stops the thread and returns the proxy's counts.

@@ -1,15 +1,20 @@
 // The spectator channel: what it sends, how acknowledgements move its lag, and the counting
 // of messages a spectator may not send (each kind reported once).
 
-#include <catch2/catch.hpp>
-
 #include "net/spectator_channel.h"
+
+#include <catch2/catch.hpp>
 
 using namespace kumite::net;
 
 TEST_CASE("a spectator's lag is the age of its oldest unacknowledged payload", "[spectator]") {
   std::vector<Message> sent;
-  SpectatorChannel ch([&](const Message& m) { sent.push_back(m); return true; }, "S", "127.0.0.1:1", 0.0);
+  SpectatorChannel ch(
+      [&](const Message& m) {
+        sent.push_back(m);
+        return true;
+      },
+      "S", "127.0.0.1:1", 0.0);
   CHECK(ch.lagSeconds(5.0) == 0.0);
   REQUIRE(ch.send(StreamEncoding::Plain, {1, 2, 3}, 30, 1.0));
   REQUIRE(ch.send(StreamEncoding::Deflate, {4, 5}, 60, 2.0));

@@ -2,17 +2,16 @@
 // connection ends (closed, timed out), and HOST[:PORT] parsing. Every listener binds port 0,
 // so tests running in parallel never collide, and every wait has a deadline.
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
+#include "net/transport.h"
 
+#include <arpa/inet.h>
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <functional>
+#include <netinet/in.h>
 #include <optional>
-
-#include "net/transport.h"
+#include <sys/socket.h>
+#include <unistd.h>
 
 using namespace kumite::net;
 using Clock = std::chrono::steady_clock;

@@ -1,9 +1,11 @@
 // The wire format: round trips, the documented layout, and refusal of every kind of bad
 // packet (truncated, corrupted, oversize, out of range) with a readable reason.
 
-#include <catch2/catch.hpp>
+#include "net/wire.h"
+
 #include <algorithm>
 #include <bit>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -12,7 +14,6 @@
 #include <limits>
 
 #include "kumite/sim/bytes.h"
-#include "net/wire.h"
 
 using namespace kumite;
 using namespace kumite::net;

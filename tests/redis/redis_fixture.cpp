@@ -49,7 +49,8 @@ std::uint16_t freeLoopbackPort() {
   a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   a.sin_port = 0;
   socklen_t len = sizeof a;
-  if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0) {
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0) {
     ::close(fd);
     throw std::runtime_error("redis fixture: cannot bind a loopback port");
   }
@@ -83,13 +84,16 @@ RedisServer::~RedisServer() {
   std::filesystem::remove_all(dir_, ec);
 }
 
-std::string RedisServer::url(const std::string& match) const { return "redis://127.0.0.1:" + std::to_string(port_) + "/" + match; }
+std::string RedisServer::url(const std::string& match) const {
+  return "redis://127.0.0.1:" + std::to_string(port_) + "/" + match;
+}
 
 void RedisServer::launch(std::chrono::milliseconds timeout) {
   const std::string port = std::to_string(port_);
   const std::string log = (dir_ / "redis.log").string();
-  std::vector<std::string> args{"redis-server", "--port", port, "--bind", "127.0.0.1", "--save", "", "--appendonly", "no",
-                                "--dir", dir_.string(), "--logfile", log, "--daemonize", "no", "--protected-mode", "yes"};
+  std::vector<std::string> args{
+      "redis-server", "--port",    port, "--bind",      "127.0.0.1", "--save",           "",   "--appendonly", "no", "--dir",
+      dir_.string(),  "--logfile", log,  "--daemonize", "no",        "--protected-mode", "yes"};
   if (replica_of_) {
     args.insert(args.end(), {"--replicaof", "127.0.0.1", std::to_string(*replica_of_)});
   }
@@ -122,11 +126,13 @@ void RedisServer::waitReady(std::chrono::milliseconds timeout) {
     int status = 0;
     if (::waitpid(pid_, &status, WNOHANG) == pid_) {
       pid_ = -1;
-      throw std::runtime_error("redis-server on port " + std::to_string(port_) + " exited at start:\n" + slurp(dir_ / "redis.log"));
+      throw std::runtime_error("redis-server on port " + std::to_string(port_) + " exited at start:\n" +
+                               slurp(dir_ / "redis.log"));
     }
     if (cli(probe, std::chrono::milliseconds(1000)).find(want) != std::string::npos) return;
     if (Clock::now() >= until)
-      throw std::runtime_error("redis-server on port " + std::to_string(port_) + " was not ready in time:\n" + slurp(dir_ / "redis.log"));
+      throw std::runtime_error("redis-server on port " + std::to_string(port_) + " was not ready in time:\n" +
+                               slurp(dir_ / "redis.log"));
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 }
@@ -156,8 +162,8 @@ void RedisServer::restart(std::chrono::milliseconds timeout) {
 std::string RedisServer::cli(const std::string& args, std::chrono::milliseconds timeout) const {
   // `timeout` bounds redis-cli even against a server that accepts and never answers.
   const double seconds = std::chrono::duration<double>(timeout).count();
-  const std::string cmd = "timeout -s KILL " + std::to_string(seconds) + " redis-cli -h 127.0.0.1 -p " + std::to_string(port_) + " " + args +
-                          " 2>&1";
+  const std::string cmd =
+      "timeout -s KILL " + std::to_string(seconds) + " redis-cli -h 127.0.0.1 -p " + std::to_string(port_) + " " + args + " 2>&1";
   std::string out;
   if (FILE* p = ::popen(cmd.c_str(), "r")) {
     char buf[4096];

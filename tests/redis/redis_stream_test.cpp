@@ -4,9 +4,8 @@
 // which reports it and resumes when Redis is back; readers say "stalled", "down", and refuse
 // what is not a Kumite stream. Every wait is bounded.
 
-#include <catch2/catch.hpp>
-
 #include <atomic>
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <mutex>
 #include <thread>
@@ -41,7 +40,8 @@ struct LogSink {
   }
   int count(const std::string& part) {
     const std::lock_guard lock(mutex);
-    return static_cast<int>(std::count_if(lines.begin(), lines.end(), [&](const std::string& l) { return l.find(part) != std::string::npos; }));
+    return static_cast<int>(
+        std::count_if(lines.begin(), lines.end(), [&](const std::string& l) { return l.find(part) != std::string::npos; }));
   }
 };
 
@@ -145,7 +145,8 @@ TEST_CASE("a match published to a Redis primary is followed on its replica to th
   }
   SECTION("redis-cli shows the kind and frame of every entry") {
     const std::string out = replica.cli("XRANGE kumite:m1 - + COUNT 3");
-    CHECK_THAT(out, Catch::Contains("kind") && Catch::Contains("header") && Catch::Contains("snapshot") && Catch::Contains("frame"));
+    CHECK_THAT(out,
+               Catch::Contains("kind") && Catch::Contains("header") && Catch::Contains("snapshot") && Catch::Contains("frame"));
   }
 }
 
@@ -208,28 +209,34 @@ TEST_CASE("a Redis reader follows through an outage and says when the stream sta
   for (std::size_t i = 0; i < pause_at; ++i) pub.publish(m.entries[i]);
   REQUIRE(pub.flush(5s));
   // Nothing new for longer than stall_after: the reader says the stream stalled.
-  CHECK(waitFor([&] {
-    pump();
-    return reader.status().state == RedisReadState::Stalled;
-  }, 5s));
+  CHECK(waitFor(
+      [&] {
+        pump();
+        return reader.status().state == RedisReadState::Stalled;
+      },
+      5s));
   CHECK(read_log.count("stalled") == 1);
   const std::uint32_t stalled_at = f.current().frame;
   CHECK(stalled_at > 0);
   // The server goes away: the reader reports it and retries; the caller keeps polling freely.
   server.kill();
-  CHECK(waitFor([&] {
-    pump();
-    return reader.status().state == RedisReadState::Down;
-  }, 5s));
+  CHECK(waitFor(
+      [&] {
+        pump();
+        return reader.status().state == RedisReadState::Down;
+      },
+      5s));
   server.restart();
   for (std::size_t i = pause_at; i < m.entries.size(); ++i) pub.publish(m.entries[i]);
   REQUIRE(pub.flush(10s));
   // The restarted server holds the header again and the rest of the match (with its
   // snapshots); the follower resumes at the next snapshot after the frames it missed.
-  CHECK(waitFor([&] {
-    pump();
-    return f.finished();
-  }, 10s));
+  CHECK(waitFor(
+      [&] {
+        pump();
+        return f.finished();
+      },
+      10s));
   CHECK(f.current().hash(test::builtinModel()) == m.final_hash);
   CHECK(read_log.count("again") >= 1);
 }
@@ -244,7 +251,8 @@ TEST_CASE("a Redis reader and publisher with no server never block their caller"
     RedisPublisher pub(target, publisherOptions(sink));
     for (const auto& e : match().entries) pub.publish(e);
     CHECK(reader.poll().empty());
-    CHECK(waitFor([&] { return reader.status().state == RedisReadState::Down && pub.status().state == RedisLinkState::Down; }, 5s));
+    CHECK(
+        waitFor([&] { return reader.status().state == RedisReadState::Down && pub.status().state == RedisLinkState::Down; }, 5s));
     CHECK_FALSE(pub.flush(200ms));
     pub.close(300ms);
     CHECK(pub.status().state == RedisLinkState::Stopped);

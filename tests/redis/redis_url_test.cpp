@@ -1,8 +1,8 @@
 // redis://HOST[:PORT]/MATCH as --publish and `kumite spectate` take it.
 
-#include <catch2/catch.hpp>
-
 #include "game/redis_url.h"
+
+#include <catch2/catch.hpp>
 
 using namespace kumite;
 

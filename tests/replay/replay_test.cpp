@@ -1,9 +1,8 @@
 // Match records as replays: the version-2 file, old and broken files, re-simulation, seeking,
 // the instant replay and the replays folder.
 
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <fstream>
 #include <map>
 #include <random>
@@ -40,7 +39,8 @@ Record scriptedRecord(const Model& m, int frames, std::uint64_t seed = 7) {
   std::array<FighterTasks, 2> tasks{};
   for (int i = 0; i < frames && w.result() == MatchResult::Running; ++i) {
     const std::uint32_t f = w.frame();
-    const std::array<Action, 2> a{scenarioAction(m, Scenario::Sparring, seed, 0, f), scenarioAction(m, Scenario::Sparring, seed, 1, f)};
+    const std::array<Action, 2> a{scenarioAction(m, Scenario::Sparring, seed, 0, f),
+                                  scenarioAction(m, Scenario::Sparring, seed, 1, f)};
     if (f % 40 == 0) tasks[0][f / 40 % 2] = Task::punch(HitTarget::Head, f);
     w.step(a[0], a[1]);
     rec.stepped(a, tasks, w.save());
@@ -65,7 +65,8 @@ MatchRecord v1Record(const Model& m, int frames) {
   w.load(initialState(m, 1.0));
   for (int f = 0; f < frames; ++f) {
     const auto frame = static_cast<std::uint32_t>(f);
-    const std::array<Action, 2> a{scenarioAction(m, Scenario::Random, 42, 0, frame), scenarioAction(m, Scenario::Random, 42, 1, frame)};
+    const std::array<Action, 2> a{scenarioAction(m, Scenario::Random, 42, 0, frame),
+                                  scenarioAction(m, Scenario::Random, 42, 1, frame)};
     r.actions.push_back(a);
     w.step(a[0], a[1]);
     if ((f + 1) % 30 == 0) r.checks.push_back({frame + 1, w.save().hash(m), w.save().hash(m), 0});
@@ -106,7 +107,8 @@ TEST_CASE("a record survives its file and re-simulates to its final hash", "[rep
   CHECK(back == r);
   CHECK(back.program_version == programVersion());
   CHECK(std::filesystem::directory_iterator(dir.path()) != std::filesystem::directory_iterator());
-  for (const auto& e : std::filesystem::directory_iterator(dir.path())) CHECK(e.path().filename() == "m.kmr");  // no temporary left
+  for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+    CHECK(e.path().filename() == "m.kmr");  // no temporary left
   const VerifyReport rep = verifyRecord(m, back);
   INFO(verifyText(rep, m));
   CHECK(rep.ok());
@@ -176,7 +178,8 @@ TEST_CASE("a record of an older state layout is refused naming both state versio
   REQUIRE(snapshots > 0);
   const std::string why = "its states are state version " + std::to_string(MatchState::kVersion - 1) + ", this build reads " +
                           std::to_string(MatchState::kVersion) + " (it was written by kumite 0.0.9, an older build)";
-  CHECK_THROWS_WITH(ReplayTimeline(m, std::make_shared<const Record>(old)), Catch::Contains(why) && Catch::Contains("another model"));
+  CHECK_THROWS_WITH(ReplayTimeline(m, std::make_shared<const Record>(old)),
+                    Catch::Contains(why) && Catch::Contains("another model"));
   CHECK_THAT(verifyRecord(m, old).error, Catch::Contains(why));
   // The same layout but other data: the model alone.
   Record other = scriptedRecord(m, 30);
@@ -243,7 +246,8 @@ TEST_CASE("seeking lands on the same state as playing to that frame", "[replay]"
   REQUIRE(played.size() == 401);
   std::mt19937 rng(3);
   for (int i = 0; i < 40; ++i) {
-    const std::uint32_t f = i < 6 ? std::array<std::uint32_t, 6>{400, 0, 90, 89, 91, 360}[static_cast<std::size_t>(i)] : rng() % 401;
+    const std::uint32_t f =
+        i < 6 ? std::array<std::uint32_t, 6>{400, 0, 90, 89, 91, 360}[static_cast<std::size_t>(i)] : rng() % 401;
     player.seek(f);
     REQUIRE(player.current().frame == f);
     CHECK(player.current().toBytes(m) == played[f]);

@@ -2,10 +2,10 @@
 
 #include <catch2/catch.hpp>
 
+#include "../support.h"
 #include "kumite/sim/hash.h"
 #include "kumite/sim/scenario.h"
 #include "kumite/sim/world.h"
-#include "../support.h"
 
 using namespace kumite;
 

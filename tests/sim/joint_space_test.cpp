@@ -1,13 +1,14 @@
 // The joint space behind the implicit drives: mass matrix and gravity against Bullet's own
 // velocities, and the drives' stability at large substeps.
 
-#include <catch2/catch.hpp>
-#include <Eigen/Geometry>
-
 #include "joint_space.h"
+
+#include <Eigen/Geometry>
+#include <catch2/catch.hpp>
+
+#include "../support.h"
 #include "kumite/sim/scenario.h"
 #include "kumite/sim/world.h"
-#include "../support.h"
 
 using namespace kumite;
 
@@ -76,7 +77,8 @@ TEST_CASE("the joint-space mass matrix gives Bullet's kinetic energy", "[joint_s
         const Bone& b = m.bones[i];
         const BoneVelocity v = w.boneVelocity(f, static_cast<int>(i));
         const Eigen::Matrix3d R = w.bonePose(f, static_cast<int>(i)).orientation.toRotationMatrix();
-        kinetic += 0.5 * b.mass * v.linear.squaredNorm() + 0.5 * v.angular.dot(R * b.inertia().asDiagonal() * R.transpose() * v.angular);
+        kinetic +=
+            0.5 * b.mass * v.linear.squaredNorm() + 0.5 * v.angular.dot(R * b.inertia().asDiagonal() * R.transpose() * v.angular);
         power += b.mass * m.physics.gravity * v.linear.z();
       }
       CAPTURE(seed, f, kinetic, power);

@@ -1,13 +1,14 @@
 // MatchState bytes: round trip, hash sensitivity to every field, refusal of bad bytes.
 
+#include "kumite/sim/match_state.h"
+
 #include <catch2/catch.hpp>
 #include <functional>
 
+#include "../support.h"
 #include "kumite/sim/errors.h"
-#include "kumite/sim/match_state.h"
 #include "kumite/sim/scenario.h"
 #include "kumite/sim/world.h"
-#include "../support.h"
 
 using namespace kumite;
 
@@ -17,7 +18,8 @@ namespace {
 MatchState busyState() {
   const Model& m = test::builtinModel();
   World w(m);
-  for (int i = 0; i < 120; ++i) w.step(scenarioAction(m, Scenario::Random, 3, 0, w.frame()), scenarioAction(m, Scenario::Random, 3, 1, w.frame()));
+  for (int i = 0; i < 120; ++i)
+    w.step(scenarioAction(m, Scenario::Random, 3, 0, w.frame()), scenarioAction(m, Scenario::Random, 3, 1, w.frame()));
   MatchState s = w.save();
   s.fighters[0].score = 17;
   s.fighters[1].hits = 2;
@@ -51,29 +53,36 @@ TEST_CASE("changing any single field of a state changes its hash", "[state]") {
   };
   for (std::size_t f = 0; f < 2; ++f) {
     const std::string p = "fighters[" + std::to_string(f) + "].";
-    edits.push_back({p + "rail_pos", [f](MatchState& s) { s.fighters[f].rail_pos = std::nextafter(s.fighters[f].rail_pos, 1.0); }});
-    edits.push_back({p + "rail_vel", [f](MatchState& s) { s.fighters[f].rail_vel = std::nextafter(s.fighters[f].rail_vel, 1.0); }});
+    edits.push_back(
+        {p + "rail_pos", [f](MatchState& s) { s.fighters[f].rail_pos = std::nextafter(s.fighters[f].rail_pos, 1.0); }});
+    edits.push_back(
+        {p + "rail_vel", [f](MatchState& s) { s.fighters[f].rail_vel = std::nextafter(s.fighters[f].rail_vel, 1.0); }});
     for (std::size_t i = 0; i < base.fighters[f].joint_pos.size(); ++i)
       edits.push_back({p + "joint_pos[" + std::to_string(i) + "]",
                        [f, i](MatchState& s) { s.fighters[f].joint_pos[i] = std::nextafter(s.fighters[f].joint_pos[i], 2.0); }});
     for (std::size_t i = 0; i < base.fighters[f].joint_vel.size(); ++i)
-      edits.push_back({p + "joint_vel[" + std::to_string(i) + "]",
-                       [f, i](MatchState& s) { s.fighters[f].joint_vel[i] = std::nextafter(s.fighters[f].joint_vel[i], 100.0); }});
+      edits.push_back({p + "joint_vel[" + std::to_string(i) + "]", [f, i](MatchState& s) {
+                         s.fighters[f].joint_vel[i] = std::nextafter(s.fighters[f].joint_vel[i], 100.0);
+                       }});
     for (std::size_t i = 0; i < kActuatedDof; ++i)
-      edits.push_back({p + "action.target[" + std::to_string(i) + "]", [f, i](MatchState& s) { s.fighters[f].action.target[i] ^= 1; }});
+      edits.push_back(
+          {p + "action.target[" + std::to_string(i) + "]", [f, i](MatchState& s) { s.fighters[f].action.target[i] ^= 1; }});
     edits.push_back({p + "action.rail", [f](MatchState& s) { s.fighters[f].action.rail ^= 1; }});
     for (std::size_t hnd = 0; hnd < 2; ++hnd) {
       const std::string q = p + "hands[" + std::to_string(hnd) + "].";
       edits.push_back({q + "touching", [f, hnd](MatchState& s) { s.fighters[f].hands[hnd].touching ^= true; }});
       edits.push_back({q + "last_hit_frame", [f, hnd](MatchState& s) { s.fighters[f].hands[hnd].last_hit_frame += 1; }});
       edits.push_back({q + "last_hit_points", [f, hnd](MatchState& s) { s.fighters[f].hands[hnd].last_hit_points ^= 1; }});
-      edits.push_back({q + "last_hit_target", [f, hnd](MatchState& s) { auto& t = s.fighters[f].hands[hnd].last_hit_target;
-        t = t == HitTarget::Chest ? HitTarget::Head : HitTarget::Chest; }});
+      edits.push_back({q + "last_hit_target", [f, hnd](MatchState& s) {
+                         auto& t = s.fighters[f].hands[hnd].last_hit_target;
+                         t = t == HitTarget::Chest ? HitTarget::Head : HitTarget::Chest;
+                       }});
     }
     edits.push_back({p + "score", [f](MatchState& s) { s.fighters[f].score += 1; }});
     edits.push_back({p + "hits", [f](MatchState& s) { s.fighters[f].hits += 1; }});
     for (std::size_t a = 0; a < 2; ++a)
-      edits.push_back({p + "arm_weak_until[" + std::to_string(a) + "]", [f, a](MatchState& s) { s.fighters[f].arm_weak_until[a] += 1; }});
+      edits.push_back(
+          {p + "arm_weak_until[" + std::to_string(a) + "]", [f, a](MatchState& s) { s.fighters[f].arm_weak_until[a] += 1; }});
   }
   for (const auto& [name, edit] : edits) {
     MatchState s = base;
@@ -129,7 +138,8 @@ TEST_CASE("wrong magic, version or model hash is refused with the reason", "[sta
   bad = bytes;
   bad[4] = 1;
   CHECK_THROWS_WITH(MatchState::fromBytes(bad, m),
-                    Catch::Contains("state version 1, this build reads " + std::to_string(MatchState::kVersion)) && Catch::Contains("older build"));
+                    Catch::Contains("state version 1, this build reads " + std::to_string(MatchState::kVersion)) &&
+                        Catch::Contains("older build"));
   bad = bytes;
   bad[6] ^= 0x10;
   CHECK_THROWS_WITH(MatchState::fromBytes(bad, m), Catch::Contains("model hash"));

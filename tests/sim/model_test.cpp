@@ -1,10 +1,11 @@
 // Loading and validating the character model and parameters.
 
+#include "kumite/sim/model.h"
+
 #include <catch2/catch.hpp>
 
-#include "kumite/sim/errors.h"
-#include "kumite/sim/model.h"
 #include "../support.h"
+#include "kumite/sim/errors.h"
 
 using namespace kumite;
 using kumite::test::ScratchDir;
@@ -77,7 +78,8 @@ TEST_CASE("a broken data file is refused naming the file, the field and the prob
       {"character.kv", "mass = 22", "mass = -22", "bone.torso.mass", "must be > 0"},
       {"character.kv", "mass = 22", "mass = heavy", "bone.torso.mass", "finite number"},
       {"character.kv", "radius = 0.10", "radius = 0.10 0.2", "bone.head.radius", "finite number"},
-      {"character.kv", "parent = torso\njoint = ball\npivot = 0 0 0.48", "parent = neck\njoint = ball\npivot = 0 0 0.48", "bone.head.parent", "not a bone defined above"},
+      {"character.kv", "parent = torso\njoint = ball\npivot = 0 0 0.48", "parent = neck\njoint = ball\npivot = 0 0 0.48",
+       "bone.head.parent", "not a bone defined above"},
       {"character.kv", "joint = hinge", "joint = knee", "bone.forearm_l.joint", "rail, ball or hinge"},
       {"character.kv", "lower_deg = -25 -20 -50", "lower_deg = 30 -20 -50", "bone.torso.upper_deg", "must be above lower_deg"},
       {"character.kv", "guard_deg = 125", "guard_deg = 170", "bone.forearm_l.guard_deg", "outside the joint limits"},
@@ -85,19 +87,23 @@ TEST_CASE("a broken data file is refused naming the file, the field and the prob
       {"character.kv", "mass = 5", "mass = 5\nmas = 5", "bone.head.mas", "unknown key"},
       {"character.kv", "mass = 5", "mass = 5\nmass = 6", "bone.head.mass", "given twice"},
       {"character.kv", "capsule_to = 0 0 0.32", "capsule_to = 0 0.1 0.32", "bone.torso.capsule_to", "parallel to one"},
-      {"character.kv", "joint = hinge\npivot = 0 0 -0.26", "joint = ball\npivot = 0 0 -0.26", "bone.hand_l.lower_deg", "needs 3 numbers"},
+      {"character.kv", "joint = hinge\npivot = 0 0 -0.26", "joint = ball\npivot = 0 0 -0.26", "bone.hand_l.lower_deg",
+       "needs 3 numbers"},
       {"character.kv", "[bone hand_r]", "[bone fist_r]", "hand_r", "required"},
       {"character.kv", "[rail]", "[rails]", "character.kv", "unknown section"},
       {"character.kv", "speed_max = 1.0", "speed_max 1.0", "character.kv:", "expected 'key = value'"},
       {"params.kv", "\nsubsteps = 3", "\nsubsteps = 0", "physics.substeps", "must be in [1, 64]"},
       {"params.kv", "\nsubsteps = 3", "\nsubsteps = 6.5", "physics.substeps", "must be an integer"},
-      {"params.kv", "tau_opponent_horizon_s = 0.15", "tau_opponent_horizon_s = 0.9", "paper.tau_opponent_horizon_s", "shorter than"},
+      {"params.kv", "tau_opponent_horizon_s = 0.15", "tau_opponent_horizon_s = 0.9", "paper.tau_opponent_horizon_s",
+       "shorter than"},
       {"params.kv", "n_default_pose = 3", "n_default_pose = 13", "paper.n_default_pose", "room for CMA-ES"},
       {"params.kv", "hit_speed_full = 7.0", "hit_speed_full = 1.0", "score.hit_speed_full", "above hit_speed_min"},
       {"params.kv", "sigma_move_cm = 2", "sigma_move_cm = nan", "paper.sigma_move_cm", "finite number"},
       {"params.kv", "[score]", "[scoring]", "params.kv", "unknown section"},
-      {"params.kv", "[rollouts baseline]\nsubsteps = 2", "[rollouts baseline]\nsubsteps = 0", "rollouts.baseline.substeps", "must be in [1, 64]"},
-      {"params.kv", "\nsolver_iterations = 4", "\nsolver_iterations = -1", "rollouts.baseline.solver_iterations", "must be in [1, 200]"},
+      {"params.kv", "[rollouts baseline]\nsubsteps = 2", "[rollouts baseline]\nsubsteps = 0", "rollouts.baseline.substeps",
+       "must be in [1, 64]"},
+      {"params.kv", "\nsolver_iterations = 4", "\nsolver_iterations = -1", "rollouts.baseline.solver_iterations",
+       "must be in [1, 200]"},
       {"params.kv", "\nopponent = track", "\nopponent = ghost", "rollouts.baseline.opponent", "must be track or simulate"},
       {"params.kv", "\ncollisions = all", "\ncollisions = some", "rollouts.baseline.collisions", "must be all or needed"},
       {"params.kv", "\npopulation = 16", "\npopulation = 17", "rollouts.baseline.population", "must be in [8, 16]"},

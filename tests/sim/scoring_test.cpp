@@ -1,11 +1,12 @@
 // Hits and score: closing-speed threshold, points rising with speed, one score per contact,
 // separation before a new hit, match end.
 
+#include "kumite/sim/scoring.h"
+
 #include <catch2/catch.hpp>
 
-#include "kumite/sim/scoring.h"
-#include "kumite/sim/world.h"
 #include "../support.h"
+#include "kumite/sim/world.h"
 #include "strike.h"
 
 using namespace kumite;
@@ -30,14 +31,14 @@ TEST_CASE("a hand still recovering from its last hit scores in proportion to the
   r.recovery_frames = 60;
   r.recovery_power = 1;  // in proportion (the default, 2, is tested below)
   const double fast = r.hit_speed_full;
-  CHECK(hitPoints(r, fast, -1) == r.points_max);   // its first hit
-  CHECK(hitPoints(r, fast, 60) == r.points_max);   // recovered
+  CHECK(hitPoints(r, fast, -1) == r.points_max);  // its first hit
+  CHECK(hitPoints(r, fast, 60) == r.points_max);  // recovered
   CHECK(hitPoints(r, fast, 600) == r.points_max);
-  CHECK(hitPoints(r, fast, 30) == 5);               // half recovered: half the points
+  CHECK(hitPoints(r, fast, 30) == 5);  // half recovered: half the points
   CHECK(hitPoints(r, fast, 12) == 2);
-  CHECK(hitPoints(r, fast, 1) == r.points_min);     // never below the minimum
-  CHECK(hitPoints(r, 0.5, 30) == 0);                // too slow scores nothing, as before
-  r.recovery_frames = 0;                            // off
+  CHECK(hitPoints(r, fast, 1) == r.points_min);  // never below the minimum
+  CHECK(hitPoints(r, 0.5, 30) == 0);             // too slow scores nothing, as before
+  r.recovery_frames = 0;                         // off
   CHECK(hitPoints(r, fast, 1) == r.points_max);
 }
 
@@ -48,8 +49,8 @@ TEST_CASE("with recovery_power 2 quick hits score less in total than one well-ti
   const double fast = r.hit_speed_full;
   CHECK(hitPoints(r, fast, 60) == r.points_max);  // recovered: full points, as with power 1
   CHECK(hitPoints(r, fast, -1) == r.points_max);
-  CHECK(hitPoints(r, fast, 30) == 3);             // half recovered: 10 * 0.5^2 = 2.5, rounded
-  CHECK(hitPoints(r, fast, 12) == r.points_min);  // 10 * 0.2^2 = 0.4: the minimum
+  CHECK(hitPoints(r, fast, 30) == 3);                          // half recovered: 10 * 0.5^2 = 2.5, rounded
+  CHECK(hitPoints(r, fast, 12) == r.points_min);               // 10 * 0.2^2 = 0.4: the minimum
   CHECK(5 * hitPoints(r, fast, 12) < hitPoints(r, fast, 60));  // five hits in 60 frames against one
   r.recovery_power = 1;
   CHECK(5 * hitPoints(r, fast, 12) == hitPoints(r, fast, 60));  // power 1: volume costs nothing
@@ -62,7 +63,7 @@ TEST_CASE("recovery counts from the same hand's last hit, or with recovery_scope
   CHECK(recoveryStart(r, last, 0) == 40);
   CHECK(recoveryStart(r, last, 1) == 100);
   CHECK(recoveryStart(r, {-1, -1}, 0) == -1);  // never hit
-  r.recovery_per_fighter = true;  // alternating hands no longer dodges the rule
+  r.recovery_per_fighter = true;               // alternating hands no longer dodges the rule
   CHECK(recoveryStart(r, last, 0) == 100);
   CHECK(recoveryStart(r, last, 1) == 100);
   CHECK(recoveryStart(r, {-1, 7}, 0) == 7);

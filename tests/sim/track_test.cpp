@@ -3,9 +3,9 @@
 
 #include <catch2/catch.hpp>
 
+#include "../support.h"
 #include "kumite/sim/scenario.h"
 #include "kumite/sim/world.h"
-#include "../support.h"
 #include "strike.h"
 
 using namespace kumite;
@@ -214,7 +214,9 @@ std::vector<Hit> hitsWithTrack(const Model& m, const MatchState& strike, int tra
 
 }  // namespace
 
-TEST_CASE("with only the needed pairs the planning fighter's punch still lands on the track, the track's punch on its head no longer", "[track]") {
+TEST_CASE(
+    "with only the needed pairs the planning fighter's punch still lands on the track, the track's punch on its head no longer",
+    "[track]") {
   const Model& m = test::builtinModel();
   const MatchState strike = test::strikeState(m, HitTarget::Head, 5.0);  // fighter 0's right hand 3 cm from fighter 1's head
   // Fighter 1 on the track, fighter 0 planning: its arm against the track is a needed pair.

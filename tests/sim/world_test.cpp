@@ -1,12 +1,13 @@
 // World physics: actuators, joint limits, rail, collisions, queries.
 
-#include <catch2/catch.hpp>
+#include "kumite/sim/world.h"
+
 #include <Eigen/Geometry>
+#include <catch2/catch.hpp>
 #include <numbers>
 
-#include "kumite/sim/scenario.h"
-#include "kumite/sim/world.h"
 #include "../support.h"
+#include "kumite/sim/scenario.h"
 #include "strike.h"
 
 using namespace kumite;
@@ -25,8 +26,10 @@ double worstJointError(const Model& m, const FighterState& f, const std::array<d
       const Eigen::Quaterniond q(f.joint_pos[k + 3], f.joint_pos[k], f.joint_pos[k + 1], f.joint_pos[k + 2]);
       Eigen::Vector3d rv;
       for (int d = 0; d < 3; ++d)
-        rv[d] = std::clamp(targets[static_cast<std::size_t>(b.first_dof + d)], b.lower[static_cast<std::size_t>(d)], b.upper[static_cast<std::size_t>(d)]);
-      const Eigen::Quaterniond t = rv.norm() > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(rv.norm(), rv.normalized())) : Eigen::Quaterniond::Identity();
+        rv[d] = std::clamp(targets[static_cast<std::size_t>(b.first_dof + d)], b.lower[static_cast<std::size_t>(d)],
+                           b.upper[static_cast<std::size_t>(d)]);
+      const Eigen::Quaterniond t =
+          rv.norm() > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(rv.norm(), rv.normalized())) : Eigen::Quaterniond::Identity();
       worst = std::max(worst, q.angularDistance(t));
       k += 4;
     } else if (b.joint == JointType::Hinge) {
@@ -67,8 +70,8 @@ TEST_CASE("targets beyond the joint limits are held at the limits", "[world]") {
   auto t = m.guardTargets();
   const Bone& elbow = m.bones[static_cast<std::size_t>(m.boneIndex("forearm_r"))];
   const Bone& torso = m.bones[static_cast<std::size_t>(m.torso)];
-  t[static_cast<std::size_t>(elbow.first_dof)] = -90 * kDeg;        // hyperextension
-  t[static_cast<std::size_t>(torso.first_dof + 2)] = 120 * kDeg;    // twist far past the limit
+  t[static_cast<std::size_t>(elbow.first_dof)] = -90 * kDeg;      // hyperextension
+  t[static_cast<std::size_t>(torso.first_dof + 2)] = 120 * kDeg;  // twist far past the limit
   const Action a = Action::fromTargets(t, 0);
   for (int i = 0; i < 60; ++i) w.step(a, Action::guard(m));
   const MatchState s = w.save();
@@ -80,7 +83,8 @@ TEST_CASE("targets beyond the joint limits are held at the limits", "[world]") {
   for (const auto& b : m.bones) {
     if (b.joint == JointType::Ball) {
       if (&b == &torso) {
-        const Eigen::AngleAxisd aa(Eigen::Quaterniond(f.joint_pos[k + 3], f.joint_pos[k], f.joint_pos[k + 1], f.joint_pos[k + 2]));
+        const Eigen::AngleAxisd aa(
+            Eigen::Quaterniond(f.joint_pos[k + 3], f.joint_pos[k], f.joint_pos[k + 1], f.joint_pos[k + 2]));
         torso_rv = aa.axis() * aa.angle();
       }
       k += 4;
@@ -178,8 +182,8 @@ TEST_CASE("bone poses follow the joints: the head sits above the torso, hands in
     const Eigen::Vector3d torso = frame.inverse() * w.boneCenter(f, m.torso);
     const Eigen::Vector3d hand = frame.inverse() * w.handPosition(f, 0);
     CHECK(head.z() > torso.z() + 0.2);
-    CHECK(hand.x() > 0.15);         // fists up in front...
-    CHECK(hand.z() > torso.z());    // ...above the chest
-    CHECK(hand.y() > 0);            // left hand on the left
+    CHECK(hand.x() > 0.15);       // fists up in front...
+    CHECK(hand.z() > torso.z());  // ...above the chest
+    CHECK(hand.y() > 0);          // left hand on the left
   }
 }

@@ -1,9 +1,10 @@
 // The match stream codec: every entry round-trips; truncated, oversized, out-of-range and
 // non-finite bytes are refused with a DecodeError that says what was wrong.
 
-#include <catch2/catch.hpp>
+#include "game/match_stream.h"
 
 #include <bit>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -12,7 +13,6 @@
 #include <limits>
 
 #include "../support.h"
-#include "game/match_stream.h"
 #include "game/stream_builder.h"
 #include "kumite/sim/bytes.h"
 #include "kumite/sim/scenario.h"
@@ -23,7 +23,8 @@ namespace {
 
 Action sampleAction(std::uint32_t frame) {
   Action a;
-  for (std::size_t i = 0; i < a.target.size(); ++i) a.target[i] = static_cast<std::int16_t>(static_cast<int>(frame * 31 + i * 1001) % 60000 - 30000);
+  for (std::size_t i = 0; i < a.target.size(); ++i)
+    a.target[i] = static_cast<std::int16_t>(static_cast<int>(frame * 31 + i * 1001) % 60000 - 30000);
   a.rail = static_cast<std::int16_t>(static_cast<int>(frame % 2001) - 1000);
   return a;
 }
@@ -39,7 +40,8 @@ StreamFrames sampleFrames(std::uint32_t first, std::size_t count) {
     const std::uint32_t given = frame - frame % 4;
     sf.tasks[0] = {Task::move(Eigen::Vector3d(0.25, -0.5, 1.375 + given * 1e-3), given), Task::punch(HitTarget::Head, given)};
     // and one of them is a curved punch, so the samples carry a path.
-    const PunchPath hook = PunchPath::through({Eigen::Vector3d(0.3, -0.2, 1.4), Eigen::Vector3d(0.5, -0.5, 1.45), Eigen::Vector3d(0.9, -0.05, 1.5)});
+    const PunchPath hook =
+        PunchPath::through({Eigen::Vector3d(0.3, -0.2, 1.4), Eigen::Vector3d(0.5, -0.5, 1.45), Eigen::Vector3d(0.9, -0.05, 1.5)});
     sf.tasks[1] = {Task{}, Task::curvedPunch(HitTarget::Chest, hook, given + 1)};
     f.frames.push_back(sf);
   }
@@ -95,7 +97,9 @@ std::vector<std::uint8_t> patchedLe(std::vector<std::uint8_t> b, std::size_t at,
   return b;
 }
 
-std::vector<std::uint8_t> patched(std::vector<std::uint8_t> b, std::size_t at, std::uint8_t v) { return patchedLe(std::move(b), at, v); }
+std::vector<std::uint8_t> patched(std::vector<std::uint8_t> b, std::size_t at, std::uint8_t v) {
+  return patchedLe(std::move(b), at, v);
+}
 
 std::vector<std::uint8_t> patchedF32(std::vector<std::uint8_t> b, std::size_t at, float v) {
   return patchedLe(std::move(b), at, std::bit_cast<std::uint32_t>(v));
@@ -209,7 +213,8 @@ TEST_CASE("stream entries with out-of-range enums and booleans are refused", "[s
   const std::size_t flag1 = 7 + 337 + 68;
   REQUIRE(noncanonical.at(flag1) == 0);
   noncanonical[flag1] = 1;
-  const auto tasks0 = std::vector<std::uint8_t>(noncanonical.begin() + kFrame0Tasks + 1, noncanonical.begin() + kFrame0Tasks + 269);
+  const auto tasks0 =
+      std::vector<std::uint8_t>(noncanonical.begin() + kFrame0Tasks + 1, noncanonical.begin() + kFrame0Tasks + 269);
   noncanonical.insert(noncanonical.begin() + flag1 + 1, tasks0.begin(), tasks0.end());
   CHECK_THAT(refusal(noncanonical), Catch::Contains("not the canonical encoding"));
 
@@ -228,12 +233,14 @@ TEST_CASE("stream entries holding NaN, infinity or out-of-range numbers are refu
   CHECK_THAT(refusal(patchedF64(header, kHeaderDistance, nan)), Catch::Contains("start_distance: not a finite number"));
   CHECK_THAT(refusal(patchedF64(header, kHeaderDistance, -inf)), Catch::Contains("start_distance: not a finite number"));
   CHECK_THAT(refusal(patchedF64(header, kHeaderDistance, 10.5)), Catch::Contains("outside [0, 10]"));
-  CHECK_THAT(refusal(patchedF32(header, header.size() - 5, std::numeric_limits<float>::quiet_NaN())), Catch::Contains("game_speed: not a finite"));
+  CHECK_THAT(refusal(patchedF32(header, header.size() - 5, std::numeric_limits<float>::quiet_NaN())),
+             Catch::Contains("game_speed: not a finite"));
   CHECK_THAT(refusal(patchedF32(header, header.size() - 5, 1.5f)), Catch::Contains("outside [0.12, 1.0]"));
   CHECK_THAT(refusal(patchedF32(header, header.size() - 5, 0.0f)), Catch::Contains("outside [0.12, 1.0]"));
 
   const auto control = encodeStreamEntry(StreamControl{450, 0.25f, false});
-  CHECK_THAT(refusal(patchedF32(control, 5, std::numeric_limits<float>::infinity())), Catch::Contains("game_speed: not a finite"));
+  CHECK_THAT(refusal(patchedF32(control, 5, std::numeric_limits<float>::infinity())),
+             Catch::Contains("game_speed: not a finite"));
 
   const auto frames = encodeStreamEntry(sampleFrames(100, 9));
   const std::size_t position = kFrame0Tasks + 1 + 2;

@@ -44,7 +44,8 @@ std::unique_ptr<RecordedMatch> recordRandom(int frames, std::uint64_t seed, Stre
   auto match = std::make_unique<RecordedMatch>();
   for (int i = 0; i < frames && world.result() == MatchResult::Running; ++i) {
     const std::uint32_t f = world.frame();
-    const std::array<Action, 2> a{scenarioAction(model, Scenario::Random, seed, 0, f), scenarioAction(model, Scenario::Random, seed, 1, f)};
+    const std::array<Action, 2> a{scenarioAction(model, Scenario::Random, seed, 0, f),
+                                  scenarioAction(model, Scenario::Random, seed, 1, f)};
     world.step(a[0], a[1]);
     builder.addFrame(a, scriptedTasks(f), world.save());
   }

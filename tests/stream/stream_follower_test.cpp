@@ -2,10 +2,11 @@
 // snapshot mid-match reaches the match's own final hash; a wrong hash is reported as a
 // desync and the next snapshot repairs it; lost frames wait for a snapshot.
 
+#include "game/stream_follower.h"
+
 #include <catch2/catch.hpp>
 
 #include "../support.h"
-#include "game/stream_follower.h"
 #include "kumite/sim/hash.h"
 #include "recorded_match.h"
 
@@ -37,8 +38,8 @@ void pushAll(StreamFollower& f, const std::vector<StreamEntry>& entries) {
 }
 
 std::string finalLine(const MatchState& s) {
-  return "frame=" + std::to_string(s.frame) + " hash=" + hashHex(s.hash(test::builtinModel())) + " score=" +
-         std::to_string(s.fighters[0].score) + ":" + std::to_string(s.fighters[1].score);
+  return "frame=" + std::to_string(s.frame) + " hash=" + hashHex(s.hash(test::builtinModel())) +
+         " score=" + std::to_string(s.fighters[0].score) + ":" + std::to_string(s.fighters[1].score);
 }
 
 }  // namespace
@@ -83,7 +84,8 @@ TEST_CASE("following a recorded match from its start reaches the match's final h
   CHECK(f.desyncs() == 0);
   const auto events = f.pollEvents();
   CHECK(count(events, SessionEvent::Kind::DesyncDetected) == 0);
-  const auto over = std::find_if(events.begin(), events.end(), [](const SessionEvent& e) { return e.kind == SessionEvent::Kind::MatchOver; });
+  const auto over =
+      std::find_if(events.begin(), events.end(), [](const SessionEvent& e) { return e.kind == SessionEvent::Kind::MatchOver; });
   REQUIRE(over != events.end());
   CHECK(over->text == finalLine(m.final_state));
   CHECK(count(events, SessionEvent::Kind::Hit) == m.final_state.fighters[0].hits + m.final_state.fighters[1].hits);

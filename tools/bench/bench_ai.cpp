@@ -12,9 +12,8 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "../../src/app/cli.h"
 #include "bench_common.h"
@@ -68,7 +67,8 @@ class Watcher {
         if (p.live && (!is_punch || t.start_frame != p.start)) close(a, h, s.frame, w);
         if (is_punch && !p.live) p = PunchWatch{true, t.start_frame, -1, false};
         if (p.live && p.first_incoming < 0 &&
-            readThreat(screen.fighters[static_cast<std::size_t>(a)], h, screen.fighters[static_cast<std::size_t>(1 - a)], 0).incoming)
+            readThreat(screen.fighters[static_cast<std::size_t>(a)], h, screen.fighters[static_cast<std::size_t>(1 - a)], 0)
+                .incoming)
           p.first_incoming = s.frame;
       }
     if (!punch_on && armsTouch()) ++w.clinch;
@@ -94,8 +94,10 @@ class Watcher {
   bool armsTouch() const {
     for (int h0 = 0; h0 < 2; ++h0)
       for (int h1 = 0; h1 < 2; ++h1)
-        for (int b0 = m_.hand[static_cast<std::size_t>(h0)]; b0 > 0 && b0 != m_.torso; b0 = m_.bones[static_cast<std::size_t>(b0)].parent)
-          for (int b1 = m_.hand[static_cast<std::size_t>(h1)]; b1 > 0 && b1 != m_.torso; b1 = m_.bones[static_cast<std::size_t>(b1)].parent)
+        for (int b0 = m_.hand[static_cast<std::size_t>(h0)]; b0 > 0 && b0 != m_.torso;
+             b0 = m_.bones[static_cast<std::size_t>(b0)].parent)
+          for (int b1 = m_.hand[static_cast<std::size_t>(h1)]; b1 > 0 && b1 != m_.torso;
+               b1 = m_.bones[static_cast<std::size_t>(b1)].parent)
             if (capsuleDistance(world_.boneCapsule(0, b0), world_.boneCapsule(1, b1)) < kClinchContact) return true;
     return false;
   }
@@ -114,7 +116,10 @@ MatchState play(const Model& m, LocalSessionConfig cfg, const std::string& scrip
   const std::array<int, 2> levels{script.empty() ? cfg.ai_level : 0, script.empty() ? cfg.ai_level_second : cfg.ai_level};
   std::array<int, 2> reaction{};
   for (int f = 0; f < 2; ++f)
-    reaction[static_cast<std::size_t>(f)] = levels[static_cast<std::size_t>(f)] > 0 ? m.ai[static_cast<std::size_t>(levels[static_cast<std::size_t>(f)] - 1)].reaction_frames : 0;
+    reaction[static_cast<std::size_t>(f)] =
+        levels[static_cast<std::size_t>(f)] > 0
+            ? m.ai[static_cast<std::size_t>(levels[static_cast<std::size_t>(f)] - 1)].reaction_frames
+            : 0;
   Watcher watcher(m, reaction);
   World world(m);
   for (int f = 0; f < frames; ++f) {
@@ -153,27 +158,36 @@ void merge(Watch& into, const Watch& w) {
 
 std::string pct(int part, int whole) {
   char b[32];
-  if (whole) std::snprintf(b, sizeof b, "%.0f%% of %d", 100.0 * part / whole, whole);
-  else std::snprintf(b, sizeof b, "none of 0");
+  if (whole)
+    std::snprintf(b, sizeof b, "%.0f%% of %d", 100.0 * part / whole, whole);
+  else
+    std::snprintf(b, sizeof b, "none of 0");
   return b;
 }
 
 }  // namespace
 
 int runAiBench(const std::vector<std::string>& args) {
-  po::options_description opts("kumite-bench ai: round robin of the AI levels (each pair plays both sides), or each level against a scripted player");
-  opts.add_options()("help,h", "show this help")("frames", po::value<int>()->default_value(600)->value_name("N"), "frames per match")(
+  po::options_description opts(
+      "kumite-bench ai: round robin of the AI levels (each pair plays both sides), or each level against a scripted player");
+  opts.add_options()("help,h", "show this help")("frames", po::value<int>()->default_value(600)->value_name("N"),
+                                                 "frames per match")(
       "matches", po::value<int>()->default_value(2)->value_name("K"), "matches per pair and side (per level with --versus)")(
-      "versus", po::value<std::string>()->value_name("PLAYER"), "play each level against a scripted player: spam, steady, turtle or idle")(
-      "levels", po::value<std::string>()->default_value("123")->value_name("DIGITS"), "with --versus: the levels to play, e.g. 3 or 23")(
-      "pairs", po::value<std::string>()->default_value("21,32,31")->value_name("LIST"), "round robin: the pairs to play, higher level first, e.g. 32 or 21,31")(
+      "versus", po::value<std::string>()->value_name("PLAYER"),
+      "play each level against a scripted player: spam, steady, turtle or idle")(
+      "levels", po::value<std::string>()->default_value("123")->value_name("DIGITS"),
+      "with --versus: the levels to play, e.g. 3 or 23")("pairs",
+                                                         po::value<std::string>()->default_value("21,32,31")->value_name("LIST"),
+                                                         "round robin: the pairs to play, higher level first, e.g. 32 or 21,31")(
       "threads", po::value<int>()->default_value(0)->value_name("N"), "planner threads (0: all cores)")(
       "json", po::value<std::string>()->value_name("FILE"), "also write the results as JSON");
   app::addDataOption(opts);
   const auto vm = app::parseArgs(args, opts);
   if (vm.count("help")) {
-    std::cout << opts << "\nScripted players (tools/bench/scripted_player.h): spam = a punch every 0.4 s, hands and targets in turn; steady = one a second;\n"
-                         "turtle = both hands covering, a punch every 2 s; idle = nothing. None steps on the rail.\n";
+    std::cout << opts
+              << "\nScripted players (tools/bench/scripted_player.h): spam = a punch every 0.4 s, hands and targets in turn; "
+                 "steady = one a second;\n"
+                 "turtle = both hands covering, a punch every 2 s; idle = nothing. None steps on the rail.\n";
     return 0;
   }
   const int frames = vm["frames"].as<int>(), matches = vm["matches"].as<int>();
@@ -190,7 +204,8 @@ int runAiBench(const std::vector<std::string>& args) {
   {
     std::stringstream list(vm["pairs"].as<std::string>());
     for (std::string p; std::getline(list, p, ',');) {
-      if (p.size() != 2 || p[0] < '1' || p[0] > '3' || p[1] < '1' || p[1] >= p[0]) throw app::UsageError("--pairs takes pairs of levels, higher first, e.g. 21,32,31; got '" + p + "'");
+      if (p.size() != 2 || p[0] < '1' || p[0] > '3' || p[1] < '1' || p[1] >= p[0])
+        throw app::UsageError("--pairs takes pairs of levels, higher first, e.g. 21,32,31; got '" + p + "'");
       pairs.emplace_back(p[0] - '0', p[1] - '0');
     }
   }
@@ -199,7 +214,8 @@ int runAiBench(const std::vector<std::string>& args) {
   std::array<int, 3> seen{}, stopped{};  // per level, over every match it played
   Watch all;
   auto level_line = [&](int lv) {
-    std::printf("  level %d: stopped %s punches it could have seen coming\n", lv, pct(stopped[static_cast<std::size_t>(lv - 1)], seen[static_cast<std::size_t>(lv - 1)]).c_str());
+    std::printf("  level %d: stopped %s punches it could have seen coming\n", lv,
+                pct(stopped[static_cast<std::size_t>(lv - 1)], seen[static_cast<std::size_t>(lv - 1)]).c_str());
   };
   auto base = [&](std::uint64_t seed) {
     LocalSessionConfig cfg;
@@ -213,8 +229,10 @@ int runAiBench(const std::vector<std::string>& args) {
     const int total = static_cast<int>(levels.size()) * matches;
     app::Progress progress("matches", static_cast<std::uint64_t>(total), app::stderrIsTerminal());
     int done = 0;
-    std::printf("ai versus %s: %d frames per match, %d matches per level (the scripted player is the first fighter)\n", versus.c_str(), frames, matches);
-    std::printf("%6s %10s %10s %8s %8s %8s %8s %8s  %s\n", "level", "points ai", "points pl", "hits ai", "hits pl", "ai wins", "pl wins", "draws", "result");
+    std::printf("ai versus %s: %d frames per match, %d matches per level (the scripted player is the first fighter)\n",
+                versus.c_str(), frames, matches);
+    std::printf("%6s %10s %10s %8s %8s %8s %8s %8s  %s\n", "level", "points ai", "points pl", "hits ai", "hits pl", "ai wins",
+                "pl wins", "draws", "result");
     json["versus"] = versus;
     json["levels"] = nlohmann::ordered_json::array();
     for (std::size_t li = 0; li < levels.size(); ++li) {
@@ -233,7 +251,8 @@ int runAiBench(const std::vector<std::string>& args) {
         progress.update(static_cast<std::uint64_t>(++done));
       }
       const char* result = t.points_a > t.points_b ? "AI ahead" : t.points_a < t.points_b ? "player ahead" : "even";
-      std::printf("%6d %10d %10d %8d %8d %8d %8d %8d  %s\n", lv, t.points_a, t.points_b, t.hits_a, t.hits_b, t.wins_a, t.wins_b, t.draws, result);
+      std::printf("%6d %10d %10d %8d %8d %8d %8d %8d  %s\n", lv, t.points_a, t.points_b, t.hits_a, t.hits_b, t.wins_a, t.wins_b,
+                  t.draws, result);
       merge(all, t.watch);
       json["levels"].push_back({{"level", lv},
                                 {"points_ai", t.points_a},
@@ -253,7 +272,8 @@ int runAiBench(const std::vector<std::string>& args) {
     app::Progress progress("matches", static_cast<std::uint64_t>(total), app::stderrIsTerminal());
     int done = 0;
     std::printf("ai round robin: %d frames per match, %d matches per pair and side\n", frames, matches);
-    std::printf("%7s %7s %12s %12s %8s %8s %8s %8s %8s\n", "higher", "lower", "points hi", "points lo", "hits hi", "hits lo", "hi wins", "lo wins", "draws");
+    std::printf("%7s %7s %12s %12s %8s %8s %8s %8s %8s\n", "higher", "lower", "points hi", "points lo", "hits hi", "hits lo",
+                "hi wins", "lo wins", "draws");
     json["pairs"] = nlohmann::ordered_json::array();
     for (std::size_t pi = 0; pi < pairs.size(); ++pi) {
       const auto [hi, lo] = pairs[pi];
@@ -261,7 +281,8 @@ int runAiBench(const std::vector<std::string>& args) {
       Tally t;
       for (int side = 0; side < 2; ++side)
         for (int k = 0; k < matches; ++k) {
-          LocalSessionConfig cfg = base(100 + static_cast<std::uint64_t>(k) * 7 + pair_seed * 1000 + static_cast<std::uint64_t>(side) * 31);
+          LocalSessionConfig cfg =
+              base(100 + static_cast<std::uint64_t>(k) * 7 + pair_seed * 1000 + static_cast<std::uint64_t>(side) * 31);
           cfg.player_is_ai = true;
           cfg.local_fighter = 0;
           cfg.ai_level = side == 0 ? hi : lo;
@@ -278,7 +299,8 @@ int runAiBench(const std::vector<std::string>& args) {
           merge(t.watch, w);
           progress.update(static_cast<std::uint64_t>(++done));
         }
-      std::printf("%7d %7d %12d %12d %8d %8d %8d %8d %8d\n", hi, lo, t.points_a, t.points_b, t.hits_a, t.hits_b, t.wins_a, t.wins_b, t.draws);
+      std::printf("%7d %7d %12d %12d %8d %8d %8d %8d %8d\n", hi, lo, t.points_a, t.points_b, t.hits_a, t.hits_b, t.wins_a,
+                  t.wins_b, t.draws);
       merge(all, t.watch);
       json["pairs"].push_back({{"higher", hi},
                                {"lower", lo},
@@ -295,8 +317,10 @@ int runAiBench(const std::vector<std::string>& args) {
   }
   const double median = quantile(all.chest_distance, 0.5);
   const double clinch = all.frames ? static_cast<double>(all.clinch) / all.frames : 0;
-  std::printf("  chest-to-chest distance median %.2f m (p10 %.2f, p90 %.2f); clinch (arms touching, no punch under way) %.1f%% of %d frames\n", median,
-              quantile(all.chest_distance, 0.1), quantile(all.chest_distance, 0.9), 100 * clinch, all.frames);
+  std::printf(
+      "  chest-to-chest distance median %.2f m (p10 %.2f, p90 %.2f); clinch (arms touching, no punch under way) %.1f%% of %d "
+      "frames\n",
+      median, quantile(all.chest_distance, 0.1), quantile(all.chest_distance, 0.9), 100 * clinch, all.frames);
   json["chest_distance_median_m"] = median;
   json["clinch_share"] = clinch;
   json["seen"] = seen;

@@ -17,9 +17,8 @@
 #include <functional>
 #include <iostream>
 #include <limits>
-#include <stdexcept>
-
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "../../src/app/cli.h"
 #include "kumite/control/cmaes.h"
@@ -90,8 +89,10 @@ nlohmann::ordered_json json(const std::string& function, int dim, int lambda, lo
   std::vector<long> ok;
   for (const Run& r : runs)
     if (r.reached) ok.push_back(r.evaluations);
-  nlohmann::ordered_json j = {{"function", function}, {"dim", dim},          {"lambda", lambda},   {"seeds", runs.size()},
-                              {"target", kTarget},    {"max_evals", max_evals}, {"reached", ok.size()}, {"failed", runs.size() - ok.size()}};
+  nlohmann::ordered_json j = {{"function", function}, {"dim", dim},
+                              {"lambda", lambda},     {"seeds", runs.size()},
+                              {"target", kTarget},    {"max_evals", max_evals},
+                              {"reached", ok.size()}, {"failed", runs.size() - ok.size()}};
   if (!ok.empty()) {
     j["median_evaluations"] = median(ok);
     j["min_evaluations"] = *std::min_element(ok.begin(), ok.end());
@@ -110,8 +111,8 @@ nlohmann::ordered_json json(const std::string& function, int dim, int lambda, lo
 
 int runCmaesBench(const std::vector<std::string>& args) {
   po::options_description options("kumite-bench cmaes: evaluations CMA-ES needs to reach f < 1e-10 (seeds 0..K-1)");
-  options.add_options()("help,h", "show this help")(
-      "function", po::value<std::string>()->required()->value_name("NAME"), "sphere, ellipsoid (condition 1e6) or rosenbrock")(
+  options.add_options()("help,h", "show this help")("function", po::value<std::string>()->required()->value_name("NAME"),
+                                                    "sphere, ellipsoid (condition 1e6) or rosenbrock")(
       "dim", po::value<int>()->required()->value_name("N"), "dimension, 1..1000")(
       "seeds", po::value<int>()->required()->value_name("K"), "number of runs, seeds 0..K-1")(
       "lambda", po::value<int>()->default_value(0)->value_name("L"), "population size; 0: 4 + floor(3 ln N)")(
@@ -127,8 +128,9 @@ int runCmaesBench(const std::vector<std::string>& args) {
     const po::positional_options_description none;  // refuses stray words
     po::store(po::command_line_parser(args).options(options).positional(none).run(), vm);
     if (vm.count("help")) {
-      std::cout << options << "\nPrints the median and range of evaluations over the runs that reached 1e-10, and how\n"
-                              "many did not. Sphere and ellipsoid start at (3, ..., 3), Rosenbrock at 0; sigma0 = 1.\n";
+      std::cout << options
+                << "\nPrints the median and range of evaluations over the runs that reached 1e-10, and how\n"
+                   "many did not. Sphere and ellipsoid start at (3, ..., 3), Rosenbrock at 0; sigma0 = 1.\n";
       return 0;
     }
     po::notify(vm);

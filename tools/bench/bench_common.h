@@ -12,9 +12,7 @@
 namespace kumite::bench {
 
 /// Wall-clock seconds since an arbitrary start.
-inline double nowSeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+inline double nowSeconds() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 /// The q-quantile (0..1) of `v` (nearest rank; v is copied and sorted).
 inline double quantile(std::vector<double> v, double q) {

@@ -1,10 +1,9 @@
 #pragma once
 // `kumite-bench planner`, `kumite-bench quality`, `kumite-bench tradeoff` and `kumite-bench ai`.
 
+#include <boost/program_options.hpp>
 #include <string>
 #include <vector>
-
-#include <boost/program_options.hpp>
 
 #include "kumite/control/thread_pool.h"
 #include "kumite/sim/model.h"

@@ -2,9 +2,8 @@
 
 #include <cstdio>
 #include <iostream>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "../../src/app/cli.h"
 #include "bench_common.h"
@@ -26,7 +25,7 @@ bool armsTouch(const World& w) {
 int runPhysicsBench(const std::vector<std::string>& args) {
   po::options_description opts("kumite-bench physics: cost of the two-fighter world");
   opts.add_options()("help,h", "show this help")("frames", po::value<int>()->default_value(600)->value_name("N"),
-                                                  "frames of the random scenario to time")(
+                                                 "frames of the random scenario to time")(
       "repeat", po::value<int>()->default_value(5)->value_name("R"), "times to repeat the timing (best is reported)")(
       "json", po::value<std::string>()->value_name("FILE"), "also write the numbers as JSON");
   app::addDataOption(opts);
@@ -44,7 +43,8 @@ int runPhysicsBench(const std::vector<std::string>& args) {
   {
     World w(model);
     for (const auto& s : states) {
-      actions.emplace_back(scenarioAction(model, Scenario::Random, 3, 0, s.frame), scenarioAction(model, Scenario::Random, 3, 1, s.frame));
+      actions.emplace_back(scenarioAction(model, Scenario::Random, 3, 0, s.frame),
+                           scenarioAction(model, Scenario::Random, 3, 1, s.frame));
       w.load(s);
       w.step(actions.back().first, actions.back().second);
       contact_frames += armsTouch(w);
@@ -78,7 +78,8 @@ int runPhysicsBench(const std::vector<std::string>& args) {
               states.size(), contact_frames, repeat);
   std::printf("  settings: Bullet 3.24 float64, btMultiBody + btSimpleBroadphase, %d substeps of %.3f ms, %d solver iterations\n",
               model.physics.substeps, 1000.0 * model.paper.dt / model.physics.substeps, model.physics.solver_iterations);
-  std::printf("  us per 1/30 s frame: %8.1f\n  us per substep:      %8.1f\n  us per state load:   %8.1f\n", us_frame, us_sub, us_load);
+  std::printf("  us per 1/30 s frame: %8.1f\n  us per substep:      %8.1f\n  us per state load:   %8.1f\n", us_frame, us_sub,
+              us_load);
   std::printf("  real-time factor of one world: %.0fx\n", (1e6 / 30.0) / us_frame);
   if (vm.count("json"))
     app::writeJson(vm["json"].as<std::string>(), nlohmann::ordered_json{{"us_per_frame", us_frame},
@@ -94,7 +95,7 @@ int runPhysicsBench(const std::vector<std::string>& args) {
 int runSubstepsBench(const std::vector<std::string>& args) {
   po::options_description opts("kumite-bench substeps: which substep count keeps punches and contacts stable");
   opts.add_options()("help,h", "show this help")("counts", po::value<std::string>()->default_value("2,3,4,6,8,12"),
-                                                  "substep counts to compare, comma-separated")(
+                                                 "substep counts to compare, comma-separated")(
       "reference", po::value<int>()->default_value(24), "substep count of the reference")(
       "frames", po::value<int>()->default_value(600), "frames of the random scenario")(
       "window", po::value<int>()->default_value(10), "frames compared after each start state")(
@@ -102,9 +103,10 @@ int runSubstepsBench(const std::vector<std::string>& args) {
   app::addDataOption(opts);
   const auto vm = app::parseArgs(args, opts);
   if (vm.count("help")) {
-    std::cout << opts << "\nFor each count: from every 10th state of a reference run, both run `window` frames with the\n"
-                         "same actions; the hand-position error is the largest distance between the two runs' hands.\n"
-                         "Saturated frames: a joint reached Bullet's speed clamp (an exploding actuator).\n";
+    std::cout << opts
+              << "\nFor each count: from every 10th state of a reference run, both run `window` frames with the\n"
+                 "same actions; the hand-position error is the largest distance between the two runs' hands.\n"
+                 "Saturated frames: a joint reached Bullet's speed clamp (an exploding actuator).\n";
     return 0;
   }
   std::vector<int> counts;
@@ -145,8 +147,10 @@ int runSubstepsBench(const std::vector<std::string>& args) {
     }
   }
   nlohmann::ordered_json json = {{"reference", ref_n}, {"rows", nlohmann::ordered_json::array()}};
-  std::printf("substeps vs a %d-substep reference, random scenario at 0.8 m, %d frames, windows of %d frames\n", ref_n, frames, window);
-  std::printf("%9s %14s %14s %12s %14s %12s\n", "substeps", "hand err p50", "hand err p95", "saturated", "deepest cm", "us/frame");
+  std::printf("substeps vs a %d-substep reference, random scenario at 0.8 m, %d frames, windows of %d frames\n", ref_n, frames,
+              window);
+  std::printf("%9s %14s %14s %12s %14s %12s\n", "substeps", "hand err p50", "hand err p95", "saturated", "deepest cm",
+              "us/frame");
   app::Progress progress("substep counts", counts.size(), app::stderrIsTerminal());
   for (std::size_t ci = 0; ci < counts.size(); ++ci) {
     Model m = base;

@@ -1,9 +1,8 @@
 #include <cstdio>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <thread>
-
-#include <nlohmann/json.hpp>
 
 #include "../../src/app/cli.h"
 #include "bench_common.h"
@@ -14,11 +13,11 @@
 namespace po = boost::program_options;
 
 namespace kumite::bench {
-namespace {
+namespace {}  // namespace
 
-}  // namespace
-
-double PlannerTiming::meanMs() const { return ms.empty() ? 0 : std::accumulate(ms.begin(), ms.end(), 0.0) / static_cast<double>(ms.size()); }
+double PlannerTiming::meanMs() const {
+  return ms.empty() ? 0 : std::accumulate(ms.begin(), ms.end(), 0.0) / static_cast<double>(ms.size());
+}
 
 // Plans `frames` frames of a right-hand head punch against a passive guard, restarting the
 // task whenever it ends, and times every planning frame.
@@ -32,7 +31,8 @@ PlannerTiming timePlanner(const Model& m, int threads, int frames) {
   t.threads = threads;
   double rollouts = 0, physics = 0, total = 0;
   for (int f = 0; f < frames; ++f) {
-    if (f % 15 == 0) tasks[static_cast<std::size_t>((f / 15) % 2)] = Task::punch(f % 30 ? HitTarget::Chest : HitTarget::Head, w.frame());
+    if (f % 15 == 0)
+      tasks[static_cast<std::size_t>((f / 15) % 2)] = Task::punch(f % 30 ? HitTarget::Chest : HitTarget::Head, w.frame());
     const PlanResult r = p.plan(w.save(), tasks, 0.0, {}, PlanBudget{m.paper.n_cmaes_updates, 0});
     w.step(r.action, Action::guard(m));
     if (w.result() != MatchResult::Running) w.load(initialState(m, 0.75));
@@ -68,8 +68,10 @@ std::vector<double> timeLocalMatch(const Model& m, int threads, bool side_by_sid
 
 int runPlannerBench(const std::vector<std::string>& args) {
   po::options_description opts("kumite-bench planner: planning cost at the paper's budget");
-  opts.add_options()("help,h", "show this help")("frames", po::value<int>()->default_value(60)->value_name("N"), "planning frames to time per thread count")(
-      "repeat", po::value<int>()->default_value(3)->value_name("R"), "runs per thread count; the fastest is reported (the work is identical, the machine is not)")(
+  opts.add_options()("help,h", "show this help")("frames", po::value<int>()->default_value(60)->value_name("N"),
+                                                 "planning frames to time per thread count")(
+      "repeat", po::value<int>()->default_value(3)->value_name("R"),
+      "runs per thread count; the fastest is reported (the work is identical, the machine is not)")(
       "json", po::value<std::string>()->value_name("FILE"), "also write the numbers as JSON");
   addRolloutsOption(opts);
   app::addDataOption(opts);
@@ -84,10 +86,13 @@ int runPlannerBench(const std::vector<std::string>& args) {
   if (repeat < 1 || repeat > 100) throw app::UsageError("--repeat must be between 1 and 100");
   const Model m = loadModelWithRollouts(vm);
   const int horizon = static_cast<int>(std::lround(m.paper.tau_horizon / m.paper.dt));
-  std::printf("planner: rollouts '%s' (%d substeps, %d solver iterations, opponent %s, collisions %s), fighter 0 punching a passive guard at 0.75 m,\n"
-              "  %d generations x %d candidates x %d-frame rollouts (%.2f s)\n",
-              m.planner.rollouts.c_str(), m.planner.rollout_substeps, m.planner.rollout_solver_iterations, m.planner.rollout_opponent_track ? "track" : "simulate",
-              m.planner.rollout_needed_pairs ? "needed" : "all", m.paper.n_cmaes_updates, m.planner.rollout_population, horizon, m.paper.tau_horizon);
+  std::printf(
+      "planner: rollouts '%s' (%d substeps, %d solver iterations, opponent %s, collisions %s), fighter 0 punching a passive "
+      "guard at 0.75 m,\n"
+      "  %d generations x %d candidates x %d-frame rollouts (%.2f s)\n",
+      m.planner.rollouts.c_str(), m.planner.rollout_substeps, m.planner.rollout_solver_iterations,
+      m.planner.rollout_opponent_track ? "track" : "simulate", m.planner.rollout_needed_pairs ? "needed" : "all",
+      m.paper.n_cmaes_updates, m.planner.rollout_population, horizon, m.paper.tau_horizon);
   std::printf("  machine: %u hardware threads\n", std::thread::hardware_concurrency());
   const double frame_ms = 1000.0 * m.paper.dt;
   nlohmann::ordered_json json = {{"rollouts", m.planner.rollouts},
@@ -134,8 +139,8 @@ int runPlannerBench(const std::vector<std::string>& args) {
     }
   progress.finish();
   std::printf("  fastest of %d runs per thread count\n", repeat);
-  std::printf("one planner:\n%8s %12s %12s %12s %12s %14s %10s %16s\n", "threads", "ms/frame", "frame used", "p95 ms", "gens/frame", "rollouts/s", "physics",
-              "1 planner speed");
+  std::printf("one planner:\n%8s %12s %12s %12s %12s %14s %10s %16s\n", "threads", "ms/frame", "frame used", "p95 ms",
+              "gens/frame", "rollouts/s", "physics", "1 planner speed");
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const PlannerTiming& t = runs[i];
     const double mean = t.meanMs();
@@ -144,8 +149,8 @@ int runPlannerBench(const std::vector<std::string>& args) {
     // not take less wall time than planning it.
     const double one = std::min(1.0, frame_ms / mean);
     // Frame used: planning time over one frame of real time (below 100%: headroom at 1.0x).
-    std::printf("%8d %12.1f %11.0f%% %12.1f %12.1f %14.0f %9.0f%% %15.2fx   (slowest run %.1f ms)\n", t.threads, mean, 100 * mean / frame_ms, p95, t.generations,
-                t.rollouts_per_s, 100 * t.physics_share, one, spread[i].first);
+    std::printf("%8d %12.1f %11.0f%% %12.1f %12.1f %14.0f %9.0f%% %15.2fx   (slowest run %.1f ms)\n", t.threads, mean,
+                100 * mean / frame_ms, p95, t.generations, t.rollouts_per_s, 100 * t.physics_share, one, spread[i].first);
     json["runs"].push_back({{"threads", t.threads},
                             {"ms_per_frame", mean},
                             {"p95_ms", p95},
@@ -156,13 +161,16 @@ int runPlannerBench(const std::vector<std::string>& args) {
                             {"speed_one_planner", one},
                             {"slowest_run_ms_per_frame", spread[i].first}});
   }
-  std::printf("two planners of a local match (AI level 3 against level 3, %d frames, 2 threads, generations counted):\n%22s %12s %12s %12s %16s\n", frames,
-              "schedule", "ms/frame", "frame used", "p95 ms", "2 planners speed");
+  std::printf(
+      "two planners of a local match (AI level 3 against level 3, %d frames, 2 threads, generations counted):\n%22s %12s %12s "
+      "%12s %16s\n",
+      frames, "schedule", "ms/frame", "frame used", "p95 ms", "2 planners speed");
   for (int side = 0; side < 2; ++side) {
     const double mean = match_mean[side], p95 = quantile(match[side], 0.95);
     const double speed = mean > 0 ? std::min(1.0, frame_ms / mean) : 0;
     const char* name = side ? "side by side" : "one after the other";
-    std::printf("%22s %12.1f %11.0f%% %12.1f %15.2fx   (slowest run %.1f ms)\n", name, mean, 100 * mean / frame_ms, p95, speed, match_worst[side]);
+    std::printf("%22s %12.1f %11.0f%% %12.1f %15.2fx   (slowest run %.1f ms)\n", name, mean, 100 * mean / frame_ms, p95, speed,
+                match_worst[side]);
     json["local_match"].push_back({{"schedule", name},
                                    {"ms_per_frame", mean},
                                    {"p95_ms", p95},
@@ -171,8 +179,12 @@ int runPlannerBench(const std::vector<std::string>& args) {
                                    {"slowest_run_ms_per_frame", match_worst[side]}});
   }
   const double two = match_mean[1] > 0 ? std::min(1.0, frame_ms / match_mean[1]) : 0;
-  std::printf("  speed_two_planners = %.2fx (side by side, as a local match runs them; 1.00x: both planners within one real-time frame)\n", two);
-  std::printf("  real time allows %.1f ms per frame; the share of planning time inside World::step shows what limits it\n", frame_ms);
+  std::printf(
+      "  speed_two_planners = %.2fx (side by side, as a local match runs them; 1.00x: both planners within one real-time "
+      "frame)\n",
+      two);
+  std::printf("  real time allows %.1f ms per frame; the share of planning time inside World::step shows what limits it\n",
+              frame_ms);
   json["speed_two_planners"] = two;
   if (vm.count("json")) app::writeJson(vm["json"].as<std::string>(), json);
   return 0;

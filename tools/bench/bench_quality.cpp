@@ -30,10 +30,9 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
-
-#include <nlohmann/json.hpp>
 
 #include "../../src/app/cli.h"
 #include "bench_common.h"
@@ -60,7 +59,7 @@ struct MoveTrial {
 
 struct PunchTrial {
   bool scored = false;
-  double path_distance = 0;  // m: the fist's mean distance to the trial's drawn path (curved trials)
+  double path_distance = 0;   // m: the fist's mean distance to the trial's drawn path (curved trials)
   bool other_target = false;  // scored, but on the other target
   double speed = 0;
   int points = 0;
@@ -73,7 +72,8 @@ MoveTrial moveTrial(const Model& m, ThreadPool& pool, int trial) {
   w.load(initialState(m, 1.0));
   const int hand = trial % 2;
   const std::uint64_t h = mix64(0x5eedull + static_cast<std::uint64_t>(trial));
-  const Eigen::Vector3d offset(0.05 + 0.15 * unit(mix64(h + 1)), -0.10 + 0.20 * unit(mix64(h + 2)), -0.12 + 0.22 * unit(mix64(h + 3)));
+  const Eigen::Vector3d offset(0.05 + 0.15 * unit(mix64(h + 1)), -0.10 + 0.20 * unit(mix64(h + 2)),
+                               -0.12 + 0.22 * unit(mix64(h + 3)));
   const Eigen::Vector3d target = w.handPosition(0, hand) + w.fighterFrame(0).linear() * offset;
   FighterTasks tasks{};
   tasks[static_cast<std::size_t>(hand)] = Task::move(target, 0);
@@ -101,7 +101,8 @@ PunchPath curvePath(const World& w, int hand, HitTarget target, Curve curve) {
   const Eigen::Isometry3d to_fighter = w.fighterFrame(0).inverse();
   const Eigen::Vector3d from = to_fighter * w.handPosition(0, hand), to = to_fighter * punchPoint(w, 1, target);
   const double outwards = from.y() >= 0 ? 1.0 : -1.0;  // the punching hand's side
-  const Eigen::Vector3d bend = curve == Curve::Hook ? Eigen::Vector3d(0, outwards * kCurveBend, 0) : Eigen::Vector3d(0, 0, -kCurveBend);
+  const Eigen::Vector3d bend =
+      curve == Curve::Hook ? Eigen::Vector3d(0, outwards * kCurveBend, 0) : Eigen::Vector3d(0, 0, -kCurveBend);
   const Eigen::Vector3d control = 0.5 * (from + to) + bend;
   std::vector<Eigen::Vector3d> points;
   for (int i = 0; i <= kCurveSamples; ++i) {
@@ -144,11 +145,12 @@ PunchTrial punchTrial(const Model& m, const Model& blocker, ThreadPool& pool, in
       ai.decide(w, opp_tasks, opp_rail);  // from the screen: it sees the punch when the fist moves
       for (Task& t : opp_tasks)
         if (t.kind == TaskKind::Punch) t = Task{};  // it only defends
-      opp_rail = 0;  // keep the distance fixed: the trial measures blocking, not footwork
+      opp_rail = 0;                                 // keep the distance fixed: the trial measures blocking, not footwork
       b = opp.plan(s, opp_tasks, opp_rail, shared0, PlanBudget{m.ai[2].generations, 0}).action;
       shared1 = opp.prediction(opp.opponentFrames(), opp_rail);
     }
-    const Action a = p.plan(s, tasks, 0.0, blocking ? shared1 : std::vector<Action>{}, PlanBudget{m.paper.n_cmaes_updates, 0}).action;
+    const Action a =
+        p.plan(s, tasks, 0.0, blocking ? shared1 : std::vector<Action>{}, PlanBudget{m.paper.n_cmaes_updates, 0}).action;
     shared0 = p.prediction(p.opponentFrames(), 0.0);
     for (const Hit& h : w.step(a, b).hits) {
       if (h.fighter == 0 && h.hand == hand && h.target != target) r.other_target = true;
@@ -209,11 +211,12 @@ Model blockingAi(const Model& m) {
 
 // Curved against straight punches on the curve trials, against the passive guard and the
 // blocking AI: prints one line per opponent and adds their members to the JSON.
-void curveTrials(const Model& m, const Model& blocker, ThreadPool& pool, int trials, double distance, nlohmann::ordered_json& json) {
+void curveTrials(const Model& m, const Model& blocker, ThreadPool& pool, int trials, double distance,
+                 nlohmann::ordered_json& json) {
   for (const bool blocking : {false, true}) {
     std::vector<PunchTrial> curved, straight;
-    app::Progress progress(blocking ? "curved punch vs blocking AI" : "curved punch vs passive guard", static_cast<std::uint64_t>(trials),
-                           app::stderrIsTerminal());
+    app::Progress progress(blocking ? "curved punch vs blocking AI" : "curved punch vs passive guard",
+                           static_cast<std::uint64_t>(trials), app::stderrIsTerminal());
     for (int i = 0; i < trials; ++i) {
       curved.push_back(punchTrial(m, blocker, pool, i, blocking, distance, trialCurve(i), true));
       straight.push_back(punchTrial(m, blocker, pool, i, blocking, distance, trialCurve(i), false));
@@ -224,7 +227,8 @@ void curveTrials(const Model& m, const Model& blocker, ThreadPool& pool, int tri
       int n = 0, hits = 0;
       double sum = 0;
       for (int i = 0; i < trials; ++i)
-        if (trialCurve(i) == c) ++n, hits += t[static_cast<std::size_t>(i)].scored, sum += t[static_cast<std::size_t>(i)].path_distance;
+        if (trialCurve(i) == c)
+          ++n, hits += t[static_cast<std::size_t>(i)].scored, sum += t[static_cast<std::size_t>(i)].path_distance;
       rate = n ? double(hits) / n : 0;
       cm = n ? 100 * sum / n : 0;
     };
@@ -235,20 +239,24 @@ void curveTrials(const Model& m, const Model& blocker, ThreadPool& pool, int tri
     stats(straight, Curve::Hook, s_hook_rate, s_hook_cm);
     stats(straight, Curve::Uppercut, s_upper_rate, s_upper_cm);
     const char* who = blocking ? "blocking AI:" : "passive guard:";
-    std::printf("  curved punch at %.2f m vs %-13s scoring hits %5.1f%% (hook %.0f%%, uppercut %.0f%%), fist's mean distance to the drawn path "
-                "hook %.1f cm, uppercut %.1f cm; median impact %.2f m/s, median frames to hit %.0f\n",
-                distance, who, 100 * cs.rate, 100 * hook_rate, 100 * upper_rate, hook_cm, upper_cm, cs.median_speed, cs.median_frames);
-    std::printf("  straight punch, same trials, vs %-13s scoring hits %5.1f%% (hook trials %.0f%%, uppercut trials %.0f%%), fist's mean distance to "
-                "the drawn path hook %.1f cm, uppercut %.1f cm; median impact %.2f m/s, median frames to hit %.0f\n",
-                who, 100 * ss.rate, 100 * s_hook_rate, 100 * s_upper_rate, s_hook_cm, s_upper_cm, ss.median_speed, ss.median_frames);
+    std::printf(
+        "  curved punch at %.2f m vs %-13s scoring hits %5.1f%% (hook %.0f%%, uppercut %.0f%%), fist's mean distance to the "
+        "drawn path "
+        "hook %.1f cm, uppercut %.1f cm; median impact %.2f m/s, median frames to hit %.0f\n",
+        distance, who, 100 * cs.rate, 100 * hook_rate, 100 * upper_rate, hook_cm, upper_cm, cs.median_speed, cs.median_frames);
+    std::printf(
+        "  straight punch, same trials, vs %-13s scoring hits %5.1f%% (hook trials %.0f%%, uppercut trials %.0f%%), fist's mean "
+        "distance to "
+        "the drawn path hook %.1f cm, uppercut %.1f cm; median impact %.2f m/s, median frames to hit %.0f\n",
+        who, 100 * ss.rate, 100 * s_hook_rate, 100 * s_upper_rate, s_hook_cm, s_upper_cm, ss.median_speed, ss.median_frames);
     json[blocking ? "curve_blocking" : "curve_passive"] = {{"hit_rate", cs.rate},
-                                                          {"hook_hit_rate", hook_rate},
-                                                          {"uppercut_hit_rate", upper_rate},
-                                                          {"hook_path_distance_cm", hook_cm},
-                                                          {"uppercut_path_distance_cm", upper_cm},
-                                                          {"straight_hit_rate", ss.rate},
-                                                          {"straight_hook_path_distance_cm", s_hook_cm},
-                                                          {"straight_uppercut_path_distance_cm", s_upper_cm}};
+                                                           {"hook_hit_rate", hook_rate},
+                                                           {"uppercut_hit_rate", upper_rate},
+                                                           {"hook_path_distance_cm", hook_cm},
+                                                           {"uppercut_path_distance_cm", upper_cm},
+                                                           {"straight_hit_rate", ss.rate},
+                                                           {"straight_hook_path_distance_cm", s_hook_cm},
+                                                           {"straight_uppercut_path_distance_cm", s_upper_cm}};
   }
 }
 
@@ -261,8 +269,10 @@ QualitySummary measureQuality(const Model& m, ThreadPool& pool, int trials) {
   app::Progress progress("quality trials", static_cast<std::uint64_t>(3 * trials), app::stderrIsTerminal());
   std::uint64_t done = 0;
   for (int i = 0; i < trials; ++i, progress.update(++done)) err.push_back(moveTrial(m, pool, i).end_error);
-  for (int i = 0; i < trials; ++i, progress.update(++done)) passive.push_back(punchTrial(m, blocker, pool, i, false, kPunchDistance));
-  for (int i = 0; i < trials; ++i, progress.update(++done)) blocking.push_back(punchTrial(m, blocker, pool, i, true, kPunchDistance));
+  for (int i = 0; i < trials; ++i, progress.update(++done))
+    passive.push_back(punchTrial(m, blocker, pool, i, false, kPunchDistance));
+  for (int i = 0; i < trials; ++i, progress.update(++done))
+    blocking.push_back(punchTrial(m, blocker, pool, i, true, kPunchDistance));
   progress.finish();
   const PunchSummary p = summarize(passive), b = summarize(blocking);
   return {100 * quantile(err, 0.5), 100 * quantile(err, 0.9), p.rate, b.rate, p.median_frames, b.median_frames};
@@ -270,11 +280,13 @@ QualitySummary measureQuality(const Model& m, ThreadPool& pool, int trials) {
 
 int runQualityBench(const std::vector<std::string>& args) {
   po::options_description opts("kumite-bench quality: how well the planner does the paper's tasks");
-  opts.add_options()("help,h", "show this help")("trials", po::value<int>()->default_value(50)->value_name("N"), "trials per task")(
+  opts.add_options()("help,h", "show this help")("trials", po::value<int>()->default_value(50)->value_name("N"),
+                                                 "trials per task")(
       "threads", po::value<int>()->default_value(0)->value_name("N"), "planner threads (0: all cores)")(
       "only", po::value<std::string>()->value_name("TASK"), "run one task: move, punch, block or curve")(
-      "distance", po::value<double>()->default_value(kPunchDistance)->value_name("M"), "punch trials: metres between the pelvises")(
-      "json", po::value<std::string>()->value_name("FILE"), "also write the results as JSON");
+      "distance", po::value<double>()->default_value(kPunchDistance)->value_name("M"),
+      "punch trials: metres between the pelvises")("json", po::value<std::string>()->value_name("FILE"),
+                                                   "also write the results as JSON");
   app::addDataOption(opts);
   const auto vm = app::parseArgs(args, opts);
   if (vm.count("help")) {
@@ -297,8 +309,9 @@ int runQualityBench(const std::vector<std::string>& args) {
                                    {"sigma_move", m.planner.cmaes_sigma_move},
                                    {"rate_scale", m.planner.cmaes_rate_scale},
                                    {"covariance", m.planner.cmaes_diagonal ? "diagonal" : "full"}}}};
-  std::printf("quality: %d trials per task, CMA-ES sigma punch %.2f move %.2f, rate scale %.2f, %s covariance\n", trials, m.planner.cmaes_sigma_punch, m.planner.cmaes_sigma_move,
-              m.planner.cmaes_rate_scale, m.planner.cmaes_diagonal ? "diagonal" : "full");
+  std::printf("quality: %d trials per task, CMA-ES sigma punch %.2f move %.2f, rate scale %.2f, %s covariance\n", trials,
+              m.planner.cmaes_sigma_punch, m.planner.cmaes_sigma_move, m.planner.cmaes_rate_scale,
+              m.planner.cmaes_diagonal ? "diagonal" : "full");
   if (only.empty() || only == "move") {
     std::vector<double> err, reached;
     app::Progress progress("move trials", static_cast<std::uint64_t>(trials), app::stderrIsTerminal());
@@ -306,38 +319,46 @@ int runQualityBench(const std::vector<std::string>& args) {
     for (int i = 0; i < trials; ++i) {
       const MoveTrial t = moveTrial(m, pool, i);
       err.push_back(t.end_error);
-      if (t.frames_to_sigma >= 0) reached.push_back(t.frames_to_sigma * m.paper.dt);
-      else ++never;
+      if (t.frames_to_sigma >= 0)
+        reached.push_back(t.frames_to_sigma * m.paper.dt);
+      else
+        ++never;
       progress.update(static_cast<std::uint64_t>(i + 1));
     }
     progress.finish();
     const double p50 = quantile(err, 0.5) * 100, p90 = quantile(err, 0.9) * 100;
     const double t50 = reached.empty() ? -1 : quantile(reached, 0.5);
-    std::printf("  move:  hand error at task end median %.2f cm, p90 %.2f cm; within sigma_Move (%.0f cm) in %d/%d trials, median time %.3f s\n",
-                p50, p90, m.paper.sigma_move * 100, trials - never, trials, t50);
-    json["move"] = {{"error_median_cm", p50}, {"error_p90_cm", p90}, {"reached", trials - never}, {"time_to_sigma_median_s", t50}};
+    std::printf(
+        "  move:  hand error at task end median %.2f cm, p90 %.2f cm; within sigma_Move (%.0f cm) in %d/%d trials, median time "
+        "%.3f s\n",
+        p50, p90, m.paper.sigma_move * 100, trials - never, trials, t50);
+    json["move"] = {
+        {"error_median_cm", p50}, {"error_p90_cm", p90}, {"reached", trials - never}, {"time_to_sigma_median_s", t50}};
   }
   for (const bool blocking : {false, true}) {
     if (!only.empty() && only != (blocking ? "block" : "punch")) continue;
     std::vector<PunchTrial> t;
-    app::Progress progress(blocking ? "punch vs blocking AI" : "punch vs passive guard", static_cast<std::uint64_t>(trials), app::stderrIsTerminal());
+    app::Progress progress(blocking ? "punch vs blocking AI" : "punch vs passive guard", static_cast<std::uint64_t>(trials),
+                           app::stderrIsTerminal());
     for (int i = 0; i < trials; ++i) {
       t.push_back(punchTrial(m, blocker, pool, i, blocking, distance));
       progress.update(static_cast<std::uint64_t>(i + 1));
     }
     progress.finish();
     const PunchSummary s = summarize(t);
-    std::printf("  punch at %.2f m vs %-13s scoring hits %5.1f%% (head %.0f%%, chest %.0f%%; %.0f%% hit the other target instead), median impact %.2f m/s, "
-                "median points %.0f, median frames to hit %.0f\n",
-                distance, blocking ? "blocking AI:" : "passive guard:", 100 * s.rate, 100 * s.head_rate, 100 * s.chest_rate, 100 * s.other_rate, s.median_speed,
-                s.median_points, s.median_frames);
+    std::printf(
+        "  punch at %.2f m vs %-13s scoring hits %5.1f%% (head %.0f%%, chest %.0f%%; %.0f%% hit the other target instead), "
+        "median impact %.2f m/s, "
+        "median points %.0f, median frames to hit %.0f\n",
+        distance, blocking ? "blocking AI:" : "passive guard:", 100 * s.rate, 100 * s.head_rate, 100 * s.chest_rate,
+        100 * s.other_rate, s.median_speed, s.median_points, s.median_frames);
     json[blocking ? "punch_blocking" : "punch_passive"] = {{"hit_rate", s.rate},
-                                                          {"median_speed", s.median_speed},
-                                                          {"median_points", s.median_points},
-                                                          {"median_frames", s.median_frames},
-                                                          {"head_rate", s.head_rate},
-                                                          {"chest_rate", s.chest_rate},
-                                                          {"other_target_rate", s.other_rate}};
+                                                           {"median_speed", s.median_speed},
+                                                           {"median_points", s.median_points},
+                                                           {"median_frames", s.median_frames},
+                                                           {"head_rate", s.head_rate},
+                                                           {"chest_rate", s.chest_rate},
+                                                           {"other_target_rate", s.other_rate}};
   }
   if (only.empty() || only == "curve") curveTrials(m, blocker, pool, trials, distance, json);
   if (vm.count("json")) app::writeJson(vm["json"].as<std::string>(), json);

@@ -3,9 +3,8 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <random>
-
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "../../src/app/cli.h"
 #include "bench_common.h"
@@ -28,7 +27,8 @@ Record hundredPointMatch(const Model& model, std::uint32_t max_frames) {
   rec.started(w.save(), 1.0, false);
   while (w.result() == MatchResult::Running && w.frame() < max_frames) {
     const std::uint32_t f = w.frame();
-    const std::array<Action, 2> a{scenarioAction(model, Scenario::Sparring, 11, 0, f), scenarioAction(model, Scenario::Sparring, 11, 1, f)};
+    const std::array<Action, 2> a{scenarioAction(model, Scenario::Sparring, 11, 0, f),
+                                  scenarioAction(model, Scenario::Sparring, 11, 1, f)};
     w.step(a[0], a[1]);
     rec.stepped(a, {}, w.save());
   }
@@ -40,7 +40,8 @@ struct Timing {
   double mean = 0, p50 = 0, p95 = 0, max = 0;
 };
 
-Timing timeSeeks(const Model& model, std::shared_ptr<const Record> record, int seeks, std::uint64_t seed, bool to_keyframes = false) {
+Timing timeSeeks(const Model& model, std::shared_ptr<const Record> record, int seeks, std::uint64_t seed,
+                 bool to_keyframes = false) {
   const auto timeline = std::make_shared<const ReplayTimeline>(model, record);
   ReplaySession session(model, timeline);
   std::mt19937_64 rng(seed);
@@ -64,7 +65,7 @@ Timing timeSeeks(const Model& model, std::shared_ptr<const Record> record, int s
 int runSeekBench(const std::vector<std::string>& args) {
   po::options_description opts("kumite-bench seek: replay seek time, anywhere in a 100-point match");
   opts.add_options()("help,h", "show this help")("record", po::value<std::string>()->value_name("FILE"),
-                                                  "time this record (default: a 100-point scripted match made here)")(
+                                                 "time this record (default: a 100-point scripted match made here)")(
       "seeks", po::value<int>()->default_value(200)->value_name("N"), "seeks to random frames")(
       "seed", po::value<unsigned long long>()->default_value(1)->value_name("S"), "seed of the frames chosen")(
       "json", po::value<std::string>()->value_name("FILE"), "also write the numbers as JSON");
@@ -101,10 +102,10 @@ int runSeekBench(const std::vector<std::string>& args) {
               timeline.keyframes().size(), end ? end->score[0] : 0, end ? end->score[1] : 0);
   std::printf("seek: with keyframes    %d seeks: mean %.2f ms, median %.2f, p95 %.2f, max %.2f ms (target < 200 ms: %s)\n", seeks,
               with.mean, with.p50, with.p95, with.max, with.max < 200 ? "met" : "MISSED");
-  std::printf("seek: onto keyframes    %d seeks: mean %.2f ms, max %.2f ms (the fixed part: a new World, the snapshot loaded)\n", seeks,
-              keyframes.mean, keyframes.max);
-  std::printf("seek: from the start    %d seeks: mean %.2f ms, max %.2f ms; keyframes make seeks %.0fx faster\n", std::max(1, seeks / 10),
-              without.mean, without.max, with.mean > 0 ? without.mean / with.mean : 0);
+  std::printf("seek: onto keyframes    %d seeks: mean %.2f ms, max %.2f ms (the fixed part: a new World, the snapshot loaded)\n",
+              seeks, keyframes.mean, keyframes.max);
+  std::printf("seek: from the start    %d seeks: mean %.2f ms, max %.2f ms; keyframes make seeks %.0fx faster\n",
+              std::max(1, seeks / 10), without.mean, without.max, with.mean > 0 ? without.mean / with.mean : 0);
   if (vm.count("json"))
     app::writeJson(vm["json"].as<std::string>(),
                    nlohmann::ordered_json{{"frames", frames},

@@ -10,10 +10,9 @@
 #include <cstdio>
 #include <functional>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <sstream>
-
-#include <nlohmann/json.hpp>
 
 #include "../../src/app/cli.h"
 #include "bench_common.h"
@@ -24,7 +23,8 @@ namespace po = boost::program_options;
 namespace kumite::bench {
 
 void addRolloutsOption(po::options_description& opts) {
-  opts.add_options()("rollouts", po::value<std::string>()->value_name("NAME"), "use the [rollouts NAME] configuration of params.kv instead of [planner] rollouts");
+  opts.add_options()("rollouts", po::value<std::string>()->value_name("NAME"),
+                     "use the [rollouts NAME] configuration of params.kv instead of [planner] rollouts");
 }
 
 Model loadModelWithRollouts(const po::variables_map& vm) {
@@ -61,12 +61,15 @@ double ratio(double v, double ref) { return ref != 0 ? v / ref : 0; }
 }  // namespace
 
 int runTradeoffBench(const std::vector<std::string>& args) {
-  po::options_description opts("kumite-bench tradeoff: speed and quality of every [rollouts] configuration, as ratios to the reference");
-  opts.add_options()("help,h", "show this help")("trials", po::value<int>()->default_value(50)->value_name("N"), "quality trials per task")(
+  po::options_description opts(
+      "kumite-bench tradeoff: speed and quality of every [rollouts] configuration, as ratios to the reference");
+  opts.add_options()("help,h", "show this help")("trials", po::value<int>()->default_value(50)->value_name("N"),
+                                                 "quality trials per task")(
       "frames", po::value<int>()->default_value(60)->value_name("N"), "planning frames to time")(
       "repeat", po::value<int>()->default_value(3)->value_name("R"), "timing runs; the fastest is reported")(
-      "reference", po::value<std::string>()->default_value("baseline")->value_name("NAME"), "the configuration the ratios compare with")(
-      "only", po::value<std::string>()->value_name("NAMES"), "comma-separated configurations to run (default: all)")(
+      "reference", po::value<std::string>()->default_value("baseline")->value_name("NAME"),
+      "the configuration the ratios compare with")("only", po::value<std::string>()->value_name("NAMES"),
+                                                   "comma-separated configurations to run (default: all)")(
       "no-timing", "skip the timings (quality only: on a loaded machine the timings mean little)")(
       "json", po::value<std::string>()->value_name("FILE"), "also write the table as JSON");
   app::addDataOption(opts);
@@ -113,18 +116,24 @@ int runTradeoffBench(const std::vector<std::string>& args) {
     rows.push_back(r);
   }
   const Row& ref = *std::find_if(rows.begin(), rows.end(), [&](const Row& r) { return r.name == reference; });
-  std::printf("%-12s %9s %9s %10s %9s %9s %8s %8s %8s %8s\n", "rollouts", "1 pl. ms", "2 pl. ms", "2 pl. frame", "move p50", "move p90", "passive", "blocking",
-              "frames p", "frames b");
-  nlohmann::ordered_json json = {
-      {"trials", trials}, {"frames", frames}, {"repeat", repeat}, {"reference", reference}, {"configurations", nlohmann::ordered_json::array()}};
+  std::printf("%-12s %9s %9s %10s %9s %9s %8s %8s %8s %8s\n", "rollouts", "1 pl. ms", "2 pl. ms", "2 pl. frame", "move p50",
+              "move p90", "passive", "blocking", "frames p", "frames b");
+  nlohmann::ordered_json json = {{"trials", trials},
+                                 {"frames", frames},
+                                 {"repeat", repeat},
+                                 {"reference", reference},
+                                 {"configurations", nlohmann::ordered_json::array()}};
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Row& r = rows[i];
     const QualitySummary& q = r.q;
-    std::printf("%-12s %9.1f %9.1f %10.0f%% %6.2f cm %6.2f cm %7.0f%% %7.0f%% %8.0f %8.0f\n", r.name.c_str(), r.one_ms, r.two_ms, 100 * r.two_ms / frame_ms,
-                q.move_median_cm, q.move_p90_cm, 100 * q.passive_rate, 100 * q.blocking_rate, q.passive_frames, q.blocking_frames);
-    std::printf("%-12s %8.2fx %8.2fx %10s %8.2fx %8.2fx %7.2fx %7.2fx %7.2fx %7.2fx\n", "  ratio", ratio(r.one_ms, ref.one_ms), ratio(r.two_ms, ref.two_ms), "",
-                ratio(q.move_median_cm, ref.q.move_median_cm), ratio(q.move_p90_cm, ref.q.move_p90_cm), ratio(q.passive_rate, ref.q.passive_rate),
-                ratio(q.blocking_rate, ref.q.blocking_rate), ratio(q.passive_frames, ref.q.passive_frames), ratio(q.blocking_frames, ref.q.blocking_frames));
+    std::printf("%-12s %9.1f %9.1f %10.0f%% %6.2f cm %6.2f cm %7.0f%% %7.0f%% %8.0f %8.0f\n", r.name.c_str(), r.one_ms, r.two_ms,
+                100 * r.two_ms / frame_ms, q.move_median_cm, q.move_p90_cm, 100 * q.passive_rate, 100 * q.blocking_rate,
+                q.passive_frames, q.blocking_frames);
+    std::printf("%-12s %8.2fx %8.2fx %10s %8.2fx %8.2fx %7.2fx %7.2fx %7.2fx %7.2fx\n", "  ratio", ratio(r.one_ms, ref.one_ms),
+                ratio(r.two_ms, ref.two_ms), "", ratio(q.move_median_cm, ref.q.move_median_cm),
+                ratio(q.move_p90_cm, ref.q.move_p90_cm), ratio(q.passive_rate, ref.q.passive_rate),
+                ratio(q.blocking_rate, ref.q.blocking_rate), ratio(q.passive_frames, ref.q.passive_frames),
+                ratio(q.blocking_frames, ref.q.blocking_frames));
     json["configurations"].push_back({{"rollouts", r.name},
                                       {"one_planner_ms", r.one_ms},
                                       {"two_planners_ms", r.two_ms},
@@ -137,10 +146,13 @@ int runTradeoffBench(const std::vector<std::string>& args) {
                                       {"blocking_median_frames", q.blocking_frames},
                                       {"two_planners_ms_ratio", ratio(r.two_ms, ref.two_ms)}});
   }
-  std::printf("  1 pl. ms: one planner per frame on 2 threads; 2 pl.: the two planners of a local match side by side on 2 threads (fastest of %d runs,\n"
-              "  %d frames); 2 pl. frame: their share of a %.1f ms real-time frame. Quality: kumite-bench quality's set-ups (median frames to the hit\n"
-              "  against the passive guard and the blocking AI). Timings depend on the machine's load; quality does not.\n",
-              repeat, frames, frame_ms);
+  std::printf(
+      "  1 pl. ms: one planner per frame on 2 threads; 2 pl.: the two planners of a local match side by side on 2 threads "
+      "(fastest of %d runs,\n"
+      "  %d frames); 2 pl. frame: their share of a %.1f ms real-time frame. Quality: kumite-bench quality's set-ups (median "
+      "frames to the hit\n"
+      "  against the passive guard and the blocking AI). Timings depend on the machine's load; quality does not.\n",
+      repeat, frames, frame_ms);
   if (vm.count("json")) app::writeJson(vm["json"].as<std::string>(), json);
   return 0;
 }

@@ -39,8 +39,9 @@ nlohmann::ordered_json differencesJson(const MatchState& a, const MatchState& b,
   return out;
 }
 
-std::vector<std::string> dumpStates(const std::string& dir, const std::string& stem, const MatchState& a, const std::string& label_a,
-                                    const MatchState& b, const std::string& label_b, const Model& model) {
+std::vector<std::string> dumpStates(const std::string& dir, const std::string& stem, const MatchState& a,
+                                    const std::string& label_a, const MatchState& b, const std::string& label_b,
+                                    const Model& model) {
   std::filesystem::create_directories(dir);
   const std::string pa = (std::filesystem::path(dir) / (stem + "-" + label_a + ".txt")).string();
   const std::string pb = (std::filesystem::path(dir) / (stem + "-" + label_b + ".txt")).string();

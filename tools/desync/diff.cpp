@@ -23,8 +23,8 @@ int runDiff(const std::vector<std::string>& args) {
   pos.add("a", 1).add("b", 1);
   const auto vm = app::parseArgs(args, o, &pos);
   if (vm.count("help")) {
-    std::cout << "usage: kumite-desync diff A B\n\n" << o
-              << "\nA and B hold MatchState bytes or the text form. Exit 0 when they are identical, 1 when they differ.\n";
+    std::cout << "usage: kumite-desync diff A B\n\n"
+              << o << "\nA and B hold MatchState bytes or the text form. Exit 0 when they are identical, 1 when they differ.\n";
     return 0;
   }
   if (!vm.count("a") || !vm.count("b")) throw app::UsageError("diff needs two state files: kumite-desync diff A B");
@@ -34,7 +34,8 @@ int runDiff(const std::vector<std::string>& args) {
   const MatchState a = readStateFile(vm["a"].as<std::string>(), model);
   const MatchState b = readStateFile(vm["b"].as<std::string>(), model);
   const auto diffs = stateDifferences(a, b, model);
-  nlohmann::ordered_json j = {{"subcommand", "diff"}, {"a", vm["a"].as<std::string>()}, {"b", vm["b"].as<std::string>()}, {"fields", diffs.size()}};
+  nlohmann::ordered_json j = {
+      {"subcommand", "diff"}, {"a", vm["a"].as<std::string>()}, {"b", vm["b"].as<std::string>()}, {"fields", diffs.size()}};
   if (diffs.empty()) {
     std::cout << "identical: every field matches bit for bit (frame " << a.frame << ")\n";
     j["differences"] = nlohmann::ordered_json::array();
@@ -42,7 +43,8 @@ int runDiff(const std::vector<std::string>& args) {
     return kPassed;
   }
   const DriftSize drift = driftSize(a, b, model);
-  std::cout << diffs.size() << (diffs.size() == 1 ? " field differs" : " fields differ") << " (frame " << a.frame << " vs " << b.frame << ")";
+  std::cout << diffs.size() << (diffs.size() == 1 ? " field differs" : " fields differ") << " (frame " << a.frame << " vs "
+            << b.frame << ")";
   char buf[200];
   std::snprintf(buf, sizeof buf, "; bodies up to %.4g mm apart (%s), velocities up to %.4g mm/s (%s)\n", drift.position_mm,
                 drift.position_where.empty() ? "none moved" : drift.position_where.c_str(), drift.velocity_mm_s,
@@ -52,7 +54,9 @@ int runDiff(const std::vector<std::string>& args) {
   for (std::size_t i = 0; i < shown; ++i) std::cout << "  " << describeDifference(diffs[i]) << "\n";
   if (shown < diffs.size()) std::cout << "  ... and " << diffs.size() - shown << " more (--max 0 lists all)\n";
   j["differences"] = differencesJson(a, b, model, diffs.size());
-  j["drift"] = {{"position_mm", drift.position_mm}, {"velocity_mm_s", drift.velocity_mm_s}, {"position_where", drift.position_where},
+  j["drift"] = {{"position_mm", drift.position_mm},
+                {"velocity_mm_s", drift.velocity_mm_s},
+                {"position_where", drift.position_where},
                 {"velocity_where", drift.velocity_where}};
   writeJsonIfAsked(vm, j);
   return kFailed;

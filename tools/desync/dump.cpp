@@ -19,8 +19,8 @@ int runDump(const std::vector<std::string>& args) {
   pos.add("state", 1);
   const auto vm = app::parseArgs(args, o, &pos);
   if (vm.count("help")) {
-    std::cout << "usage: kumite-desync dump STATE\n\n" << o
-              << "\nSTATE holds MatchState bytes (as in snapshots and the peers' --dump-dir .kms files) or the text form.\n";
+    std::cout << "usage: kumite-desync dump STATE\n\n"
+              << o << "\nSTATE holds MatchState bytes (as in snapshots and the peers' --dump-dir .kms files) or the text form.\n";
     return 0;
   }
   if (!vm.count("state")) throw app::UsageError("dump needs a state file: kumite-desync dump STATE");
@@ -35,7 +35,9 @@ int runFields(const std::vector<std::string>& args) {
   app::addDataOption(o);
   const auto vm = app::parseArgs(args, o);
   if (vm.count("help")) {
-    std::cout << o << "\nThe names are those of --inject FIELD:EPS:FRAME, the peers' --debug-perturb FIELD:EPS:FRAME and the text form.\n";
+    std::cout
+        << o
+        << "\nThe names are those of --inject FIELD:EPS:FRAME, the peers' --debug-perturb FIELD:EPS:FRAME and the text form.\n";
     return 0;
   }
   const Model model = app::loadModelFrom(vm);

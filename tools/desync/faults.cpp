@@ -19,23 +19,31 @@ struct Preset {
 
 // The catalogue. The first comment line of each is what it proves (README, "Presets").
 constexpr Preset kPresets[] = {
-    {"clean", "# proves: over a clean loopback path the peers stay in lockstep and agree bit for bit\n"
-              "frames 600\n"},
-    {"lossy", "# proves: loss, duplication and reordering below ENet change nothing in the states\n"
-              "frames 600\nnet latency=30 jitter=10 loss=0.05 duplicate=0.02 reorder=0.05\n"},
-    {"mobile", "# proves: a mobile path (150 ms +- 40 ms, 10% loss) raises the input delay but never desyncs\n"
-               "frames 600\nnet latency=150 jitter=40 loss=0.10\n"},
-    {"freeze", "# proves: a joiner stopped for 3 s stalls the host, not the match; the delay comes back within 3 s\n"
-               "frames 600\nfreeze join at=4 for=3\n"},
-    {"blackout", "# proves: 2 s with every datagram lost both ways is survived; the delay comes back within 3 s\n"
-                 "frames 600\nnet latency=20 jitter=5\nblackout at=4 for=2\n"},
-    {"perturb-every-10s", "# proves: drift injected every 10 s is detected at the next hash check and corrected every time\n"
-                          "frames 900\nperturb host field=f0.upper_arm_r.vel.y eps=1e-6 every=300 from=100\n"
-                          "perturb join field=f1.rail.vel eps=1e-6 every=300 from=250\n"},
-    {"kill-joiner", "# proves: a joiner that vanishes is noticed within the timeout; the host ends cleanly and keeps its record\n"
-                    "frames 900\nkill join at=4\n"},
-    {"cross-build", "# proves: peers from two builds (--peer-binary A --peer-binary B) that drift are repaired by snapshots\n"
-                    "frames 900\nexpect-desyncs\n"},
+    {"clean",
+     "# proves: over a clean loopback path the peers stay in lockstep and agree bit for bit\n"
+     "frames 600\n"},
+    {"lossy",
+     "# proves: loss, duplication and reordering below ENet change nothing in the states\n"
+     "frames 600\nnet latency=30 jitter=10 loss=0.05 duplicate=0.02 reorder=0.05\n"},
+    {"mobile",
+     "# proves: a mobile path (150 ms +- 40 ms, 10% loss) raises the input delay but never desyncs\n"
+     "frames 600\nnet latency=150 jitter=40 loss=0.10\n"},
+    {"freeze",
+     "# proves: a joiner stopped for 3 s stalls the host, not the match; the delay comes back within 3 s\n"
+     "frames 600\nfreeze join at=4 for=3\n"},
+    {"blackout",
+     "# proves: 2 s with every datagram lost both ways is survived; the delay comes back within 3 s\n"
+     "frames 600\nnet latency=20 jitter=5\nblackout at=4 for=2\n"},
+    {"perturb-every-10s",
+     "# proves: drift injected every 10 s is detected at the next hash check and corrected every time\n"
+     "frames 900\nperturb host field=f0.upper_arm_r.vel.y eps=1e-6 every=300 from=100\n"
+     "perturb join field=f1.rail.vel eps=1e-6 every=300 from=250\n"},
+    {"kill-joiner",
+     "# proves: a joiner that vanishes is noticed within the timeout; the host ends cleanly and keeps its record\n"
+     "frames 900\nkill join at=4\n"},
+    {"cross-build",
+     "# proves: peers from two builds (--peer-binary A --peer-binary B) that drift are repaired by snapshots\n"
+     "frames 900\nexpect-desyncs\n"},
 };
 
 double number(const std::string& v, const std::string& what) {
@@ -49,7 +57,8 @@ double number(const std::string& v, const std::string& what) {
 std::uint64_t whole(const std::string& v, const std::string& what) {
   std::uint64_t d = 0;
   const auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), d);
-  if (v.empty() || ec != std::errc() || p != v.data() + v.size()) throw std::invalid_argument(what + ": '" + v + "' is not a whole number");
+  if (v.empty() || ec != std::errc() || p != v.data() + v.size())
+    throw std::invalid_argument(what + ": '" + v + "' is not a whole number");
   return d;
 }
 
@@ -102,8 +111,10 @@ FaultScript parseFaultScript(const std::string& text, const std::string& name) {
     std::vector<std::string> plain;
     for (std::size_t i = 1; i < w.size(); ++i) {
       const auto eq = w[i].find('=');
-      if (eq == std::string::npos) plain.push_back(w[i]);
-      else if (!kv.emplace(w[i].substr(0, eq), w[i].substr(eq + 1)).second) throw std::invalid_argument(where + ": '" + w[i].substr(0, eq) + "' given twice");
+      if (eq == std::string::npos)
+        plain.push_back(w[i]);
+      else if (!kv.emplace(w[i].substr(0, eq), w[i].substr(eq + 1)).second)
+        throw std::invalid_argument(where + ": '" + w[i].substr(0, eq) + "' given twice");
     }
     auto take = [&](const std::string& key, bool required) -> std::optional<std::string> {
       const auto it = kv.find(key);
@@ -121,7 +132,9 @@ FaultScript parseFaultScript(const std::string& text, const std::string& name) {
       return v;
     };
     auto needPlain = [&](std::size_t n) {
-      if (plain.size() != n) throw std::invalid_argument(where + ": '" + w[0] + "' takes " + std::to_string(n) + " plain word(s) before its key=value arguments");
+      if (plain.size() != n)
+        throw std::invalid_argument(where + ": '" + w[0] + "' takes " + std::to_string(n) +
+                                    " plain word(s) before its key=value arguments");
     };
     const std::string& cmd = w[0];
     if (cmd == "frames") {
@@ -192,7 +205,8 @@ FaultScript parseFaultScript(const std::string& text, const std::string& name) {
       needPlain(0);
       s.expect_desyncs = true;
     } else {
-      throw std::invalid_argument(where + ": unknown statement '" + cmd + "' (frames, seed, net, blackout, freeze, kill, perturb, expect-desyncs)");
+      throw std::invalid_argument(where + ": unknown statement '" + cmd +
+                                  "' (frames, seed, net, blackout, freeze, kill, perturb, expect-desyncs)");
     }
     if (!kv.empty()) throw std::invalid_argument(where + ": '" + cmd + "' does not take " + kv.begin()->first + "=");
   }

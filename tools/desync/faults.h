@@ -40,10 +40,10 @@ struct TimedFault {
 /// Drift injected on one peer at frames.
 struct PerturbFault {
   PeerRole peer = PeerRole::Host;
-  std::string field;     ///< a state field key (kumite-desync fields)
+  std::string field;  ///< a state field key (kumite-desync fields)
   double eps = 1e-6;
-  std::uint32_t frame = 0;   ///< the first (or only) frame
-  std::uint32_t every = 0;   ///< 0: once; else again every this many frames
+  std::uint32_t frame = 0;  ///< the first (or only) frame
+  std::uint32_t every = 0;  ///< 0: once; else again every this many frames
 };
 
 /// The path between the peers, for the whole run.

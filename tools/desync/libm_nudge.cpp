@@ -5,9 +5,8 @@
 // make. `kumite-desync match --preset cross-build` runs a joiner with it to show the drift of
 // "only the math library differs" and its repair.
 
-#include <dlfcn.h>
-
 #include <cmath>
+#include <dlfcn.h>
 #include <limits>
 
 namespace {
@@ -21,15 +20,15 @@ double up(double v) { return std::isfinite(v) ? std::nextafter(v, std::numeric_l
 
 }  // namespace
 
-#define KUMITE_NUDGE1(fn)                                                        \
-  extern "C" double fn(double x) {                                               \
-    static const auto f = real<double (*)(double)>(#fn);                         \
-    return up(f(x));                                                             \
+#define KUMITE_NUDGE1(fn)                                \
+  extern "C" double fn(double x) {                       \
+    static const auto f = real<double (*)(double)>(#fn); \
+    return up(f(x));                                     \
   }
-#define KUMITE_NUDGE2(fn)                                                        \
-  extern "C" double fn(double x, double y) {                                     \
-    static const auto f = real<double (*)(double, double)>(#fn);                 \
-    return up(f(x, y));                                                          \
+#define KUMITE_NUDGE2(fn)                                        \
+  extern "C" double fn(double x, double y) {                     \
+    static const auto f = real<double (*)(double, double)>(#fn); \
+    return up(f(x, y));                                          \
   }
 
 KUMITE_NUDGE1(sin)

@@ -24,7 +24,8 @@ constexpr Subcommand kSubcommands[] = {
 };
 
 void usage() {
-  std::cout << "kumite-desync: the desync testing harness\n\nusage: kumite-desync SUBCOMMAND [options]   (SUBCOMMAND --help for its options)\n\n";
+  std::cout << "kumite-desync: the desync testing harness\n\nusage: kumite-desync SUBCOMMAND [options]   (SUBCOMMAND --help for "
+               "its options)\n\n";
   for (const Subcommand& s : kSubcommands) std::printf("  %-9s %s\n", s.name, s.summary);
   std::cout << "\nexit codes: 0 every check passed, 1 a check failed, 2 bad command line, 3 unreadable or malformed input\n";
 }
@@ -44,7 +45,8 @@ int main(int argc, char** argv) {
     if (!sub) throw kumite::app::UsageError("unknown subcommand '" + args.front() + "'");
     return sub->run(std::vector<std::string>(args.begin() + 1, args.end()));
   } catch (const kumite::app::UsageError& e) {
-    std::fprintf(stderr, "kumite-desync: %s\nTry 'kumite-desync %s--help'.\n", e.what(), sub ? (std::string(sub->name) + " ").c_str() : "");
+    std::fprintf(stderr, "kumite-desync: %s\nTry 'kumite-desync %s--help'.\n", e.what(),
+                 sub ? (std::string(sub->name) + " ").c_str() : "");
     return kumite::desync::kUsage;
   } catch (const kumite::DataError& e) {
     std::fprintf(stderr, "kumite-desync: bad data: %s\n", e.what());

@@ -6,9 +6,6 @@
 // come, then checks what must hold (match_checks.cpp), prints each check with its figure,
 // and exits non-zero on any failure.
 
-#include <signal.h>
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -16,8 +13,10 @@
 #include <iostream>
 #include <memory>
 #include <regex>
+#include <signal.h>
 #include <sstream>
 #include <thread>
+#include <unistd.h>
 
 #include "common.h"
 #include "kumite/sim/state_fields.h"
@@ -111,11 +110,11 @@ class Runner {
     const std::string who = roleName(r);
     std::vector<std::string> a = {o_.binaries[static_cast<std::size_t>(r)], r == PeerRole::Host ? "host" : "join"};
     if (r == PeerRole::Join) a.push_back("127.0.0.1:" + std::to_string(join_target_));
-    for (const std::string& x : {std::string("--headless"), std::string("--ai"), std::to_string(o_.ai), std::string("--generations"),
-                                 std::to_string(o_.generations), std::string("--threads"), std::to_string(o_.threads),
-                                 std::string("--name"), who, std::string("--frames"), std::to_string(o_.frames),
-                                 std::string("--timeout-ms"), std::to_string(o_.timeout_ms), std::string("--status-interval"),
-                                 std::string("100"), std::string("--stun"), std::string("none")})
+    for (const std::string& x :
+         {std::string("--headless"), std::string("--ai"), std::to_string(o_.ai), std::string("--generations"),
+          std::to_string(o_.generations), std::string("--threads"), std::to_string(o_.threads), std::string("--name"), who,
+          std::string("--frames"), std::to_string(o_.frames), std::string("--timeout-ms"), std::to_string(o_.timeout_ms),
+          std::string("--status-interval"), std::string("100"), std::string("--stun"), std::string("none")})
       a.push_back(x);
     // Nothing leaves the machine: no STUN server, and the host asks no router for a mapping.
     if (r == PeerRole::Host) a.push_back("--no-port-mapping");
@@ -125,9 +124,9 @@ class Runner {
                                  run_.ends[static_cast<std::size_t>(r)].record_path, std::string("--dump-dir"), o_.dump_dir})
       a.push_back(x);
     if (r == PeerRole::Host) {
-      for (const std::string& x : {std::string("--port"), std::string("0"), std::string("--bind"), std::string("127.0.0.1"),
-                                   std::string("--seed"), std::to_string(o_.seed), std::string("--hash-interval"),
-                                   std::to_string(o_.hash_interval)})
+      for (const std::string& x :
+           {std::string("--port"), std::string("0"), std::string("--bind"), std::string("127.0.0.1"), std::string("--seed"),
+            std::to_string(o_.seed), std::string("--hash-interval"), std::to_string(o_.hash_interval)})
         a.push_back(x);
       if (o_.no_snapshots) a.push_back("--debug-no-snapshots");
     }
@@ -164,7 +163,9 @@ class Runner {
         std::smatch m;
         if (std::regex_search(l.text, m, port_re)) return static_cast<std::uint16_t>(std::stoi(m[1]));
       }
-      if (host_->poll()) throw std::runtime_error("the host exited (code " + std::to_string(*host_->exitCode()) + ") before listening: " + tail(PeerRole::Host));
+      if (host_->poll())
+        throw std::runtime_error("the host exited (code " + std::to_string(*host_->exitCode()) +
+                                 ") before listening: " + tail(PeerRole::Host));
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     throw std::runtime_error("the host never said which port it listens on: " + tail(PeerRole::Host));
@@ -172,9 +173,23 @@ class Runner {
 
   std::uint16_t startConditioner(std::uint16_t host_port) {
     const NetFaults& n = o_.script.net;
-    std::vector<std::string> a = {o_.netcond, "--listen", "0", "--forward", "127.0.0.1:" + std::to_string(host_port), "--latency",
-                                  fixed(n.latency_ms, 3), "--jitter", fixed(n.jitter_ms, 3), "--loss", fixed(n.loss, 6), "--duplicate",
-                                  fixed(n.duplicate, 6), "--reorder", fixed(n.reorder, 6), "--seed", std::to_string(o_.seed)};
+    std::vector<std::string> a = {o_.netcond,
+                                  "--listen",
+                                  "0",
+                                  "--forward",
+                                  "127.0.0.1:" + std::to_string(host_port),
+                                  "--latency",
+                                  fixed(n.latency_ms, 3),
+                                  "--jitter",
+                                  fixed(n.jitter_ms, 3),
+                                  "--loss",
+                                  fixed(n.loss, 6),
+                                  "--duplicate",
+                                  fixed(n.duplicate, 6),
+                                  "--reorder",
+                                  fixed(n.reorder, 6),
+                                  "--seed",
+                                  std::to_string(o_.seed)};
     netcond_ = std::make_unique<ChildProcess>("netcond", a, (fs::path(o_.work_dir) / "netcond.log").string());
     static const std::regex re("listening on [0-9.]+:([0-9]+)");
     const auto deadline = Clock::now() + std::chrono::seconds(20);
@@ -183,7 +198,8 @@ class Runner {
         std::smatch m;
         if (std::regex_search(l.text, m, re)) return static_cast<std::uint16_t>(std::stoi(m[1]));
       }
-      if (netcond_->poll()) throw std::runtime_error("kumite-netcond exited before listening (see " + o_.work_dir + "/netcond.log)");
+      if (netcond_->poll())
+        throw std::runtime_error("kumite-netcond exited before listening (see " + o_.work_dir + "/netcond.log)");
       for (const ChildLine& l : host_->readLines()) take(PeerRole::Host, l);
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
@@ -195,9 +211,7 @@ class Runner {
     join_ = std::make_unique<ChildProcess>("join", peerArgs(PeerRole::Join), (fs::path(o_.work_dir) / "join.log").string());
   }
 
-  double sinceStart(Clock::time_point t) const {
-    return started_ ? std::chrono::duration<double>(t - *started_).count() : 0.0;
-  }
+  double sinceStart(Clock::time_point t) const { return started_ ? std::chrono::duration<double>(t - *started_).count() : 0.0; }
 
   std::string tail(PeerRole r) const { return run_.ends[static_cast<std::size_t>(r)].last_stderr; }
 
@@ -268,17 +282,22 @@ class Runner {
       if (!e.done && now >= f.at_s) {
         e.done = true;
         e.start_t = now;
-        if (f.kind == TimedFault::Kind::Blackout) netcond_->signal(SIGUSR1);
-        else if (f.kind == TimedFault::Kind::Freeze) peer(f.peer)->signal(SIGSTOP);
-        else peer(f.peer)->signal(SIGKILL);
+        if (f.kind == TimedFault::Kind::Blackout)
+          netcond_->signal(SIGUSR1);
+        else if (f.kind == TimedFault::Kind::Freeze)
+          peer(f.peer)->signal(SIGSTOP);
+        else
+          peer(f.peer)->signal(SIGKILL);
         if (f.kind == TimedFault::Kind::Kill) e.end_t = now;
         log("fault: " + e.what + " at " + fixed(now, 2) + " s");
       }
       if (e.done && !ended_[i] && f.kind != TimedFault::Kind::Kill && now >= e.start_t + f.for_s) {
         ended_[i] = true;
         e.end_t = now;
-        if (f.kind == TimedFault::Kind::Blackout) netcond_->signal(SIGUSR2);
-        else peer(f.peer)->signal(SIGCONT);
+        if (f.kind == TimedFault::Kind::Blackout)
+          netcond_->signal(SIGUSR2);
+        else
+          peer(f.peer)->signal(SIGCONT);
         log("fault: " + e.what + " ends at " + fixed(now, 2) + " s");
       }
     }
@@ -291,7 +310,9 @@ class Runner {
   void pump() {
     for (const TimedFault& f : o_.script.timed) {
       FaultEvent e;
-      e.what = f.kind == TimedFault::Kind::Blackout ? "blackout" : std::string(f.kind == TimedFault::Kind::Freeze ? "freeze " : "kill ") + roleName(f.peer);
+      e.what = f.kind == TimedFault::Kind::Blackout
+                   ? "blackout"
+                   : std::string(f.kind == TimedFault::Kind::Freeze ? "freeze " : "kill ") + roleName(f.peer);
       fault_events_.push_back(e);
       ended_.push_back(false);
     }
@@ -354,7 +375,8 @@ class Runner {
   std::vector<bool> ended_;
 };
 
-nlohmann::ordered_json runJson(const MatchRun& run, const std::vector<CheckResult>& checks, const DriftReport& drift, bool passed) {
+nlohmann::ordered_json runJson(const MatchRun& run, const std::vector<CheckResult>& checks, const DriftReport& drift,
+                               bool passed) {
   nlohmann::ordered_json j;
   j["subcommand"] = "match";
   j["faults"] = run.script.name;
@@ -367,18 +389,20 @@ nlohmann::ordered_json runJson(const MatchRun& run, const std::vector<CheckResul
   j["match_seconds"] = run.match_seconds;
   for (const CheckResult& c : checks) j["checks"].push_back({{"name", c.name}, {"passed", c.passed}, {"figure", c.figure}});
   for (const DesyncEvent& d : run.desyncs)
-    j["desyncs"].push_back({{"peer", roleName(d.peer)},
-                            {"frame", d.frame},
-                            {"detected_s", d.t},
-                            {"corrected_s", d.corrected_t ? nlohmann::ordered_json(*d.corrected_t) : nlohmann::ordered_json()},
-                            {"correction_ms", d.correction_ms ? nlohmann::ordered_json(*d.correction_ms) : nlohmann::ordered_json()},
-                            {"text", d.text}});
-  for (const FaultEvent& f : run.faults) j["fault_events"].push_back({{"what", f.what}, {"start_s", f.start_t}, {"end_s", f.end_t}, {"done", f.done}});
+    j["desyncs"].push_back(
+        {{"peer", roleName(d.peer)},
+         {"frame", d.frame},
+         {"detected_s", d.t},
+         {"corrected_s", d.corrected_t ? nlohmann::ordered_json(*d.corrected_t) : nlohmann::ordered_json()},
+         {"correction_ms", d.correction_ms ? nlohmann::ordered_json(*d.correction_ms) : nlohmann::ordered_json()},
+         {"text", d.text}});
+  for (const FaultEvent& f : run.faults)
+    j["fault_events"].push_back({{"what", f.what}, {"start_s", f.start_t}, {"end_s", f.end_t}, {"done", f.done}});
   for (PeerRole r : {PeerRole::Host, PeerRole::Join}) {
     const PeerEnd& e = run.ends[static_cast<std::size_t>(r)];
     nlohmann::ordered_json p = {{"exit_code", e.exit_code ? nlohmann::ordered_json(*e.exit_code) : nlohmann::ordered_json()},
-                        {"final_line", e.final_line},
-                        {"record", e.record_path}};
+                                {"final_line", e.final_line},
+                                {"record", e.record_path}};
     for (const StatusSample& s : run.status[static_cast<std::size_t>(r)])
       p["timeline"].push_back({s.t, s.frame, s.rtt_ms, s.delay, s.waiting ? 1 : 0});
     j["peers"][roleName(r)] = p;
@@ -396,10 +420,12 @@ nlohmann::ordered_json runJson(const MatchRun& run, const std::vector<CheckResul
 
 int runMatch(const std::vector<std::string>& args) {
   po::options_description o("kumite-desync match: two real peers over 127.0.0.1 with a seeded fault script");
-  o.add_options()("help,h", "show this help")("preset", po::value<std::string>()->value_name("NAME"), "a named fault script (see below; default: clean)")(
+  o.add_options()("help,h", "show this help")("preset", po::value<std::string>()->value_name("NAME"),
+                                              "a named fault script (see below; default: clean)")(
       "faults", po::value<std::string>()->value_name("FILE"), "a fault script file (see the README for its statements)")(
       "frames", po::value<long long>()->value_name("N"), "frames to play (default: the script's, else 600)")(
-      "seed", po::value<unsigned long long>()->value_name("S"), "seed of the match and the conditioner (default: the script's, else 1)")(
+      "seed", po::value<unsigned long long>()->value_name("S"),
+      "seed of the match and the conditioner (default: the script's, else 1)")(
       "peer-binary", po::value<std::vector<std::string>>()->value_name("PATH"),
       "the kumite program of the host, then of the joiner (once: both; default: kumite next to this program)")(
       "netcond", po::value<std::string>()->value_name("PATH"), "the kumite-netcond program (default: next to this program)")(
@@ -411,8 +437,10 @@ int runMatch(const std::vector<std::string>& args) {
       "stall-bound-ms", po::value<double>()->default_value(1500)->value_name("MS"),
       "the longest stall allowed outside faults (a fault's own duration is added to stalls it overlaps)")(
       "no-snapshots", "harness-only: the host sends no snapshots, so a desync stays uncorrected (shows the checks failing)")(
-      "work-dir", po::value<std::string>()->value_name("DIR"), "where logs, records and JSON go (default: a temporary folder, kept on failure)")(
-      "dump-dir", po::value<std::string>()->value_name("DIR"), "where the peers write both states at every desync (default: WORK/dumps)")(
+      "work-dir", po::value<std::string>()->value_name("DIR"),
+      "where logs, records and JSON go (default: a temporary folder, kept on failure)")(
+      "dump-dir", po::value<std::string>()->value_name("DIR"),
+      "where the peers write both states at every desync (default: WORK/dumps)")(
       "svg", po::value<std::string>()->value_name("FILE"), "draw the run's timeline to FILE");
   addReportOptions(o);
   app::addDataOption(o);
@@ -465,7 +493,8 @@ int runMatch(const std::vector<std::string>& args) {
   }
   opt.seed = vm.count("seed") ? vm["seed"].as<unsigned long long>() : opt.script.seed.value_or(1);
   const std::string dir = selfDir();
-  std::vector<std::string> bins = vm.count("peer-binary") ? vm["peer-binary"].as<std::vector<std::string>>() : std::vector<std::string>{};
+  std::vector<std::string> bins =
+      vm.count("peer-binary") ? vm["peer-binary"].as<std::vector<std::string>>() : std::vector<std::string>{};
   if (bins.size() > 2) throw app::UsageError("--peer-binary is given once (both peers) or twice (host, then joiner)");
   if (bins.empty()) bins.push_back((fs::path(dir) / "kumite").string());
   if (bins.size() == 1) bins.push_back(bins[0]);
@@ -499,7 +528,8 @@ int runMatch(const std::vector<std::string>& args) {
     opt.work_dir = fs::absolute(vm["work-dir"].as<std::string>()).string();
     fs::create_directories(opt.work_dir);
   }
-  opt.dump_dir = vm.count("dump-dir") ? fs::absolute(vm["dump-dir"].as<std::string>()).string() : (fs::path(opt.work_dir) / "dumps").string();
+  opt.dump_dir = vm.count("dump-dir") ? fs::absolute(vm["dump-dir"].as<std::string>()).string()
+                                      : (fs::path(opt.work_dir) / "dumps").string();
   fs::create_directories(opt.dump_dir);
 
   // SIGINT/SIGTERM are left to their default: the children are killed by the destructors
@@ -527,7 +557,8 @@ int runMatch(const std::vector<std::string>& args) {
                 << " mm/s (median " << sig(percentile(drift.velocity_mm_s, 50)) << ")";
     if (!drift.correction_ms.empty())
       std::cout << "; correction latency p50 " << fixed(percentile(drift.correction_ms, 50), 0) << " ms, p90 "
-                << fixed(percentile(drift.correction_ms, 90), 0) << " ms, max " << fixed(percentile(drift.correction_ms, 100), 0) << " ms";
+                << fixed(percentile(drift.correction_ms, 90), 0) << " ms, max " << fixed(percentile(drift.correction_ms, 100), 0)
+                << " ms";
     std::cout << "\n";
   }
   for (PeerRole r : {PeerRole::Host, PeerRole::Join})

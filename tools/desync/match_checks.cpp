@@ -33,7 +33,7 @@ std::string fixed(double v, int digits) {
 
 constexpr double kDelayRecoveryS = 3.0;
 constexpr double kStartUpS = 2.0, kStartUpMs = 2000;  // stalls beginning in the first 2 s may last 2 s longer
-constexpr double kLingerMs = 3000;  // a peer ending by a fault lingers 1.5 s for its goodbye; a margin on top
+constexpr double kLingerMs = 3000;                    // a peer ending by a fault lingers 1.5 s for its goodbye; a margin on top
 
 // The frame whose hash check finds a drift injected after frame `p`: the next on the H grid,
 // or the last frame (both peers hash the frame they end on).
@@ -69,16 +69,18 @@ CheckResult driftsCorrected(const MatchRun& run) {
       fixed_n += corrected;
       if (first_problem.empty() && (!detected || !corrected))
         first_problem = std::string("the drift on the ") + roleName(r) + " after frame " + std::to_string(p) + " was " +
-                        (!detected ? "not detected at frame " + std::to_string(due) : "detected at frame " + std::to_string(due) + " but never corrected");
+                        (!detected ? "not detected at frame " + std::to_string(due)
+                                   : "detected at frame " + std::to_string(due) + " but never corrected");
     }
   if (n == 0) {
     c.figure = "no drift injected";
     return c;
   }
   c.passed = found == n && fixed_n == n;
-  c.figure = std::to_string(n) + " injected, " + std::to_string(found) + " detected at the next check, " + std::to_string(fixed_n) +
-             " corrected";
-  if (!ms.empty()) c.figure += " (correction " + fixed(percentile(ms, 50), 0) + " ms median, " + fixed(percentile(ms, 100), 0) + " ms max)";
+  c.figure = std::to_string(n) + " injected, " + std::to_string(found) + " detected at the next check, " +
+             std::to_string(fixed_n) + " corrected";
+  if (!ms.empty())
+    c.figure += " (correction " + fixed(percentile(ms, 50), 0) + " ms median, " + fixed(percentile(ms, 100), 0) + " ms max)";
   if (!first_problem.empty()) c.figure += "; " + first_problem;
   return c;
 }
@@ -87,7 +89,8 @@ CheckResult noUnexpectedDesync(const MatchRun& run) {
   CheckResult c{"no desync the script did not cause", true, ""};
   std::vector<std::uint32_t> due;
   for (PeerRole r : {PeerRole::Host, PeerRole::Join})
-    for (std::uint32_t p : run.script.perturbFrames(r, lastFrame(run))) due.push_back(dueCheck(p, run.hash_interval, lastFrame(run)));
+    for (std::uint32_t p : run.script.perturbFrames(r, lastFrame(run)))
+      due.push_back(dueCheck(p, run.hash_interval, lastFrame(run)));
   std::vector<std::uint32_t> extra;
   for (const DesyncEvent& d : run.desyncs)
     if (std::find(due.begin(), due.end(), d.frame) == due.end() && std::find(extra.begin(), extra.end(), d.frame) == extra.end())
@@ -101,7 +104,8 @@ CheckResult noUnexpectedDesync(const MatchRun& run) {
     return c;
   }
   c.passed = extra.empty();
-  c.figure = extra.empty() ? "none" : std::to_string(extra.size()) + " unexplained, first at frame " + std::to_string(extra.front());
+  c.figure =
+      extra.empty() ? "none" : std::to_string(extra.size()) + " unexplained, first at frame " + std::to_string(extra.front());
   return c;
 }
 
@@ -152,8 +156,8 @@ CheckResult stallsBounded(const MatchRun& run) {
     return c;
   }
   auto text = [](const Stall& s) {
-    return fixed(s.ms, 0) + " ms (" + roleName(s.peer) + " at " + fixed(s.start, 1) + " s" + (s.during.empty() ? "" : ", " + s.during) +
-           "; allowed " + fixed(s.allowed, 0) + " ms)";
+    return fixed(s.ms, 0) + " ms (" + roleName(s.peer) + " at " + fixed(s.start, 1) + " s" +
+           (s.during.empty() ? "" : ", " + s.during) + "; allowed " + fixed(s.allowed, 0) + " ms)";
   };
   const auto longest = std::max_element(stalls.begin(), stalls.end(), [](const Stall& a, const Stall& b) { return a.ms < b.ms; });
   const auto outside = std::max_element(stalls.begin(), stalls.end(), [](const Stall& a, const Stall& b) {
@@ -193,8 +197,10 @@ CheckResult delayRecovers(const MatchRun& run) {
         if (s.t >= f.start_t && s.t <= f.end_t + kDelayRecoveryS) peak = std::max(peak, s.delay);
       const bool ok = back && *back <= kDelayRecoveryS;
       c.passed &= ok;
-      parts += (parts.empty() ? "" : "; ") + f.what + ", " + roleName(r) + ": " + std::to_string(*before) + " frames before, peak " +
-               std::to_string(peak) + ", " + (back ? "back after " + fixed(*back, 2) + " s" : "never back (match ended " + fixed(last_t - f.end_t, 1) + " s after the fault)");
+      parts += (parts.empty() ? "" : "; ") + f.what + ", " + roleName(r) + ": " + std::to_string(*before) +
+               " frames before, peak " + std::to_string(peak) + ", " +
+               (back ? "back after " + fixed(*back, 2) + " s"
+                     : "never back (match ended " + fixed(last_t - f.end_t, 1) + " s after the fault)");
     }
   }
   c.figure = faults == 0 ? "no freeze or blackout" : parts;
@@ -211,13 +217,15 @@ CheckResult finalStatesAgree(const MatchRun& run) {
     return c;
   }
   c.passed = h.final_frame == j.final_frame && h.final_hash == j.final_hash && h.exit_code == 0 && j.exit_code == 0;
-  c.figure = "host frame " + std::to_string(*h.final_frame) + " hash " + h.final_hash + ", join frame " + std::to_string(*j.final_frame) +
-             " hash " + j.final_hash + "; exit codes " + code(h) + ", " + code(j);
+  c.figure = "host frame " + std::to_string(*h.final_frame) + " hash " + h.final_hash + ", join frame " +
+             std::to_string(*j.final_frame) + " hash " + j.final_hash + "; exit codes " + code(h) + ", " + code(j);
   return c;
 }
 
 CheckResult recordsVerify(const MatchRun& run, const Model& model, const std::vector<PeerRole>& peers) {
-  CheckResult c{peers.size() == 2 ? "both match records verify" : std::string("the ") + roleName(peers[0]) + "'s match record verifies", true, ""};
+  CheckResult c{
+      peers.size() == 2 ? "both match records verify" : std::string("the ") + roleName(peers[0]) + "'s match record verifies",
+      true, ""};
   for (PeerRole r : peers) {
     const PeerEnd& e = run.ends[static_cast<std::size_t>(r)];
     std::string verdict;
@@ -236,7 +244,9 @@ CheckResult recordsVerify(const MatchRun& run, const Model& model, const std::ve
 
 CheckResult survivorNotices(const MatchRun& run, PeerRole killed) {
   const PeerRole other = killed == PeerRole::Host ? PeerRole::Join : PeerRole::Host;
-  CheckResult c{std::string("the ") + roleName(other) + " notices the lost " + roleName(killed) + " within its timeout and ends cleanly", false, ""};
+  CheckResult c{
+      std::string("the ") + roleName(other) + " notices the lost " + roleName(killed) + " within its timeout and ends cleanly",
+      false, ""};
   double kill_t = 0;
   for (const FaultEvent& f : run.faults)
     if (f.what == std::string("kill ") + roleName(killed)) kill_t = f.start_t;
@@ -273,7 +283,8 @@ std::vector<CheckResult> checkRun(const MatchRun& run, const Model& model) {
   std::vector<CheckResult> out;
   if (!run.started) {
     out.push_back({"the match starts", false,
-                   "it never started; host: " + run.ends[0].last_stderr.substr(0, 300) + " join: " + run.ends[1].last_stderr.substr(0, 300)});
+                   "it never started; host: " + run.ends[0].last_stderr.substr(0, 300) +
+                       " join: " + run.ends[1].last_stderr.substr(0, 300)});
     return out;
   }
   out.push_back(driftsCorrected(run));

@@ -28,18 +28,18 @@ struct StatusSample {
 /// A desync a peer reported, and its repair.
 struct DesyncEvent {
   PeerRole peer = PeerRole::Host;
-  std::uint32_t frame = 0;     ///< the desynced frame (the hash check's)
-  double t = 0;                ///< when it was detected, s
-  std::optional<double> corrected_t;      ///< when that peer logged it corrected, s
-  std::optional<double> correction_ms;    ///< the peer's own figure
+  std::uint32_t frame = 0;              ///< the desynced frame (the hash check's)
+  double t = 0;                         ///< when it was detected, s
+  std::optional<double> corrected_t;    ///< when that peer logged it corrected, s
+  std::optional<double> correction_ms;  ///< the peer's own figure
   std::string text;
 };
 
 /// A fault as the harness carried it out.
 struct FaultEvent {
-  std::string what;  ///< "freeze join", "blackout", "kill join"
+  std::string what;               ///< "freeze join", "blackout", "kill join"
   double start_t = 0, end_t = 0;  ///< s since the match started (kill: end = start)
-  bool done = false;  ///< it was carried out (the match may end before its time)
+  bool done = false;              ///< it was carried out (the match may end before its time)
 };
 
 /// One peer's end.
@@ -68,9 +68,9 @@ struct MatchRun {
   std::vector<DesyncEvent> desyncs;
   std::vector<FaultEvent> faults;
   std::array<PeerEnd, 2> ends;
-  double match_seconds = 0;   ///< from the match start to the last peer's exit
-  bool started = false;       ///< the match started (both peers past the handshake)
-  std::string dump_dir;       ///< where the peers wrote their desync dumps
+  double match_seconds = 0;  ///< from the match start to the last peer's exit
+  bool started = false;      ///< the match started (both peers past the handshake)
+  std::string dump_dir;      ///< where the peers wrote their desync dumps
 };
 
 /// One check of the run: what must hold, whether it did, and the figure that says so.
@@ -82,8 +82,8 @@ struct CheckResult {
 
 /// The figures of a cross-build (or any drifting) run.
 struct DriftReport {
-  int hash_checks = 0;          ///< checks that could have found a desync
-  int desyncs = 0;              ///< desyncs found
+  int hash_checks = 0;                             ///< checks that could have found a desync
+  int desyncs = 0;                                 ///< desyncs found
   std::vector<double> position_mm, velocity_mm_s;  ///< drift at each detection (from the dumps)
   std::vector<double> correction_ms;               ///< each desync's correction latency
 };

@@ -4,11 +4,10 @@
 // (SIGSTOP, SIGCONT, SIGKILL, SIGUSR1...) and reaped by the harness. The destructor kills a
 // child still running, so no process outlives the harness.
 
-#include <sys/types.h>
-
 #include <chrono>
 #include <optional>
 #include <string>
+#include <sys/types.h>
 #include <vector>
 
 namespace kumite::desync {

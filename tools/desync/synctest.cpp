@@ -32,7 +32,8 @@ namespace {
 // planners (a LocalSession; its own World is one more copy the main World must agree with).
 class ActionSource {
  public:
-  ActionSource(const Model& m, Scenario scenario, std::uint64_t seed, std::optional<std::array<int, 2>> ai, int threads, double distance)
+  ActionSource(const Model& m, Scenario scenario, std::uint64_t seed, std::optional<std::array<int, 2>> ai, int threads,
+               double distance)
       : model_(m), scenario_(scenario), seed_(seed) {
     if (!ai) return;
     LocalSessionConfig c;
@@ -47,14 +48,13 @@ class ActionSource {
   }
   /// Both actions of frame `s.frame`; for the AI, also the session's state after the frame.
   std::array<Action, 2> next(const MatchState& s, std::optional<MatchState>& session_state) {
-    if (!session_) return {scenarioAction(model_, scenario_, seed_, 0, s.frame), scenarioAction(model_, scenario_, seed_, 1, s.frame)};
+    if (!session_)
+      return {scenarioAction(model_, scenario_, seed_, 0, s.frame), scenarioAction(model_, scenario_, seed_, 1, s.frame)};
     session_->stepBlocking();
     session_state = session_->current();
     return {session_state->fighters[0].action, session_state->fighters[1].action};  // the actions it applied
   }
-  std::string describe() const {
-    return session_ ? "AI commanders with planners" : scenarioName(scenario_) + " actions";
-  }
+  std::string describe() const { return session_ ? "AI commanders with planners" : scenarioName(scenario_) + " actions"; }
 
  private:
   const Model& model_;
@@ -83,13 +83,18 @@ std::array<int, 2> parseAi(const std::string& text) {
 
 int runSynctest(const std::vector<std::string>& args) {
   po::options_description o("kumite-desync synctest: save, load, roll back and re-simulate every frame of a seeded match");
-  o.add_options()("help,h", "show this help")("frames", po::value<long long>()->default_value(300)->value_name("N"), "frames to check")(
-      "seed", po::value<unsigned long long>()->default_value(1)->value_name("S"), "seed of the actions (and of the AIs' planners)")(
-      "scenario", po::value<std::string>()->default_value("random")->value_name("NAME"), "bare actions: random, sparring or guard")(
-      "ai", po::value<std::string>()->value_name("A,B"), "planners with AI commanders of levels A and B (1-3) instead of bare actions")(
-      "threads", po::value<int>()->default_value(0)->value_name("N"), "planner threads with --ai (0: all cores; results do not depend on it)")(
-      "check-distance", po::value<int>()->default_value(8)->value_name("K"), "frames rolled back and re-simulated every frame (1-120)")(
-      "distance", po::value<double>()->value_name("M"), "start distance between the fighters, m (default: params.kv)")(
+  o.add_options()("help,h", "show this help")("frames", po::value<long long>()->default_value(300)->value_name("N"),
+                                              "frames to check")(
+      "seed", po::value<unsigned long long>()->default_value(1)->value_name("S"),
+      "seed of the actions (and of the AIs' planners)")(
+      "scenario", po::value<std::string>()->default_value("random")->value_name("NAME"),
+      "bare actions: random, sparring or guard")("ai", po::value<std::string>()->value_name("A,B"),
+                                                 "planners with AI commanders of levels A and B (1-3) instead of bare actions")(
+      "threads", po::value<int>()->default_value(0)->value_name("N"),
+      "planner threads with --ai (0: all cores; results do not depend on it)")(
+      "check-distance", po::value<int>()->default_value(8)->value_name("K"),
+      "frames rolled back and re-simulated every frame (1-120)")("distance", po::value<double>()->value_name("M"),
+                                                                 "start distance between the fighters, m (default: params.kv)")(
       "inject", po::value<std::string>()->value_name("FIELD:EPS:FRAME"),
       "test the test: add EPS to FIELD right after the fresh World's load at FRAME (kumite-desync fields lists the names)")(
       "dump-dir", po::value<std::string>()->default_value(".")->value_name("DIR"), "where both states are written on a failure");
@@ -97,8 +102,9 @@ int runSynctest(const std::vector<std::string>& args) {
   app::addDataOption(o);
   const auto vm = app::parseArgs(args, o);
   if (vm.count("help")) {
-    std::cout << o << "\nPrints one line per check kind and the final line frame=<N> hash=<16 hex> score=<a>:<b>;\n"
-                      "on a failure, the first failing frame, the check and every differing field. Exit 0 passed, 1 failed.\n";
+    std::cout << o
+              << "\nPrints one line per check kind and the final line frame=<N> hash=<16 hex> score=<a>:<b>;\n"
+                 "on a failure, the first failing frame, the check and every differing field. Exit 0 passed, 1 failed.\n";
     return 0;
   }
   const long long frames = vm["frames"].as<long long>();
@@ -134,7 +140,7 @@ int runSynctest(const std::vector<std::string>& args) {
   World main_world(model), other(model);
   MatchState cur = initialState(model, distance);
   main_world.load(cur);
-  std::deque<MatchState> history{cur};  // the last K+1 states
+  std::deque<MatchState> history{cur};       // the last K+1 states
   std::deque<std::array<Action, 2>> inputs;  // the actions of the last K frames
   std::optional<Failure> failure;
   long long counts[5] = {};  // bytes, fresh, other, rollback, session
@@ -201,26 +207,28 @@ int runSynctest(const std::vector<std::string>& args) {
   progress.finish();
 
   nlohmann::ordered_json j = {{"subcommand", "synctest"},
-                      {"seed", seed},
-                      {"frames", done},
-                      {"actions", ai ? "ai" : scenarioName(*scenario)},
-                      {"check_distance", k},
-                      {"checks",
-                       {{"bytes_round_trip", counts[0]},
-                        {"fresh_world", counts[1]},
-                        {"other_history_world", counts[2]},
-                        {"rollback", counts[3]},
-                        {"ai_session", counts[4]}}}};
+                              {"seed", seed},
+                              {"frames", done},
+                              {"actions", ai ? "ai" : scenarioName(*scenario)},
+                              {"check_distance", k},
+                              {"checks",
+                               {{"bytes_round_trip", counts[0]},
+                                {"fresh_world", counts[1]},
+                                {"other_history_world", counts[2]},
+                                {"rollback", counts[3]},
+                                {"ai_session", counts[4]}}}};
   if (ai) j["ai"] = {(*ai)[0], (*ai)[1]};
   if (inject) j["inject"] = {{"field", inject->key}, {"eps", inject->eps}, {"frame", inject->frame}};
-  std::cout << "synctest: " << done << " frames of " << source.describe() << ", seed " << seed << ", check distance " << k << "\n";
+  std::cout << "synctest: " << done << " frames of " << source.describe() << ", seed " << seed << ", check distance " << k
+            << "\n";
   if (failure) {
     std::cout << "FAILED at frame " << failure->frame << ": " << failure->check << "\n";
     const auto lines = describeDifferences(failure->expected, failure->got, model, 24);
     for (const std::string& l : lines) std::cout << "  " << l << "\n";
-    const auto paths = dumpStates(vm["dump-dir"].as<std::string>(), "synctest-frame" + std::to_string(failure->frame), failure->expected,
-                                  "expected", failure->got, "got", model);
-    std::cout << "  both states: " << paths[0] << " " << paths[1] << "  (kumite-desync diff " << paths[0] << " " << paths[1] << ")\n";
+    const auto paths = dumpStates(vm["dump-dir"].as<std::string>(), "synctest-frame" + std::to_string(failure->frame),
+                                  failure->expected, "expected", failure->got, "got", model);
+    std::cout << "  both states: " << paths[0] << " " << paths[1] << "  (kumite-desync diff " << paths[0] << " " << paths[1]
+              << ")\n";
     j["passed"] = false;
     j["failure"] = {{"frame", failure->frame},
                     {"check", failure->check},
@@ -229,8 +237,9 @@ int runSynctest(const std::vector<std::string>& args) {
     writeJsonIfAsked(vm, j);
     return kFailed;
   }
-  std::cout << "  bytes round trip: " << counts[0] << " frames\n  fresh World: " << counts[1] << " frames\n  World with another history: "
-            << counts[2] << " frames\n  rollback of " << k << " frames: " << counts[3] << " frames\n";
+  std::cout << "  bytes round trip: " << counts[0] << " frames\n  fresh World: " << counts[1]
+            << " frames\n  World with another history: " << counts[2] << " frames\n  rollback of " << k
+            << " frames: " << counts[3] << " frames\n";
   if (ai) std::cout << "  the AI session's World: " << counts[4] << " frames\n";
   std::cout << "passed: every state matched bit for bit\n" << finalLine(cur, model) << "\n";
   j["passed"] = true;

@@ -38,7 +38,8 @@ RecordVerdict verifyMatchRecord(const Record& record, const Model& model, const 
   }
   const bool end_ok = r.end && r.end_matches;
   v.passed = !v.first_unexplained && end_ok;
-  const std::string checked = std::to_string(r.hashes_checked) + " recorded hashes checked over " + std::to_string(r.frames) + " frames";
+  const std::string checked =
+      std::to_string(r.hashes_checked) + " recorded hashes checked over " + std::to_string(r.frames) + " frames";
   if (v.first_unexplained) {
     std::string what;
     for (const VerifyReport::Disagreement& d : r.disagreements)
@@ -51,9 +52,11 @@ RecordVerdict verifyMatchRecord(const Record& record, const Model& model, const 
     v.summary = "the final state differs from the record's end (frame " + std::to_string(r.end->final_frame) + "): " + checked;
   } else {
     v.summary = "verified: " + checked + ", the final state (frame " + std::to_string(r.end->final_frame) + ") reached exactly; ";
-    v.summary += v.explained == 0 ? std::string("every hash agrees")
-                                  : std::to_string(v.explained) + (v.explained == 1 ? " disagreement, and it is a desync" : " disagreements, each a desync") +
-                                        " the players logged (the drifted state is in the record, followed from its snapshot)";
+    v.summary += v.explained == 0
+                     ? std::string("every hash agrees")
+                     : std::to_string(v.explained) +
+                           (v.explained == 1 ? " disagreement, and it is a desync" : " disagreements, each a desync") +
+                           " the players logged (the drifted state is in the record, followed from its snapshot)";
   }
   return v;
 }
@@ -61,7 +64,7 @@ RecordVerdict verifyMatchRecord(const Record& record, const Model& model, const 
 int runVerify(const std::vector<std::string>& args) {
   po::options_description o("kumite-desync verify RECORD: re-simulate a match record and check every recorded hash");
   o.add_options()("help,h", "show this help")("record", po::value<std::string>()->value_name("RECORD"),
-                                               "the match record (kumite host/join --record, any record kumite replay plays)");
+                                              "the match record (kumite host/join --record, any record kumite replay plays)");
   addReportOptions(o);
   app::addDataOption(o);
   po::positional_options_description pos;

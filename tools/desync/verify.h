@@ -18,11 +18,11 @@ namespace kumite::desync {
 
 /// What verifying a record found.
 struct RecordVerdict {
-  VerifyReport report;                       ///< the re-simulation's findings
+  VerifyReport report;  ///< the re-simulation's findings
   bool passed = false;
-  std::string summary;                       ///< one line for a person
-  int desyncs_recorded = 0;                  ///< Desync entries in the record
-  int explained = 0;                         ///< disagreements at a desync the players logged
+  std::string summary;                             ///< one line for a person
+  int desyncs_recorded = 0;                        ///< Desync entries in the record
+  int explained = 0;                               ///< disagreements at a desync the players logged
   std::optional<std::uint32_t> first_unexplained;  ///< the first disagreement no logged desync explains
 };
 

@@ -3,17 +3,16 @@
 
 #include "conditioner.h"
 
-#include <arpa/inet.h>
-#include <netdb.h>
-#include <poll.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
 #include <algorithm>
+#include <arpa/inet.h>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <netdb.h>
+#include <poll.h>
 #include <stdexcept>
+#include <sys/socket.h>
+#include <unistd.h>
 
 namespace kumite::netcond {
 namespace {
@@ -68,8 +67,7 @@ std::string Faults::problem() const {
   return {};
 }
 
-FaultModel::FaultModel(const Faults& faults)
-    : faults_(faults), streams_{Rng(faults.seed, 0), Rng(faults.seed, 1)} {}
+FaultModel::FaultModel(const Faults& faults) : faults_(faults), streams_{Rng(faults.seed, 0), Rng(faults.seed, 1)} {}
 
 Decision FaultModel::next(Direction direction) {
   Rng& rng = streams_[static_cast<std::size_t>(direction)];

@@ -9,13 +9,12 @@
 // is decided). Delays are per datagram: latency ± uniform jitter, plus reorder_delay_ms for a
 // datagram chosen for reordering. Jitter alone may reorder too, as it does on a real path.
 
-#include <netinet/in.h>
-
 #include <array>
 #include <chrono>
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <netinet/in.h>
 #include <string>
 #include <vector>
 
@@ -25,12 +24,12 @@ namespace kumite::netcond {
 
 /// What the proxy does to datagrams (the same in both directions).
 struct Faults {
-  double latency_ms = 0;          ///< added to every datagram
-  double jitter_ms = 0;           ///< uniform in [-jitter, +jitter] on top of latency; total never below 0
-  double loss = 0;                ///< probability that a datagram is dropped
-  double duplicate = 0;           ///< probability that a datagram is sent twice (both copies at once)
-  double reorder = 0;             ///< probability that a datagram is held back by reorder_delay_ms
-  double reorder_delay_ms = 20;   ///< extra delay of a reordered datagram
+  double latency_ms = 0;         ///< added to every datagram
+  double jitter_ms = 0;          ///< uniform in [-jitter, +jitter] on top of latency; total never below 0
+  double loss = 0;               ///< probability that a datagram is dropped
+  double duplicate = 0;          ///< probability that a datagram is sent twice (both copies at once)
+  double reorder = 0;            ///< probability that a datagram is held back by reorder_delay_ms
+  double reorder_delay_ms = 20;  ///< extra delay of a reordered datagram
   std::uint64_t seed = 1;
 
   /// Why these faults are invalid (probabilities outside [0, 1], negative or huge delays),
@@ -66,15 +65,15 @@ class FaultModel {
 
 /// Counts of one direction.
 struct FlowStats {
-  std::uint64_t in = 0;          ///< datagrams received
-  std::uint64_t out = 0;         ///< datagrams sent on (duplicates included)
+  std::uint64_t in = 0;   ///< datagrams received
+  std::uint64_t out = 0;  ///< datagrams sent on (duplicates included)
   std::uint64_t dropped = 0;
   std::uint64_t duplicated = 0;
   std::uint64_t reordered = 0;
-  std::uint64_t failed = 0;      ///< could not be sent (socket error, client forgotten)
-  std::uint64_t blacked_out = 0; ///< dropped by a blackout (arriving or due during one)
-  std::uint64_t queued = 0;      ///< still waiting for their time
-  double delay_sum_ms = 0;       ///< measured time from arrival to sending, summed over `out`
+  std::uint64_t failed = 0;       ///< could not be sent (socket error, client forgotten)
+  std::uint64_t blacked_out = 0;  ///< dropped by a blackout (arriving or due during one)
+  std::uint64_t queued = 0;       ///< still waiting for their time
+  double delay_sum_ms = 0;        ///< measured time from arrival to sending, summed over `out`
 
   /// Mean measured added delay of the datagrams sent, ms.
   double meanDelayMs() const { return out ? delay_sum_ms / double(out) : 0.0; }
@@ -158,7 +157,7 @@ class Conditioner {
   std::uint16_t port_ = 0;
   sockaddr_in target_{};
   std::map<std::uint64_t, Client> clients_;  // by (IPv4 << 16 | port)
-  std::vector<Pending> queue_;  // a min-heap on (due, order)
+  std::vector<Pending> queue_;               // a min-heap on (due, order)
   std::uint64_t next_order_ = 0;
   Clock::time_point last_sweep_;
   ProxyStats stats_;

@@ -1,21 +1,19 @@
 // kumite-netcond: a UDP proxy that adds seeded latency, jitter, loss, duplication and
 // reordering between two programs, for testing network play on one machine.
 
-#include <sys/signalfd.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <sys/signalfd.h>
+#include <unistd.h>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "../../src/app/cli.h"
 #include "conditioner.h"
@@ -42,31 +40,31 @@ std::uint64_t parseUnsigned(const std::string& text, const char* option, std::ui
 
 po::options_description options() {
   po::options_description o("kumite-netcond options");
-  o.add_options()
-      ("help,h", "show this help")
-      ("listen", po::value<std::string>()->value_name("PORT")->required(), "UDP port clients send to (0: any free port, printed)")
-      ("forward", po::value<std::string>()->value_name("HOST[:PORT]")->required(), "where datagrams go (default port 7777)")
-      ("bind", po::value<std::string>()->value_name("ADDR")->default_value("127.0.0.1"), "local address to listen on")
-      ("latency", po::value<double>()->value_name("MS")->default_value(0), "delay added to every datagram, ms")
-      ("jitter", po::value<double>()->value_name("MS")->default_value(0), "uniform ±MS on top of the latency")
-      ("loss", po::value<double>()->value_name("P")->default_value(0), "probability a datagram is dropped")
-      ("duplicate", po::value<double>()->value_name("P")->default_value(0), "probability a datagram is sent twice")
-      ("reorder", po::value<double>()->value_name("P")->default_value(0), "probability a datagram is held back (reordered)")
-      ("reorder-delay", po::value<double>()->value_name("MS")->default_value(20), "how long a reordered datagram is held back")
-      ("seed", po::value<std::string>()->value_name("S")->default_value("1"), "seed of the fault decisions")
-      ("duration", po::value<double>()->value_name("S"), "stop after S seconds (default: until SIGINT/SIGTERM)")
-      ("blackout-at", po::value<double>()->value_name("S"), "a blackout starts S seconds after the start: every datagram dropped, both ways")
-      ("blackout-for", po::value<double>()->value_name("T"),
-       "a blackout lasts T seconds (needed with --blackout-at; on SIGUSR1 without it: until SIGUSR2)")
-      ("json", po::value<std::string>()->value_name("FILE"), "also write the summary as JSON to FILE");
+  o.add_options()("help,h", "show this help")("listen", po::value<std::string>()->value_name("PORT")->required(),
+                                              "UDP port clients send to (0: any free port, printed)")(
+      "forward", po::value<std::string>()->value_name("HOST[:PORT]")->required(), "where datagrams go (default port 7777)")(
+      "bind", po::value<std::string>()->value_name("ADDR")->default_value("127.0.0.1"), "local address to listen on")(
+      "latency", po::value<double>()->value_name("MS")->default_value(0), "delay added to every datagram, ms")(
+      "jitter", po::value<double>()->value_name("MS")->default_value(0), "uniform ±MS on top of the latency")(
+      "loss", po::value<double>()->value_name("P")->default_value(0), "probability a datagram is dropped")(
+      "duplicate", po::value<double>()->value_name("P")->default_value(0), "probability a datagram is sent twice")(
+      "reorder", po::value<double>()->value_name("P")->default_value(0), "probability a datagram is held back (reordered)")(
+      "reorder-delay", po::value<double>()->value_name("MS")->default_value(20), "how long a reordered datagram is held back")(
+      "seed", po::value<std::string>()->value_name("S")->default_value("1"), "seed of the fault decisions")(
+      "duration", po::value<double>()->value_name("S"), "stop after S seconds (default: until SIGINT/SIGTERM)")(
+      "blackout-at", po::value<double>()->value_name("S"),
+      "a blackout starts S seconds after the start: every datagram dropped, both ways")(
+      "blackout-for", po::value<double>()->value_name("T"),
+      "a blackout lasts T seconds (needed with --blackout-at; on SIGUSR1 without it: until SIGUSR2)")(
+      "json", po::value<std::string>()->value_name("FILE"), "also write the summary as JSON to FILE");
   return o;
 }
 
 std::string flowLine(const char* name, const FlowStats& f) {
   std::ostringstream s;
   s << "  " << name << ": in " << f.in << " out " << f.out << " dropped " << f.dropped << " duplicated " << f.duplicated
-    << " reordered " << f.reordered << " blacked out " << f.blacked_out << " failed " << f.failed << " queued " << f.queued << " mean delay " << f.meanDelayMs()
-    << " ms\n";
+    << " reordered " << f.reordered << " blacked out " << f.blacked_out << " failed " << f.failed << " queued " << f.queued
+    << " mean delay " << f.meanDelayMs() << " ms\n";
   return s.str();
 }
 
@@ -216,9 +214,10 @@ int run(const std::vector<std::string>& args) {
 
   const ProxyStats st = proxy.stats();
   const double seconds = elapsed();
-  std::printf("kumite-netcond: %.1f s, %llu clients, %d blackouts\n", seconds, static_cast<unsigned long long>(st.clients), blackouts);
-  std::cout << flowLine("to server", st.to_server) << flowLine("to client", st.to_client)
-            << "  mean added delay " << st.meanDelayMs() << " ms\n";
+  std::printf("kumite-netcond: %.1f s, %llu clients, %d blackouts\n", seconds, static_cast<unsigned long long>(st.clients),
+              blackouts);
+  std::cout << flowLine("to server", st.to_server) << flowLine("to client", st.to_client) << "  mean added delay "
+            << st.meanDelayMs() << " ms\n";
   if (vm.count("json"))
     kumite::app::writeJson(vm["json"].as<std::string>(), summaryJson(c, forward_text, st, proxy.port(), seconds, blackouts));
   return 0;

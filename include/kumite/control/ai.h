@@ -25,9 +25,10 @@ std::uint64_t aiSeed(std::uint64_t match_seed, int fighter);
 
 /// What the AI made of an opponent's fist on the screen it reacts to.
 struct SeenThreat {
-  bool incoming = false;             ///< the fist is closing fast on one of its targets
+  bool incoming = false;               ///< the fist is closing fast on one of its targets
   HitTarget target = HitTarget::None;  ///< the one it closes on
-  Eigen::Vector3d fist = Eigen::Vector3d::Zero();  ///< where the fist must be now (seen position carried forward by its seen velocity)
+  Eigen::Vector3d fist =
+      Eigen::Vector3d::Zero();  ///< where the fist must be now (seen position carried forward by its seen velocity)
 };
 
 /// Reads fighter `me`'s danger from opponent hand `hand` on `seen` (the opponent as the AI
@@ -63,7 +64,7 @@ class AiCommander {
   TaskLifecycle lifecycle_;
   std::deque<Screen> history_;  // the last reaction_frames + 1 screens, oldest first
   std::uint32_t next_punch_frame_ = 0;
-  bool stepping_in_ = false;   // attacking: closing to strike_gap
+  bool stepping_in_ = false;                               // attacking: closing to strike_gap
   std::array<std::int64_t, 2> last_incoming_{-100, -100};  // per opponent hand: last seen frame its fist was incoming
   std::array<bool, 2> blocking_{};                         // per opponent hand: blocking its current punch
   int next_hand_ = 1;

@@ -34,16 +34,16 @@ namespace kumite {
 struct CmaesConstants {
   int n = 0;
   int lambda = 0;
-  int mu = 0;                ///< floor(λ/2) parents
-  Eigen::VectorXd weights;   ///< μ weights ∝ ln((λ+1)/2) − ln i, summing to 1, decreasing
-  double mu_eff = 0;         ///< (Σw)² / Σw²
-  double c_sigma = 0;        ///< (μ_eff+2)/(n+μ_eff+5)
-  double d_sigma = 0;        ///< 1 + 2·max(0, sqrt((μ_eff−1)/(n+1)) − 1) + c_σ
-  double c_c = 0;            ///< (4+μ_eff/n)/(n+4+2μ_eff/n)
-  double c_1 = 0;            ///< 2/((n+1.3)²+μ_eff)
-  double c_mu = 0;           ///< min(1−c_1, 2(μ_eff−2+1/μ_eff)/((n+2)²+μ_eff))
-  double chi_n = 0;          ///< E‖N(0,I)‖ ≈ sqrt(n)(1 − 1/(4n) + 1/(21n²))
-  double injected_limit = 0; ///< sqrt(n) + 2n/(n+2): the Mahalanobis clip of injected points
+  int mu = 0;                 ///< floor(λ/2) parents
+  Eigen::VectorXd weights;    ///< μ weights ∝ ln((λ+1)/2) − ln i, summing to 1, decreasing
+  double mu_eff = 0;          ///< (Σw)² / Σw²
+  double c_sigma = 0;         ///< (μ_eff+2)/(n+μ_eff+5)
+  double d_sigma = 0;         ///< 1 + 2·max(0, sqrt((μ_eff−1)/(n+1)) − 1) + c_σ
+  double c_c = 0;             ///< (4+μ_eff/n)/(n+4+2μ_eff/n)
+  double c_1 = 0;             ///< 2/((n+1.3)²+μ_eff)
+  double c_mu = 0;            ///< min(1−c_1, 2(μ_eff−2+1/μ_eff)/((n+2)²+μ_eff))
+  double chi_n = 0;           ///< E‖N(0,I)‖ ≈ sqrt(n)(1 − 1/(4n) + 1/(21n²))
+  double injected_limit = 0;  ///< sqrt(n) + 2n/(n+2): the Mahalanobis clip of injected points
 };
 
 /// The default population size 4 + floor(3 ln n).
@@ -55,10 +55,10 @@ CmaesConstants cmaesConstants(int n, int lambda);
 
 /// How to build a Cmaes (Box2D-style def struct: every field has a default).
 struct CmaesParams {
-  int lambda = 0;                ///< population size; 0 means defaultPopulationSize(n)
-  std::optional<double> c_1;     ///< overrides the rank-one learning rate
-  std::optional<double> c_mu;    ///< overrides the rank-μ learning rate
-  std::optional<double> c_c;     ///< overrides the cumulation constant of p_c
+  int lambda = 0;              ///< population size; 0 means defaultPopulationSize(n)
+  std::optional<double> c_1;   ///< overrides the rank-one learning rate
+  std::optional<double> c_mu;  ///< overrides the rank-μ learning rate
+  std::optional<double> c_c;   ///< overrides the cumulation constant of p_c
   /// Learn only the diagonal of C (sep-CMA, Ros & Hansen 2008): O(n) per sample, and, unless
   /// overridden, c_1 and c_μ are multiplied by (n+2)/3 as sep-CMA prescribes (c_μ then capped
   /// at 1 − c_1).
@@ -166,9 +166,9 @@ class Cmaes {
   CmaesParams params_;
   CmaesConstants constants_;
   CmaesState state_;
-  Eigen::MatrixXd b_;         // eigenvectors of C
-  Eigen::VectorXd d_;         // sqrt of eigenvalues
-  Eigen::MatrixXd sqrt_c_;    // C^{1/2} = B·D·Bᵀ
+  Eigen::MatrixXd b_;           // eigenvectors of C
+  Eigen::VectorXd d_;           // sqrt of eigenvalues
+  Eigen::MatrixXd sqrt_c_;      // C^{1/2} = B·D·Bᵀ
   Eigen::MatrixXd inv_sqrt_c_;  // C^{-1/2} = B·D^{-1}·Bᵀ
 };
 

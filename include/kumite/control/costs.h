@@ -25,7 +25,8 @@ struct CostModel {
 struct StateCost {
   double pose = 0;   ///< Σ_b (angle(q_b, q_b^guard) / σ_Pose)², skipping the bones of an arm with a task
   double move = 0;   ///< Σ_h (‖p_h − p_h^desired‖ / σ_Move)² over hands with a Move task
-  double punch = 0;  ///< the paper's three-part punch term over hands with a Punch task (a curved punch: aimed along its path, its hit counted once the fist came along it)
+  double punch = 0;  ///< the paper's three-part punch term over hands with a Punch task (a curved punch: aimed along its path,
+                     ///< its hit counted once the fist came along it)
   double path = 0;   ///< Σ_h (d(p_h, path_h) / σ_Path)² over hands with a curved Punch not landed yet (ours)
   /// The sum of the terms.
   double total() const { return pose + move + punch + path; }

@@ -35,7 +35,7 @@ namespace kumite {
 
 /// Limits on a plan's knot intervals.
 struct PlanTiming {
-  double dt = 1.0 / 30;          ///< frame time, s
+  double dt = 1.0 / 30;            ///< frame time, s
   double min_interval = 1.0 / 30;  ///< smallest d_k, s
   double max_interval = 0.6;       ///< largest d_k, s
 };

@@ -26,13 +26,13 @@ struct PlanBudget {
 
 /// What a planning frame produced.
 struct PlanResult {
-  Action action;            ///< the best plan's first action
-  double cost = 0;          ///< the best plan's mean state cost
-  int generations = 0;      ///< generations completed
-  int rollouts = 0;         ///< candidates simulated
-  int exploded = 0;         ///< candidates that exploded (worst fitness)
-  double ms = 0;            ///< wall time
-  double physics_ms = 0;    ///< summed over workers: time inside World::step
+  Action action;          ///< the best plan's first action
+  double cost = 0;        ///< the best plan's mean state cost
+  int generations = 0;    ///< generations completed
+  int rollouts = 0;       ///< candidates simulated
+  int exploded = 0;       ///< candidates that exploded (worst fitness)
+  double ms = 0;          ///< wall time
+  double physics_ms = 0;  ///< summed over workers: time inside World::step
 };
 
 /// Rolling-horizon CMA-ES controller of one fighter.

@@ -16,13 +16,13 @@ namespace kumite {
 /// One fighter as drawn: every bone's joint pivot, centre and velocity, and the points a
 /// player aims at or watches (hands, head, top of the chest).
 struct SeenFighter {
-  std::vector<Eigen::Vector3d> pivot;     ///< per bone: joint pivot, world
-  std::vector<Eigen::Vector3d> center;    ///< per bone: centre of mass, world
-  std::vector<Eigen::Vector3d> velocity;  ///< per bone: linear velocity of the centre, world
-  std::array<Eigen::Vector3d, 2> hand;           ///< hand centres, [0] left
-  std::array<Eigen::Vector3d, 2> hand_velocity;  ///< their velocities
-  Eigen::Vector3d head = Eigen::Vector3d::Zero();   ///< head centre (a head punch's point)
-  Eigen::Vector3d chest = Eigen::Vector3d::Zero();  ///< top of the chest capsule (a chest punch's point)
+  std::vector<Eigen::Vector3d> pivot;                  ///< per bone: joint pivot, world
+  std::vector<Eigen::Vector3d> center;                 ///< per bone: centre of mass, world
+  std::vector<Eigen::Vector3d> velocity;               ///< per bone: linear velocity of the centre, world
+  std::array<Eigen::Vector3d, 2> hand;                 ///< hand centres, [0] left
+  std::array<Eigen::Vector3d, 2> hand_velocity;        ///< their velocities
+  Eigen::Vector3d head = Eigen::Vector3d::Zero();      ///< head centre (a head punch's point)
+  Eigen::Vector3d chest = Eigen::Vector3d::Zero();     ///< top of the chest capsule (a chest punch's point)
   std::array<std::int32_t, 2> last_hit_frame{-1, -1};  ///< per hand: frame of its last scoring hit (the HUD shows hits), -1 none
 
   /// The point a punch at `target` aims for (control/costs.h punchPoint, as seen).

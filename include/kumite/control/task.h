@@ -29,7 +29,7 @@ inline constexpr double kMaxPathCoordinate = 30.0;
 /// the rail), so the path moves with the fighter along the rail. Kept on a 1 mm grid: the
 /// planner pursues exactly the path that the wire, the match stream and records carry.
 struct PunchPath {
-  std::uint8_t size = 0;  ///< 0: no path (a straight punch), else kPathPoints
+  std::uint8_t size = 0;                                      ///< 0: no path (a straight punch), else kPathPoints
   std::array<std::array<std::int16_t, 3>, kPathPoints> mm{};  ///< waypoints, millimetres
 
   /// True for a curved punch's path.
@@ -62,7 +62,8 @@ struct Task {
   }
 
   friend bool operator==(const Task& a, const Task& b) {
-    return a.kind == b.kind && a.position == b.position && a.target == b.target && a.start_frame == b.start_frame && a.path == b.path;
+    return a.kind == b.kind && a.position == b.position && a.target == b.target && a.start_frame == b.start_frame &&
+           a.path == b.path;
   }
 };
 

@@ -21,7 +21,8 @@ class FrameObserver {
   virtual void started(const MatchState& state, double game_speed, bool paused) = 0;
   /// A frame was stepped with `actions` ([0] fighter 0's) while the players' tasks were
   /// `tasks`; `after` is the new state.
-  virtual void stepped(const std::array<Action, 2>& actions, const std::array<FighterTasks, 2>& tasks, const MatchState& after) = 0;
+  virtual void stepped(const std::array<Action, 2>& actions, const std::array<FighterTasks, 2>& tasks,
+                       const MatchState& after) = 0;
   /// The game speed or pause changed, in force from `frame` on.
   virtual void control(std::uint32_t frame, double game_speed, bool paused) = 0;
 };

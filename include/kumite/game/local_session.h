@@ -7,7 +7,6 @@
 #include <optional>
 
 #include "kumite/control/sparring.h"
-
 #include "kumite/game/frame_observer.h"
 #include "kumite/game/session.h"
 
@@ -15,16 +14,17 @@ namespace kumite {
 
 /// How a local match is set up.
 struct LocalSessionConfig {
-  int local_fighter = 0;          ///< which fighter the player controls
-  int ai_level = 2;               ///< the AI commander's difficulty, 1 (easiest) to 3
-  int ai_level_second = 0;        ///< with player_is_ai: the other fighter's level (0: ai_level)
-  std::uint64_t seed = 1;         ///< planner and AI seed
-  double start_distance = 0;      ///< m (0: the model's)
-  double game_speed = 0.2;        ///< fraction of real time (the paper's players preferred 0.2x)
-  int threads = 0;                ///< planner worker threads (0: hardware concurrency)
-  bool player_is_ai = false;      ///< the local fighter is also driven by an AI commander (demos, tests)
-  bool wall_clock_cap = true;     ///< cap planning by wall time (live play); off: generations only (reproducible)
-  bool side_by_side = true;       ///< with 2+ threads the two planners plan at once, each on half of them; off: one after the other on all
+  int local_fighter = 0;       ///< which fighter the player controls
+  int ai_level = 2;            ///< the AI commander's difficulty, 1 (easiest) to 3
+  int ai_level_second = 0;     ///< with player_is_ai: the other fighter's level (0: ai_level)
+  std::uint64_t seed = 1;      ///< planner and AI seed
+  double start_distance = 0;   ///< m (0: the model's)
+  double game_speed = 0.2;     ///< fraction of real time (the paper's players preferred 0.2x)
+  int threads = 0;             ///< planner worker threads (0: hardware concurrency)
+  bool player_is_ai = false;   ///< the local fighter is also driven by an AI commander (demos, tests)
+  bool wall_clock_cap = true;  ///< cap planning by wall time (live play); off: generations only (reproducible)
+  bool side_by_side =
+      true;  ///< with 2+ threads the two planners plan at once, each on half of them; off: one after the other on all
   std::optional<SparringOptions> sparring;  ///< practice: the opponent is this sparring partner, not the AI commander
 };
 

@@ -24,39 +24,39 @@ class StreamSink;  // game/stream_sink.h
 
 /// How a peer is set up. The defaults suit a LAN and the internet with a forwarded UDP port.
 struct PeerSessionConfig {
-  bool host = true;                    ///< true: listen for a joiner; false: join `join_address`
-  std::string bind_address = "0.0.0.0";  ///< host: local address to listen on
-  std::uint16_t port = 7777;           ///< host: UDP port to listen on (0: any free one; see listeningPort())
-  std::string join_address;            ///< joiner: the host's name or address
-  std::uint16_t join_port = 7777;      ///< joiner: the host's port
-  std::string name = "player";         ///< shown to the other side (printable UTF-8, at most 32 bytes)
-  int ai_level = 0;                    ///< 1-3: an AI commander gives this fighter's tasks; 0: the player does
-  int generations = 0;                 ///< planner generations per frame (0: the AI level's, else the paper's)
-  int threads = 0;                     ///< planner worker threads (0: hardware concurrency)
-  std::uint64_t seed = 1;              ///< host: the match seed (the joiner takes the host's)
-  double start_distance = 0;           ///< host: m between the fighters (0: the model's)
-  double game_speed = 1.0;             ///< host: fraction of real time, 0.12 to 1.0
-  int input_delay = 0;                 ///< frames, 1-30 fixes it; 0 follows round trip, planning time and speed
-  int hash_interval = 30;              ///< host: frames between hash checks (30 = 1 s of game time)
-  int timeout_ms = 5000;               ///< a silent opponent is lost after this long
-  std::uint32_t stop_frame = 0;        ///< end the match after this frame (0: play until it is over)
-  std::int64_t perturb_frame = -1;     ///< debug: add ε to one joint velocity right after this frame
+  bool host = true;                              ///< true: listen for a joiner; false: join `join_address`
+  std::string bind_address = "0.0.0.0";          ///< host: local address to listen on
+  std::uint16_t port = 7777;                     ///< host: UDP port to listen on (0: any free one; see listeningPort())
+  std::string join_address;                      ///< joiner: the host's name or address
+  std::uint16_t join_port = 7777;                ///< joiner: the host's port
+  std::string name = "player";                   ///< shown to the other side (printable UTF-8, at most 32 bytes)
+  int ai_level = 0;                              ///< 1-3: an AI commander gives this fighter's tasks; 0: the player does
+  int generations = 0;                           ///< planner generations per frame (0: the AI level's, else the paper's)
+  int threads = 0;                               ///< planner worker threads (0: hardware concurrency)
+  std::uint64_t seed = 1;                        ///< host: the match seed (the joiner takes the host's)
+  double start_distance = 0;                     ///< host: m between the fighters (0: the model's)
+  double game_speed = 1.0;                       ///< host: fraction of real time, 0.12 to 1.0
+  int input_delay = 0;                           ///< frames, 1-30 fixes it; 0 follows round trip, planning time and speed
+  int hash_interval = 30;                        ///< host: frames between hash checks (30 = 1 s of game time)
+  int timeout_ms = 5000;                         ///< a silent opponent is lost after this long
+  std::uint32_t stop_frame = 0;                  ///< end the match after this frame (0: play until it is over)
+  std::int64_t perturb_frame = -1;               ///< debug: add ε to one joint velocity right after this frame
   std::vector<FieldPerturbation> perturbations;  ///< debug: add EPS to FIELD right after FRAME, each (--debug-perturb)
-  std::string dump_dir;                ///< on a desync, write the states of the desynced frame here as text (empty: nowhere)
-  bool send_snapshots = true;          ///< host, debug: false leaves every desync uncorrected (kumite-desync --no-snapshots)
-  std::string record_path;             ///< where the match record is saved at the end (empty: nowhere)
-  std::string replay_folder;           ///< a window's replays folder: the record is kept there too (empty: not kept)
+  std::string dump_dir;        ///< on a desync, write the states of the desynced frame here as text (empty: nowhere)
+  bool send_snapshots = true;  ///< host, debug: false leaves every desync uncorrected (kumite-desync --no-snapshots)
+  std::string record_path;     ///< where the match record is saved at the end (empty: nowhere)
+  std::string replay_folder;   ///< a window's replays folder: the record is kept there too (empty: not kept)
   // Reaching a peer behind a home router (net/rendezvous.h); all off unless asked for, as
   // everything here sends packets beyond this machine. `kumite host` turns the first two on.
-  bool port_mapping = false;           ///< host: ask the router to forward `port` (UPnP IGD, then NAT-PMP)
-  std::string stun_server;             ///< "HOST[:PORT]" asked for the public address (empty: none)
-  std::string peer_code;               ///< host: a joiner's match code to punch a hole to; joiner: the host's, punched before connecting
-  int punch_timeout_ms = 120000;       ///< hole punching gives up after this long, with a message
+  bool port_mapping = false;  ///< host: ask the router to forward `port` (UPnP IGD, then NAT-PMP)
+  std::string stun_server;    ///< "HOST[:PORT]" asked for the public address (empty: none)
+  std::string peer_code;      ///< host: a joiner's match code to punch a hole to; joiner: the host's, punched before connecting
+  int punch_timeout_ms = 120000;  ///< hole punching gives up after this long, with a message
   /// Lines that come after the session's last event: the router mapping's removal when the
   /// session is destroyed. Empty: dropped.
   std::function<void(const std::string&)> late_log;
-  double spectator_delay = 2.0;        ///< host: s between a frame being played and spectators seeing it (anti-ghosting)
-  int max_spectators = 32;             ///< host: spectators served at once (0: none); more are refused
+  double spectator_delay = 2.0;  ///< host: s between a frame being played and spectators seeing it (anti-ghosting)
+  int max_spectators = 32;       ///< host: spectators served at once (0: none); more are refused
   /// Host: the delayed match stream (what spectators see, --spectator-delay behind) also goes
   /// here (kumite host --publish); null: nowhere. Must outlive the session.
   StreamSink* delayed_stream = nullptr;
@@ -74,32 +74,32 @@ struct SpectatorServed {
 
 /// Figures of a networked run, for the summary line and --json.
 struct PeerSummary {
-  bool started = false;           ///< the handshake completed
-  bool agreed = false;            ///< both peers confirmed the same final state
-  std::string end;                ///< "match_over", "frame_limit", "quit", "peer_lost", "protocol_error", "refused", ...
-  std::string reason;             ///< what ended it, for a person
+  bool started = false;  ///< the handshake completed
+  bool agreed = false;   ///< both peers confirmed the same final state
+  std::string end;       ///< "match_over", "frame_limit", "quit", "peer_lost", "protocol_error", "refused", ...
+  std::string reason;    ///< what ended it, for a person
   std::string opponent_name;
   std::string opponent_address;
-  double seconds = 0;             ///< wall time from the start of the match to its end
+  double seconds = 0;                         ///< wall time from the start of the match to its end
   std::uint64_t bytes_in = 0, bytes_out = 0;  ///< UDP bytes, ENet headers included
   double bytes_in_per_s = 0, bytes_out_per_s = 0;
   double rtt_mean_ms = 0, rtt_min_ms = 0, rtt_max_ms = 0, rtt_last_ms = 0;
   int rtt_samples = 0;
   int input_delay_initial = 0, input_delay_final = 0, input_delay_min = 0, input_delay_max = 0;
-  int stalls = 0;                 ///< waits for the opponent's action (counted once per wait)
-  double stall_ms = 0;            ///< wall time spent in them
+  int stalls = 0;       ///< waits for the opponent's action (counted once per wait)
+  double stall_ms = 0;  ///< wall time spent in them
   int desyncs_detected = 0, desyncs_corrected = 0;
   int snapshots_sent = 0, snapshots_received = 0;
   double correction_ms_mean = 0, correction_ms_max = 0;  ///< detection to repair (host: to the matching hash)
   double correction_frames_mean = 0;                     ///< frames from the desynced frame to the repair
-  int plans = 0, skips = 0;       ///< frames planned, frames sent as the shifted previous plan
+  int plans = 0, skips = 0;                              ///< frames planned, frames sent as the shifted previous plan
   double plan_ms_mean = 0;
-  std::vector<std::string> desync_log;  ///< one line per desync: frame, fields that differed and by how much
-  int spectators_served = 0;      ///< host: spectators welcomed
-  int spectators_most = 0;        ///< host: most at once
-  int spectators_dropped = 0;     ///< host: dropped for falling behind
-  int spectator_ignored = 0;      ///< host: messages spectators sent that they may not send
-  int spectator_resyncs = 0;      ///< host: snapshots sent to spectators that reported drift
+  std::vector<std::string> desync_log;      ///< one line per desync: frame, fields that differed and by how much
+  int spectators_served = 0;                ///< host: spectators welcomed
+  int spectators_most = 0;                  ///< host: most at once
+  int spectators_dropped = 0;               ///< host: dropped for falling behind
+  int spectator_ignored = 0;                ///< host: messages spectators sent that they may not send
+  int spectator_resyncs = 0;                ///< host: snapshots sent to spectators that reported drift
   std::vector<SpectatorServed> spectators;  ///< host: every spectator, with its figures
 };
 

@@ -18,10 +18,10 @@ class StreamSink;  // game/stream_sink.h
 
 /// Where and how a Redis spectator watches.
 struct RedisSpectatorConfig {
-  std::string url;             ///< redis://HOST[:PORT]/MATCH
-  bool from_start = false;     ///< frame 0 instead of the latest snapshot
-  int stall_ms = 3000;         ///< nothing new for this long: "stalled"
-  int timeout_ms = 30000;      ///< nothing usable for this long: give up (0: never)
+  std::string url;          ///< redis://HOST[:PORT]/MATCH
+  bool from_start = false;  ///< frame 0 instead of the latest snapshot
+  int stall_ms = 3000;      ///< nothing new for this long: "stalled"
+  int timeout_ms = 30000;   ///< nothing usable for this long: give up (0: never)
   /// Every stream entry read also goes here, in order (--record, --publish: re-publishing
   /// what this spectator watches); null: nowhere. Must outlive the session.
   StreamSink* copy = nullptr;
@@ -29,10 +29,10 @@ struct RedisSpectatorConfig {
 
 /// Figures of a Redis spectator's run, for the summary and --json.
 struct RedisSpectatorSummary {
-  bool started = false;     ///< the stream's header and a start state arrived
-  bool complete = false;    ///< the match's end was received and reached
-  bool agreed = false;      ///< the players agreed on the final state (from the stream's end)
-  std::string end;          ///< the players' end ("match_over", ...), or "stream_lost", "refused", "quit"
+  bool started = false;   ///< the stream's header and a start state arrived
+  bool complete = false;  ///< the match's end was received and reached
+  bool agreed = false;    ///< the players agreed on the final state (from the stream's end)
+  std::string end;        ///< the players' end ("match_over", ...), or "stream_lost", "refused", "quit"
   std::string reason;
   std::array<std::string, 2> names;
   std::uint32_t first_frame = 0;  ///< the frame watching started at
@@ -41,8 +41,8 @@ struct RedisSpectatorSummary {
   std::uint64_t refused = 0;      ///< entries that did not decode
   int hashes_checked = 0;
   int desyncs = 0;
-  int stalls = 0;                 ///< times the stream stalled
-  int outages = 0;                ///< times Redis went away
+  int stalls = 0;   ///< times the stream stalled
+  int outages = 0;  ///< times Redis went away
 };
 
 /// One spectator of a match published to Redis.

@@ -17,9 +17,9 @@ class ReplayPlayer;
 
 /// How a replay starts.
 struct ReplaySessionConfig {
-  double speed = 1.0;        ///< playback speed, fraction of real time (0.12 to 4)
+  double speed = 1.0;  ///< playback speed, fraction of real time (0.12 to 4)
   bool paused = false;
-  int viewpoint = -1;        ///< the fighter whose side the window shows (-1: the recorder's, else 0)
+  int viewpoint = -1;             ///< the fighter whose side the window shows (-1: the recorder's, else 0)
   std::int64_t start_frame = -1;  ///< the frame to start at (-1: the record's first)
 };
 

@@ -21,9 +21,9 @@ struct SessionEvent {
   /// The kind of event.
   enum class Kind { Hit, MatchOver, DesyncDetected, DesyncCorrected, PeerLost, Message };
   Kind kind = Kind::Message;
-  Hit hit;               ///< Kind::Hit
+  Hit hit;  ///< Kind::Hit
   std::uint32_t frame = 0;
-  std::string text;      ///< human-readable detail (reason, fields that differed, ...)
+  std::string text;  ///< human-readable detail (reason, fields that differed, ...)
 
   /// The event of a scoring hit, at the hit's frame.
   static SessionEvent ofHit(const Hit& h) {
@@ -45,17 +45,17 @@ struct PlannerStats {
 
 /// Network and timing status (network fields stay 0 for local play).
 struct SessionStatus {
-  bool waiting = false;        ///< waiting for the opponent's action
-  int stalls = 0;              ///< frames that had to wait
+  bool waiting = false;  ///< waiting for the opponent's action
+  int stalls = 0;        ///< frames that had to wait
   double rtt_ms = 0;
-  int input_delay = 0;         ///< frames
+  int input_delay = 0;  ///< frames
   double bytes_in_per_s = 0;
   double bytes_out_per_s = 0;
   int desyncs = 0;
   PlannerStats planner;
-  int spectators = 0;           ///< how many watch this match (network play)
-  bool spectating = false;      ///< this program only watches
-  double behind_live_s = 0;     ///< spectating: how far behind live the shown frame is, s
+  int spectators = 0;                ///< how many watch this match (network play)
+  bool spectating = false;           ///< this program only watches
+  double behind_live_s = 0;          ///< spectating: how far behind live the shown frame is, s
   std::array<std::string, 2> names;  ///< spectating or replaying: both players' names, fighter 0 first
   /// Spectating a Redis stream: its address; behind_live_s then counts from the stream's newest
   /// entry (the host's own delay is not in the stream). Empty: watching the host itself.

@@ -20,10 +20,10 @@ class StreamSink;  // game/stream_sink.h
 
 /// How a spectator connects.
 struct SpectatorSessionConfig {
-  std::string host_address;       ///< the host's name or address
+  std::string host_address;  ///< the host's name or address
   std::uint16_t host_port = 7777;
-  std::string name = "spectator"; ///< shown in the host's log (printable UTF-8, at most 32 bytes)
-  int timeout_ms = 5000;          ///< a silent host is lost after this long
+  std::string name = "spectator";  ///< shown in the host's log (printable UTF-8, at most 32 bytes)
+  int timeout_ms = 5000;           ///< a silent host is lost after this long
   /// Every stream entry received also goes here, in order (--record, --publish: re-publishing
   /// what this spectator watches); null: nowhere. Must outlive the session.
   StreamSink* copy = nullptr;
@@ -31,19 +31,19 @@ struct SpectatorSessionConfig {
 
 /// Figures of a spectator's run, for the summary line and --json.
 struct SpectatorSummary {
-  bool started = false;            ///< the host welcomed this spectator
-  bool complete = false;           ///< the match's end was received and reached
-  bool agreed = false;             ///< the players agreed on the final state (from the stream's end)
-  std::string end;                 ///< "match_over", "frame_limit", ... as the players' (or "host_lost", "refused", ...)
+  bool started = false;   ///< the host welcomed this spectator
+  bool complete = false;  ///< the match's end was received and reached
+  bool agreed = false;    ///< the players agreed on the final state (from the stream's end)
+  std::string end;        ///< "match_over", "frame_limit", ... as the players' (or "host_lost", "refused", ...)
   std::string reason;
   std::array<std::string, 2> names;
-  double seconds = 0;              ///< from the welcome to the end
+  double seconds = 0;                         ///< from the welcome to the end
   std::uint64_t bytes_in = 0, bytes_out = 0;  ///< UDP bytes, ENet headers included
   double bytes_in_per_s = 0, bytes_out_per_s = 0;
-  std::uint32_t first_frame = 0;   ///< the frame this spectator started watching at
-  int hashes_checked = 0;          ///< host hashes compared with this spectator's state
-  int desyncs = 0;                 ///< of them, the ones that differed
-  int snapshots = 0;               ///< snapshots received (the first and the repairs)
+  std::uint32_t first_frame = 0;               ///< the frame this spectator started watching at
+  int hashes_checked = 0;                      ///< host hashes compared with this spectator's state
+  int desyncs = 0;                             ///< of them, the ones that differed
+  int snapshots = 0;                           ///< snapshots received (the first and the repairs)
   double behind_s_mean = 0, behind_s_max = 0;  ///< how far behind live the shown frame was
 };
 

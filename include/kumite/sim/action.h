@@ -18,7 +18,7 @@ struct Action {
   static constexpr int kRailScale = 1000;
 
   std::array<std::int16_t, kActuatedDof> target{};  ///< joint targets, units of kTargetQuantum rad
-  std::int16_t rail = 0;  ///< rail velocity command, units of speed_max / kRailScale
+  std::int16_t rail = 0;                            ///< rail velocity command, units of speed_max / kRailScale
 
   /// Quantizes targets (rad) and a rail command in [-1, 1] (fraction of the speed limit);
   /// values outside the representable range are clamped, NaN becomes 0.

@@ -19,7 +19,8 @@ class ByteWriter {
   /// Appends one unsigned integer of N bytes.
   template <typename T>
   void uint(T v) {
-    for (std::size_t i = 0; i < sizeof(T); ++i) out_.push_back(static_cast<std::uint8_t>(static_cast<std::uint64_t>(v) >> (8 * i)));
+    for (std::size_t i = 0; i < sizeof(T); ++i)
+      out_.push_back(static_cast<std::uint8_t>(static_cast<std::uint64_t>(v) >> (8 * i)));
   }
   /// Appends a uint8.
   void u8(std::uint8_t v) { uint(v); }

@@ -12,7 +12,8 @@ struct Capsule {
 };
 
 /// Shortest distance between segments p1–q1 and p2–q2.
-double segmentDistance(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1, const Eigen::Vector3d& p2, const Eigen::Vector3d& q2);
+double segmentDistance(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1, const Eigen::Vector3d& p2,
+                       const Eigen::Vector3d& q2);
 
 /// Surface-to-surface distance of two capsules (negative when they overlap).
 double capsuleDistance(const Capsule& x, const Capsule& y);

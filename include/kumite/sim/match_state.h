@@ -24,7 +24,7 @@ const char* resultName(MatchResult r);
 
 /// Hit bookkeeping of one hand.
 struct HandState {
-  bool touching = false;        ///< touching the opponent's head or chest; must separate before scoring again
+  bool touching = false;             ///< touching the opponent's head or chest; must separate before scoring again
   std::int32_t last_hit_frame = -1;  ///< frame of this hand's last scoring hit, -1 if none
   std::uint8_t last_hit_points = 0;  ///< points of that hit
   HitTarget last_hit_target = HitTarget::None;
@@ -34,12 +34,12 @@ struct HandState {
 
 /// One fighter's part of the state.
 struct FighterState {
-  double rail_pos = 0;  ///< m along the rail, positive towards the opponent
-  double rail_vel = 0;  ///< m/s
-  std::vector<double> joint_pos;  ///< Model::jointCoordCount() values: quaternion (x,y,z,w) per ball, angle per hinge
-  std::vector<double> joint_vel;  ///< kActuatedDof values: ball angular velocity in the child frame, hinge rate
-  Action action;                  ///< the action applied in the last frame (actuator targets)
-  std::array<HandState, 2> hands; ///< [0] left, [1] right
+  double rail_pos = 0;             ///< m along the rail, positive towards the opponent
+  double rail_vel = 0;             ///< m/s
+  std::vector<double> joint_pos;   ///< Model::jointCoordCount() values: quaternion (x,y,z,w) per ball, angle per hinge
+  std::vector<double> joint_vel;   ///< kActuatedDof values: ball angular velocity in the child frame, hinge rate
+  Action action;                   ///< the action applied in the last frame (actuator targets)
+  std::array<HandState, 2> hands;  ///< [0] left, [1] right
   /// Per arm ([0] left, [1] right): the first frame at which the arm has its full torque
   /// again after a hard hit on it (arm_hits.h); frames before it are stepped weakened. 0: never hit.
   std::array<std::int32_t, 2> arm_weak_until{0, 0};

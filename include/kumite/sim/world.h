@@ -18,10 +18,10 @@ namespace kumite {
 
 /// A scoring hit that happened during a frame.
 struct Hit {
-  int fighter = 0;      ///< who scored (0 or 1)
-  int hand = 0;         ///< 0 left, 1 right
+  int fighter = 0;  ///< who scored (0 or 1)
+  int hand = 0;     ///< 0 left, 1 right
   HitTarget target = HitTarget::None;
-  double speed = 0;     ///< closing speed at impact, m/s
+  double speed = 0;  ///< closing speed at impact, m/s
   int points = 0;
   std::uint32_t frame = 0;  ///< the frame stepped
 };
