@@ -428,11 +428,13 @@ struct World::Impl {
     for (std::size_t i = 0; i < arm_bones.size(); ++i) p[i] = linkVelocity(f, arm_bones[i]);
   }
 
-  // After a substep: a hand of one fighter touching an upper arm or forearm of the other,
-  // closing at ArmHitParams::speed_min or faster, weakens that arm (arm_hits.h). No points,
-  // no events: the state's arm_weak_until is the whole effect. `pre` as in scoreContacts.
-  void weakenHitArms(const std::array<std::array<BodyVel, 4>, 2>& pre) {
-    if (model.arm_hit.frames <= 0) return;
+  // Calls visit(f, hand, bone, closing) for every contact point within contact distance
+  // between a hand of fighter f and a bone of the other fighter that struck(bone) accepts;
+  // closing is the speed at which the hand approached that bone at the point, from the
+  // velocities before the substep (hand_vel(f, hand), bone_vel(other, bone)), when the impact
+  // had not yet been resolved by the solver. Scoring hits and arm hits measure it the same way.
+  template <class Struck, class HandVel, class BoneVel, class Visit>
+  void forEachHandContact(Struck struck, HandVel hand_vel, BoneVel bone_vel, Visit visit) {
     const int nm = dispatcher.getNumManifolds();
     for (int m = 0; m < nm; ++m) {
       const btPersistentManifold* man = dispatcher.getManifoldByIndexInternal(m);
@@ -440,38 +442,54 @@ struct World::Impl {
       decode(man->getBody0(), f0, b0);
       decode(man->getBody1(), f1, b1);
       if (f0 == f1) continue;
-      // Orient as (hand of f, arm bone of the other).
+      // Orient as (hand of f, struck bone of the other).
       bool hand_is_0 = true;
-      int f = f0, hb = b0, ab = b1;
-      if (handOf(b0) < 0 || !takesArmHits(model, b1)) {
+      int f = f0, hb = b0, sb = b1;
+      if (handOf(b0) < 0 || !struck(b1)) {
         hand_is_0 = false;
         f = f1;
         hb = b1;
-        ab = b0;
+        sb = b0;
       }
       const int hand = handOf(hb);
-      if (hand < 0 || !takesArmHits(model, ab)) continue;
-      const auto slot = static_cast<std::size_t>(std::find(arm_bones.begin(), arm_bones.end(), ab) - arm_bones.begin());
-      const BodyVel& vh = pre[static_cast<std::size_t>(f)][static_cast<std::size_t>(hand)];
-      const BodyVel& va = arm_pre[static_cast<std::size_t>(1 - f)][slot];
-      double closing = 0;
+      if (hand < 0 || !struck(sb)) continue;
+      const BodyVel& vh = hand_vel(f, hand);
+      const BodyVel& vs = bone_vel(1 - f, sb);
       for (int p = 0; p < man->getNumContacts(); ++p) {
         const btManifoldPoint& pt = man->getContactPoint(p);
         if (pt.getDistance() > model.score.contact_distance) continue;
         const Eigen::Vector3d point = eig(hand_is_0 ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
         const Eigen::Vector3d v_hand = vh.linear + vh.angular.cross(point - vh.com);
-        const Eigen::Vector3d v_arm = va.linear + va.angular.cross(point - va.com);
-        const Eigen::Vector3d towards_arm = hand_is_0 ? -eig(pt.m_normalWorldOnB) : eig(pt.m_normalWorldOnB);
-        closing = std::max(closing, (v_hand - v_arm).dot(towards_arm));
+        const Eigen::Vector3d v_struck = vs.linear + vs.angular.cross(point - vs.com);
+        // m_normalWorldOnB points from body 1 towards body 0.
+        const Eigen::Vector3d towards_struck = hand_is_0 ? -eig(pt.m_normalWorldOnB) : eig(pt.m_normalWorldOnB);
+        visit(f, hand, sb, (v_hand - v_struck).dot(towards_struck));
       }
-      if (hardArmHit(model.arm_hit, closing))
-        weakenArm(model.arm_hit, book.fighters[static_cast<std::size_t>(1 - f)], armOf(model, ab), book.frame);
     }
   }
 
+  // After a substep: a hand of one fighter touching an upper arm or forearm of the other,
+  // closing at ArmHitParams::speed_min or faster, weakens that arm (arm_hits.h). No points,
+  // no events: the state's arm_weak_until is the whole effect. `pre` as in scoreContacts.
+  void weakenHitArms(const std::array<std::array<BodyVel, 4>, 2>& pre) {
+    if (model.arm_hit.frames <= 0) return;
+    // A hit is hard when any of its points closes fast enough; weakening twice in one frame
+    // is the same as once.
+    forEachHandContact(
+        [&](int bone) { return takesArmHits(model, bone); },
+        [&](int f, int hand) -> const BodyVel& { return pre[static_cast<std::size_t>(f)][static_cast<std::size_t>(hand)]; },
+        [&](int f, int bone) -> const BodyVel& {
+          const auto slot = static_cast<std::size_t>(std::find(arm_bones.begin(), arm_bones.end(), bone) - arm_bones.begin());
+          return arm_pre[static_cast<std::size_t>(f)][slot];
+        },
+        [&](int f, int, int bone, double closing) {
+          if (hardArmHit(model.arm_hit, closing))
+            weakenArm(model.arm_hit, book.fighters[static_cast<std::size_t>(1 - f)], armOf(model, bone), book.frame);
+        });
+  }
+
   // After a substep: start and end hand contacts, score hits. `pre` holds each fighter's
-  // hand and target velocities from before the substep, when the impact had not yet been
-  // resolved by the solver.
+  // hand and target velocities from before the substep.
   void scoreContacts(const std::array<std::array<BodyVel, 4>, 2>& pre, FrameEvents& ev) {
     struct Touch {
       bool touching = false;  // some contact point within contact distance
@@ -479,44 +497,20 @@ struct World::Impl {
       HitTarget target = HitTarget::None;
     };
     std::array<std::array<Touch, 2>, 2> touch{};
-    const int nm = dispatcher.getNumManifolds();
-    for (int m = 0; m < nm; ++m) {
-      const btPersistentManifold* man = dispatcher.getManifoldByIndexInternal(m);
-      int f0, b0, f1, b1;
-      decode(man->getBody0(), f0, b0);
-      decode(man->getBody1(), f1, b1);
-      if (f0 == f1) continue;
-      // Orient as (hand of f, target of the other).
-      bool hand_is_0 = true;
-      int f = f0, hb = b0, tb = b1;
-      if (handOf(b0) < 0 || targetOf(b1) == HitTarget::None) {
-        hand_is_0 = false;
-        f = f1;
-        hb = b1;
-        tb = b0;
-      }
-      const int hand = handOf(hb);
-      const HitTarget target = targetOf(tb);
-      if (hand < 0 || target == HitTarget::None) continue;
-      Touch& t = touch[static_cast<std::size_t>(f)][static_cast<std::size_t>(hand)];
-      const BodyVel& vh = pre[static_cast<std::size_t>(f)][static_cast<std::size_t>(hand)];
-      const BodyVel& vt = pre[static_cast<std::size_t>(1 - f)][target == HitTarget::Head ? 2u : 3u];
-      for (int p = 0; p < man->getNumContacts(); ++p) {
-        const btManifoldPoint& pt = man->getContactPoint(p);
-        if (pt.getDistance() > model.score.contact_distance) continue;
-        t.touching = true;
-        const Eigen::Vector3d point = eig(hand_is_0 ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
-        const Eigen::Vector3d v_hand = vh.linear + vh.angular.cross(point - vh.com);
-        const Eigen::Vector3d v_target = vt.linear + vt.angular.cross(point - vt.com);
-        // m_normalWorldOnB points from body 1 towards body 0.
-        const Eigen::Vector3d towards_target = hand_is_0 ? -eig(pt.m_normalWorldOnB) : eig(pt.m_normalWorldOnB);
-        const double closing = (v_hand - v_target).dot(towards_target);
-        if (closing > t.closing || t.target == HitTarget::None) {
-          t.closing = std::max(closing, t.closing);
-          t.target = target;
-        }
-      }
-    }
+    forEachHandContact(
+        [&](int bone) { return targetOf(bone) != HitTarget::None; },
+        [&](int f, int hand) -> const BodyVel& { return pre[static_cast<std::size_t>(f)][static_cast<std::size_t>(hand)]; },
+        [&](int f, int bone) -> const BodyVel& {
+          return pre[static_cast<std::size_t>(f)][targetOf(bone) == HitTarget::Head ? 2u : 3u];
+        },
+        [&](int f, int hand, int bone, double closing) {
+          Touch& t = touch[static_cast<std::size_t>(f)][static_cast<std::size_t>(hand)];
+          t.touching = true;
+          if (closing > t.closing || t.target == HitTarget::None) {
+            t.closing = std::max(closing, t.closing);
+            t.target = targetOf(bone);
+          }
+        });
     for (std::size_t f = 0; f < 2; ++f) {
       FighterState& fs = book.fighters[f];
       for (std::size_t h = 0; h < 2; ++h) {
