@@ -4,6 +4,8 @@
 // The programs' own helpers (progress lines, JSON, files) are in src/app/cli.h.
 
 #include <boost/program_options.hpp>
+#include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -16,6 +18,19 @@ namespace kumite {
 class UsageError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// How a mode ended, for the dispatcher that started it (`kumite`'s main, or its main menu).
+struct ModeEnd {
+  ModeEnd() = default;
+  /// A mode that ended with exit code `exit_code` and asks for nothing more.
+  explicit ModeEnd(int exit_code) : code(exit_code) {}
+
+  int code = 0;  ///< the exit code
+  /// Set when the player chose Menu on a window's match summary: the window's own options
+  /// (--size, --palette, --script, ...), which the main menu opens with.
+  std::optional<std::vector<std::string>> menu;
+  std::uint32_t script_next = 0;  ///< with --script: the script's frame after the window's last one (else 0)
 };
 
 /// Parses `args` against `options` (and positional names), rejecting unknown options and

@@ -24,14 +24,17 @@ struct Command {
   std::string name;
   std::string usage;  ///< what follows "kumite" in the usage lines
   std::string summary;
-  int (*run)(const std::vector<std::string>&);
+  kumite::ModeEnd (*run)(const std::vector<std::string>&);
 };
 
 // A redis:// address watches the stream published there; anything else is the host itself.
-int runSpectateCommand(const std::vector<std::string>& args) {
+kumite::ModeEnd runSpectateCommand(const std::vector<std::string>& args) {
   if (kumite::app::isRedisSpectate(args)) return kumite::app::runRedisSpectate(args);
   return kumite::app::runSpectate(args);
 }
+
+// A replay's window has no match summary, so it never asks for the menu.
+kumite::ModeEnd runReplayCommand(const std::vector<std::string>& args) { return kumite::ModeEnd(kumite::app::runReplay(args)); }
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> kCommands = {
@@ -39,7 +42,7 @@ const std::vector<Command>& commands() {
       {"join", "join HOST[:PORT] [--headless --ai LEVEL]", "internet play: join a host", kumite::app::runPeer},
       {"spectate", "spectate HOST[:PORT] | redis://HOST[:PORT]/MATCH", "watch a hosted match, or one published to Redis",
        runSpectateCommand},
-      {"replay", "replay FILE [--headless]", "play back (or re-simulate) a match record", kumite::app::runReplay},
+      {"replay", "replay FILE [--headless]", "play back (or re-simulate) a match record", runReplayCommand},
   };
   return kCommands;
 }
@@ -83,13 +86,25 @@ const Command& commandNamed(const std::string& word) {
 int fromMenu(const std::vector<std::string>& args);
 #endif
 
-// `menu_started`: the main menu chose this command line (and shows itself again after it).
+// What follows a mode: Menu on the summary of a window started from the command line opens
+// the main menu, as it is after a match the menu started (where the menu loop shows itself
+// again); `menu_started`: the main menu chose this command line.
+int after(const kumite::ModeEnd& end, bool menu_started) {
+#if KUMITE_HAS_CLIENT
+  if (end.menu && !menu_started) return kumite::client::runMenuAfter(end, fromMenu);
+#else
+  (void)menu_started;
+#endif
+  return end.code;
+}
+
 int run(const std::vector<std::string>& args, bool menu_started) {
   if (kumite::wantsVersion(args)) {
     std::cout << kumite::versionLine("kumite") << "\n";
     return 0;
   }
-  if (!args.empty() && !args.front().empty() && args.front()[0] != '-') return commandNamed(args.front()).run(args);
+  if (!args.empty() && !args.front().empty() && args.front()[0] != '-')
+    return after(commandNamed(args.front()).run(args), menu_started);
   bool headless = false, help = false;
   for (const auto& a : args) {
     headless |= a == "--headless";
@@ -101,14 +116,8 @@ int run(const std::vector<std::string>& args, bool menu_started) {
   // No mode named: the main menu, which hands back a mode's command line to run here.
   if (kumite::client::menuFirst(args)) return kumite::client::runMenuLoop(args, fromMenu);
   if (help) std::cout << "\n";
-  const kumite::client::WindowEnd end =
-      kumite::client::runClient(args);  // the main job: a local match against the AI in a window
-  // Menu on the summary of a match started from the command line: the main menu, as it is
-  // after a match the menu started (where the menu loop shows itself again).
-  if (end.menu && !menu_started) return kumite::client::runMenuAfter(args, end, fromMenu);
-  return end.code;
+  return after(kumite::client::runClient(args), menu_started);  // the main job: a local match against the AI
 #else
-  (void)menu_started;
   if (help) return 0;
   throw kumite::app::UsageError("this build has no window: use --headless, or a command with --headless");
 #endif

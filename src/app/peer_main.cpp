@@ -422,7 +422,7 @@ int runHeadlessPeer(const Model& model, const PeerOptions& p, const PeerSessionC
 
 }  // namespace
 
-int runPeer(const std::vector<std::string>& args) {
+ModeEnd runPeer(const std::vector<std::string>& args) {
   const bool host = args.front() == "host";
   const po::options_description opts = commonOptions(host);
   po::variables_map vm;
@@ -442,7 +442,7 @@ int runPeer(const std::vector<std::string>& args) {
                  "Headless peers end with the line: frame=<N> hash=<16 hex digits> score=<a>:<b>\n"
                  "exit codes: 0 match ended in agreement, 2 bad command line, 3 bad data, 4 no display,\n"
                  "            5 handshake failed (refused or unreachable), 6 ended by a fault, 130 interrupted\n";
-    return 0;
+    return ModeEnd(0);
   }
   const Model model = loadModelFrom(vm);
   blockStopSignals();  // before the publisher's thread starts, so it inherits the mask
@@ -455,7 +455,7 @@ int runPeer(const std::vector<std::string>& args) {
         model, StreamOutputsConfig::publishing(vm["publish"].as<std::string>(), "kumite host", p.quiet));
     config.delayed_stream = outputs.get();
   }
-  if (p.headless) return runHeadlessPeer(model, p, config, outputs.get());
+  if (p.headless) return ModeEnd(runHeadlessPeer(model, p, config, outputs.get()));
 #if KUMITE_HAS_CLIENT
   // The window keeps every match in the replays folder (README, "Replays").
   if (const auto folder = replayFolder()) config.replay_folder = folder->string();
@@ -463,10 +463,10 @@ int runPeer(const std::vector<std::string>& args) {
   const sigset_t stop = blockStopSignals();
   std::unique_ptr<PeerSession> session;
   std::unique_ptr<LoggedSession> logged;
-  int code = 0;
+  ModeEnd window;
   bool interrupted = false;
   try {
-    code = client::runSessionWindow(
+    window = client::runSessionWindow(
         p.window_args,
         [&]() -> Session& {
           session = std::make_unique<PeerSession>(model, config);
@@ -481,9 +481,9 @@ int runPeer(const std::vector<std::string>& args) {
         [&] { return p.config.stop_frame > 0 && session->finished(); }, p.config.record_path);
   } catch (const Interrupted&) {
     interrupted = true;
-    code = 130;
+    window = ModeEnd(130);
   }
-  if (!session) return code;
+  if (!session) return window;
   session->quit(interrupted ? "interrupted" : "the player closed the window");
   while (!session->finished()) {
     session->update(0);
@@ -496,7 +496,8 @@ int runPeer(const std::vector<std::string>& args) {
   if (!s.started) codeHint(p, s);
   if (s.started) std::cout << summaryText(s);
   if (!p.json.empty() && s.started) writeJson(p.json, summaryJson(s, p, session->current(), model));
-  return code != 0 || s.started ? code : exitCode(s);
+  if (window.code == 0 && !s.started) window.code = exitCode(s);
+  return window;
 #else
   throw UsageError("this build has no window: use --headless --ai LEVEL");
 #endif

@@ -130,7 +130,7 @@ bool isRedisSpectate(const std::vector<std::string>& args) {
   return false;
 }
 
-int runRedisSpectate(const std::vector<std::string>& args) {
+ModeEnd runRedisSpectate(const std::vector<std::string>& args) {
   po::options_description opts = redisSpectateOptions();
   po::options_description all = opts;
   all.add_options()("address", po::value<std::string>(), "redis://HOST[:PORT]/MATCH");
@@ -148,7 +148,7 @@ int runRedisSpectate(const std::vector<std::string>& args) {
                  "Headless spectators end with the players' line: frame=<N> hash=<16 hex digits> score=<a>:<b>\n"
                  "exit codes: 0 watched to the end (or to --frames), 2 bad command line, 3 bad data, 4 no display,\n"
                  "            5 not a match stream or nothing came, 6 the stream was lost before the end, 130 interrupted\n";
-    return 0;
+    return ModeEnd(0);
   }
   RedisSpectateOptions p;
   if (!vm.count("address")) throw UsageError("kumite spectate needs a stream: kumite spectate redis://HOST[:PORT]/MATCH");
@@ -190,16 +190,16 @@ int runRedisSpectate(const std::vector<std::string>& args) {
   // Declared before the session, which feeds it, so it outlives it.
   const std::unique_ptr<StreamOutputs> outputs = streamOutputsFrom(vm, model, "kumite spectate", p.quiet, !p.headless);
   p.config.copy = outputs.get();
-  if (p.headless) return runHeadless(model, p, outputs.get());
+  if (p.headless) return ModeEnd(runHeadless(model, p, outputs.get()));
 #if KUMITE_HAS_CLIENT
   const auto w = watchInWindow<RedisSpectatorSession>(p.window_args, model, p.config, p.stop_frame, outputs.get(), "the stream");
-  if (!w.session) return w.code;
+  if (!w.session) return w.end;
   const RedisSpectatorSummary s = w.session->summary();
   if (s.started) std::cout << summaryText(s, p.config.url);
   if (!p.json.empty() && s.started) writeJson(p.json, summaryJson(s, w.session->current(), model, p.config.url));
-  if (w.code != 0) return w.code;
-  if (!s.started) return 5;
-  return s.complete || w.stopped || s.end == "quit" ? 0 : 6;
+  ModeEnd end = w.end;
+  if (end.code == 0) end.code = !s.started ? 5 : s.complete || w.stopped || s.end == "quit" ? 0 : 6;
+  return end;
 #else
   throw UsageError("this build has no window: use --headless");
 #endif

@@ -179,7 +179,7 @@ int runHeadlessSpectator(const Model& model, const SpectateOptions& p, StreamOut
 
 }  // namespace
 
-int runSpectate(const std::vector<std::string>& args) {
+ModeEnd runSpectate(const std::vector<std::string>& args) {
   const po::options_description opts = spectateOptions();
   po::variables_map vm;
   SpectateOptions p = parseSpectate(args, opts, vm);
@@ -192,21 +192,23 @@ int runSpectate(const std::vector<std::string>& args) {
                  "The host decides how far behind live spectators watch (kumite host --spectator-delay).\n"
                  "exit codes: 0 watched to the end (or to --frames), 2 bad command line, 3 bad data, 4 no display,\n"
                  "            5 refused or unreachable, 6 the host went away before the end, 130 interrupted\n";
-    return 0;
+    return ModeEnd(0);
   }
   const Model model = loadModelFrom(vm);
   blockStopSignals();  // before the publisher's thread starts, so it inherits the mask
   // Declared before the session, which feeds it, so it outlives it.
   const std::unique_ptr<StreamOutputs> outputs = streamOutputsFrom(vm, model, "kumite spectate", p.quiet, !p.headless);
   p.config.copy = outputs.get();
-  if (p.headless) return runHeadlessSpectator(model, p, outputs.get());
+  if (p.headless) return ModeEnd(runHeadlessSpectator(model, p, outputs.get()));
 #if KUMITE_HAS_CLIENT
   const auto w = watchInWindow<SpectatorSession>(p.window_args, model, p.config, p.stop_frame, outputs.get(), "the host");
-  if (!w.session) return w.code;
+  if (!w.session) return w.end;
   const SpectatorSummary s = w.session->summary();
   if (s.started) std::cout << summaryText(s);
   if (!p.json.empty() && s.started) writeJson(p.json, summaryJson(s, w.session->current(), model));
-  return w.code != 0 || s.started ? w.code : exitCode(s, w.stopped);
+  ModeEnd end = w.end;
+  if (end.code == 0 && !s.started) end.code = exitCode(s, w.stopped);
+  return end;
 #else
   throw UsageError("this build has no window: use --headless");
 #endif

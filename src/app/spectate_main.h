@@ -5,11 +5,13 @@
 #include <string>
 #include <vector>
 
+#include "kumite/command_line.h"
+
 namespace kumite::app {
 
-/// Runs `args` (starting with "spectate"); returns the exit code: 0 the match was watched to
+/// Runs `args` (starting with "spectate"); returns how it ended, with the exit code: 0 the match was watched to
 /// its end, 5 the host refused or could not be reached, 6 the host went away before the end,
 /// 130 interrupted; 4 no display for a window.
-int runSpectate(const std::vector<std::string>& args);
+ModeEnd runSpectate(const std::vector<std::string>& args);
 
 }  // namespace kumite::app

@@ -15,11 +15,11 @@
 
 namespace kumite::app {
 
-/// What watching in a window left: the window's exit code, the session (null when the window
+/// What watching in a window left: how the window ended, the session (null when the window
 /// never opened) and whether it stopped at --frames.
 template <class S>
 struct WatchedInWindow {
-  int code = 0;
+  ModeEnd end;
   std::unique_ptr<S> session;
   bool stopped = false;
 };
@@ -35,7 +35,7 @@ WatchedInWindow<S> watchInWindow(const std::vector<std::string>& window_args, co
   const auto reached = [&] { return stop_frame > 0 && w.session->current().frame >= stop_frame; };
   bool interrupted = false;
   try {
-    w.code = client::runSessionWindow(
+    w.end = client::runSessionWindow(
         window_args,
         [&]() -> Session& {
           w.session = std::make_unique<S>(model, config);
@@ -47,7 +47,7 @@ WatchedInWindow<S> watchInWindow(const std::vector<std::string>& window_args, co
         source, [&] { return w.session->finished() || reached(); });
   } catch (const Interrupted&) {
     interrupted = true;
-    w.code = 130;
+    w.end = ModeEnd(130);
   }
   if (!w.session) return w;
   w.stopped = reached();

@@ -81,14 +81,14 @@ std::string practiceLabel(const SparringOptions& p, double punch_every) {
 
 }  // namespace
 
-int runSessionWindow(const std::vector<std::string>& window_args, const std::function<Session&()>& make,
-                     const std::string& opponent_name, const std::function<bool()>& done,
-                     const std::filesystem::path& record_file) {
+ModeEnd runSessionWindow(const std::vector<std::string>& window_args, const std::function<Session&()>& make,
+                         const std::string& opponent_name, const std::function<bool()>& done,
+                         const std::filesystem::path& record_file) {
   const ClientOptions o = parseClientOptions(window_args, settingsPath());
   std::vector<ScriptCommand> script = scriptOf(o);
   if (const auto problem = displayProblem()) {
     std::fprintf(stderr, "kumite: no display available (%s); try --headless --ai LEVEL\n", problem->c_str());
-    return 4;
+    return ModeEnd(4);
   }
   HitSounds sounds(!o.mute && o.volume > 0);
   Session& session = make();
@@ -101,10 +101,14 @@ int runSessionWindow(const std::vector<std::string>& window_args, const std::fun
       return copyRecord(record_file, summaryRecordPath(name, folder));
     };
   app.setSummary(std::move(hooks));
-  return app.play(done);
+  ModeEnd end;
+  end.code = app.play(done);
+  if (app.menuChosen()) end.menu = window_args;
+  if (!o.script.empty()) end.script_next = o.script_start + app.scriptClock() + 1;
+  return end;
 }
 
-WindowEnd runClient(const std::vector<std::string>& args) {
+ModeEnd runClient(const std::vector<std::string>& args) {
   const ClientOptions o = parseClientOptions(args, settingsPath());
   if (o.help) {
     printHelp(o);
@@ -118,7 +122,7 @@ WindowEnd runClient(const std::vector<std::string>& args) {
   // SFML 2.5 aborts when it cannot open a display: ask Xlib first.
   if (const auto problem = displayProblem()) {
     std::fprintf(stderr, "kumite: no display available (%s); try 'kumite --headless'\n", problem->c_str());
-    return {4};
+    return ModeEnd(4);
   }
   HitSounds sounds(!o.mute && o.volume > 0);
   LocalSessionConfig config;
@@ -170,9 +174,9 @@ WindowEnd runClient(const std::vector<std::string>& args) {
       return path;
     };
   app.setSummary(std::move(hooks));
-  WindowEnd end;
+  ModeEnd end;
   end.code = o.frames ? app.runFrames(*o.frames) : app.play();
-  end.menu = app.menuChosen();
+  if (app.menuChosen()) end.menu = windowArgs(args);
   if (!o.script.empty()) end.script_next = o.script_start + app.scriptClock() + 1;
   keeper.keep(RecordEnd::Quit, "the player closed the window");
   session.setObserver(nullptr);
@@ -203,9 +207,8 @@ int runMenuLoop(const std::vector<std::string>& args, const std::function<int(co
   }
 }
 
-int runMenuAfter(const std::vector<std::string>& args, const WindowEnd& end,
-                 const std::function<int(const std::vector<std::string>&)>& run_mode) {
-  std::vector<std::string> menu = windowArgs(args);
+int runMenuAfter(const ModeEnd& end, const std::function<int(const std::vector<std::string>&)>& run_mode) {
+  std::vector<std::string> menu = end.menu.value_or(std::vector<std::string>{});
   if (end.script_next > 0) menu.insert(menu.end(), {"--script-start", std::to_string(end.script_next)});
   return runMenuLoop(menu, run_mode);
 }

@@ -3,7 +3,8 @@
 # ends (first to 3 in a copied data folder), counts the hits the score has, draws its chart,
 # plays one of the hardest hits again at 1.0x without touching the match, saves the record
 # under a typed name (a record `kumite replay --headless` verifies), and Rematch starts a new
-# match; Menu opens the main menu, also after a match started from the command line.
+# match; Menu opens the main menu, also after a match started from the command line, local
+# or networked (a host window against a headless joiner on 127.0.0.1).
 # Usage: summary_window_test.sh KUMITE_BINARY PNG_PROBE_BINARY DATA_DIR
 set -u
 kumite=$1
@@ -104,6 +105,41 @@ grep -q '^menu page=main selected=0 entry=Play_against_the_AI ' "$scratch/m.out"
 grep -q '^menu: kumite --ai [123]$' "$scratch/m.out" || fail "the main menu after Menu did not start a match: $(cat "$scratch/m.out")"
 [[ $(grep -c '^script ' "$scratch/m.out") -eq 1 ]] && grep '^script ' "$scratch/m.out" | grep -q ' score=0:0 ' ||
   fail "the menu's match did not run the rest of the script from a new match: $(cat "$scratch/m.out")"
+
+# Menu on the summary of a network match started from the command line (`kumite host`):
+# the main menu opens with the host window's options and the script goes on in it. The joiner
+# is a headless bot; nothing leaves the machine (no router, no STUN).
+export KUMITE_NO_DISCOVERY=1
+cat >"$scratch/h.txt" <<EOS
+frame 1 click left head
+frame 150 report
+frame 151 click left $menu
+frame 152 report
+frame 153 quit
+EOS
+timeout 200 "$kumite" host --port 0 --bind 127.0.0.1 --distance 0.7 --data "$scratch/data" --mute --size 960x540 \
+  --script "$scratch/h.txt" >"$scratch/h.out" 2>"$scratch/h.err" &
+host_pid=$!
+port=""
+for ((i = 0; i < 200; i++)); do
+  port=$(grep -Eo 'UDP port [0-9]+' "$scratch/h.err" 2>/dev/null | grep -Eo '[0-9]+$' | head -n1)
+  [[ -n $port ]] && break
+  sleep 0.1
+done
+if [[ -z $port ]]; then
+  fail "the host window never said its port: $(cat "$scratch/h.err")"
+  kill "$host_pid" 2>/dev/null
+else
+  timeout 200 "$kumite" join "127.0.0.1:$port" --headless --ai 1 --generations 1 --threads 1 --data "$scratch/data" \
+    >"$scratch/hj.out" 2>"$scratch/hj.err" &
+  join_pid=$!
+  wait "$host_pid" || fail "the host window failed: $(cat "$scratch/h.err")"
+  wait "$join_pid"
+  over=$(grep -m1 '^script ' "$scratch/h.out")
+  [[ $(field "$over" result) == *_wins || $(field "$over" result) == draw ]] || fail "the network match did not end by frame 150: $over"
+  grep -q '^menu page=main selected=0 entry=Play_against_the_AI ' "$scratch/h.out" ||
+    fail "Menu on the host's summary did not open the main menu: $(cat "$scratch/h.out" "$scratch/h.err")"
+fi
 
 echo "$failures failure(s)"
 [[ $failures -eq 0 ]]
