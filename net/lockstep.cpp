@@ -41,8 +41,9 @@ void OutQueue::ack(std::uint32_t frame) {
 }
 
 std::size_t actionsBytes(std::size_t frames, std::size_t predicted) {
-  // type + count, then per frame: frame u32, action 34, predicted count u8, the HUD bytes.
-  return 2 + frames * (4 + 34 + 1 + kHudBytes) + predicted * 34;
+  // type + count, then per frame: frame u32, action, predicted count u8, the HUD bytes.
+  constexpr std::size_t action = kActionBytes;
+  return 2 + frames * (4 + action + 1 + kHudBytes) + predicted * action;
 }
 
 std::optional<Actions> OutQueue::packet(std::size_t max_bytes) const {

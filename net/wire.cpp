@@ -76,6 +76,8 @@ std::string actionRule(const Action& a, const std::string& where) {
     if (a.target[i] < -kMaxTarget) return where + ".target[" + num(i) + "]: -32768 is outside ±32767";
   if (a.rail < -Action::kRailScale || a.rail > Action::kRailScale)
     return where + ".rail: " + std::to_string(a.rail) + " is outside ±" + std::to_string(Action::kRailScale);
+  if (a.crouch < -Action::kCrouchScale || a.crouch > Action::kCrouchScale)
+    return where + ".crouch: " + std::to_string(a.crouch) + " is outside ±" + std::to_string(Action::kCrouchScale);
   return {};
 }
 

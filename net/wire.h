@@ -22,12 +22,12 @@
 //   Refuse     3  off 1 reason: text, at most kMaxReasonBytes                  host -> joiner
 //   Actions    4  off 1 count u8 (1..kMaxBatch), then `count` FrameActions, frames consecutive
 //                 FrameAction: frame u32
-//                              action: 16 x target i16, rail i16               (34 bytes)
+//                              action: 16 x target i16, rail i16, crouch i16 (36 bytes)
 //                              predicted count u8 (0..kMaxPredicted), then that many actions
 //                              hud: kHudBytes (110) bytes, opaque here: the sender's two hand
 //                              tasks as the game layer summarizes them for the HUD
 //                              (src/game/hud_tasks.h, which validates them)
-//                              (149 + 34 x predicted bytes; a full batch is 13474 bytes)
+//                              (151 + 36 x predicted bytes; a full batch is 14050 bytes)
 //   Ack        5  off 1 frame u32: every frame up to this one has arrived      (5 bytes)
 //   StateHash  6  off 1 frame u32, off 5 hash u64                              (13 bytes)
 //   Snapshot   7  off 1 frame u32, off 5 length u32 (1..kMaxSnapshotBytes), off 9 MatchState bytes
@@ -66,7 +66,7 @@ namespace kumite::net {
 /// "KMTE" as a little-endian u32: the first bytes of every Hello.
 inline constexpr std::uint32_t kMagic = 0x45544d4bu;
 /// Version of this layout; bump it whenever any message changes.
-inline constexpr std::uint16_t kProtocolVersion = 3;  // 3: the HUD tasks carry a curved punch's path
+inline constexpr std::uint16_t kProtocolVersion = 4;  // 4: actions carry the crouch command (3: curved punch paths)
 /// Largest packet decode() accepts, bytes.
 inline constexpr std::size_t kMaxPacketBytes = 64 * 1024;
 /// Longest player name, bytes of UTF-8.
@@ -161,7 +161,7 @@ struct Refuse {
 /// One frame's action of the sender, with what the opponent needs alongside it.
 struct FrameAction {
   std::uint32_t frame = 0;
-  Action action;                              ///< rail within ±Action::kRailScale, targets within ±32767
+  Action action;  ///< rail within ±Action::kRailScale, crouch within ±Action::kCrouchScale, targets within ±32767
   std::vector<Action> predicted;              ///< actions planned for frame+1, frame+2, ...; at most kMaxPredicted
   std::array<std::uint8_t, kHudBytes> hud{};  ///< the sender's tasks for the HUD, opaque to the wire
 

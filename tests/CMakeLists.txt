@@ -14,6 +14,7 @@ add_executable(sim_tests
   sim/joint_space_test.cpp
   sim/match_state_test.cpp
   sim/arm_hit_test.cpp
+  sim/crouch_test.cpp
   sim/model_test.cpp
   sim/scoring_test.cpp
   sim/track_test.cpp
@@ -24,6 +25,7 @@ catch_discover_tests(sim_tests TEST_PREFIX "sim: ")
 
 add_executable(control_tests
   control/ai_test.cpp
+  control/ai_duck_test.cpp
   control/aim_test.cpp
   control/cmaes_test.cpp
   control/costs_test.cpp

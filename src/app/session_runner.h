@@ -58,6 +58,7 @@ class LoggedSession final : public Session {
   SessionStatus status() const override { return s_.status(); }
   void setTask(int hand, const Task& task) override { s_.setTask(hand, task); }
   void setRail(double fraction) override { s_.setRail(fraction); }
+  void setCrouch(double fraction) override { s_.setCrouch(fraction); }
   void setPaused(bool paused) override { s_.setPaused(paused); }
   bool paused() const override { return s_.paused(); }
   void setGameSpeed(double speed) override { s_.setGameSpeed(speed); }

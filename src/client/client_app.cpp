@@ -401,14 +401,16 @@ void ClientApp::report() const {
   const OrbitAngles& a = camera_.angles();
   const MatchState& s = session_.current();
   std::printf(
-      "script frame=%u left=%s right=%s rail=%g yaw=%.1f pitch=%.1f distance=%.2f view=%s speed=%.2f paused=%d help=%d "
+      "script frame=%u left=%s right=%s rail=%g crouch=%g crouch_pos=%.3f yaw=%.1f pitch=%.1f distance=%.2f view=%s speed=%.2f "
+      "paused=%d help=%d "
       "overlay=%d muted=%d score=%d:%d result=%s opponent_left=%s opponent_right=%s watching=%d fullscreen=%d window=%ux%u%s%s\n",
-      s.frame, taskWord(tasks[0]).c_str(), taskWord(tasks[1]).c_str(), controls_.rail(), a.yaw * 180 / std::numbers::pi,
-      a.pitch * 180 / std::numbers::pi, a.distance, viewName(camera_.view()), session_.gameSpeed(), session_.paused() ? 1 : 0,
-      controls_.ui().help ? 1 : 0, controls_.ui().overlay ? 1 : 0, controls_.ui().muted ? 1 : 0,
-      s.fighters[static_cast<std::size_t>(me)].score, s.fighters[static_cast<std::size_t>(1 - me)].score, resultName(s.result),
-      taskWord(theirs[0]).c_str(), taskWord(theirs[1]).c_str(), session_.status().spectators, fullscreen_ ? 1 : 0,
-      window_.getSize().x, window_.getSize().y, mode_ ? mode_->reportFields().c_str() : "", reportExtras().c_str());
+      s.frame, taskWord(tasks[0]).c_str(), taskWord(tasks[1]).c_str(), controls_.rail(), controls_.crouch(),
+      s.fighters[static_cast<std::size_t>(me)].crouch_pos, a.yaw * 180 / std::numbers::pi, a.pitch * 180 / std::numbers::pi,
+      a.distance, viewName(camera_.view()), session_.gameSpeed(), session_.paused() ? 1 : 0, controls_.ui().help ? 1 : 0,
+      controls_.ui().overlay ? 1 : 0, controls_.ui().muted ? 1 : 0, s.fighters[static_cast<std::size_t>(me)].score,
+      s.fighters[static_cast<std::size_t>(1 - me)].score, resultName(s.result), taskWord(theirs[0]).c_str(),
+      taskWord(theirs[1]).c_str(), session_.status().spectators, fullscreen_ ? 1 : 0, window_.getSize().x, window_.getSize().y,
+      mode_ ? mode_->reportFields().c_str() : "", reportExtras().c_str());
   std::fflush(stdout);
 }
 

@@ -50,8 +50,9 @@ void Controls::handle(const InputEvent& e) {
     case InputKind::KeyUp: key(e.key, false); break;
     case InputKind::FocusLost:
       // Keys released while another window has the focus never arrive: let go of all.
-      forward_ = back_ = left_ = right_ = up_ = down_ = false;
+      forward_ = back_ = left_ = right_ = up_ = down_ = duck_ = rise_ = false;
       sendRail();
+      sendCrouch();
       drag_.reset();
       break;
     case InputKind::Resized: viewport_ = {std::max(1, e.x), std::max(1, e.y)}; break;
@@ -146,6 +147,13 @@ void Controls::sendRail() {
   session_.setRail(rail);
 }
 
+void Controls::sendCrouch() {
+  const double crouch = (rise_ ? 1.0 : 0.0) - (duck_ ? 1.0 : 0.0);
+  if (crouch == crouch_) return;
+  crouch_ = crouch;
+  session_.setCrouch(crouch);
+}
+
 void Controls::togglePause(bool with_help) {
   const bool pause = !(ui_.help || session_.paused());
   ui_.help = pause && with_help;
@@ -161,6 +169,14 @@ void Controls::key(sf::Keyboard::Key k, bool down) {
     case sf::Keyboard::S:
       back_ = down;
       sendRail();
+      return;
+    case sf::Keyboard::F:
+      duck_ = down;
+      sendCrouch();
+      return;
+    case sf::Keyboard::E:
+      rise_ = down;
+      sendCrouch();
       return;
     case sf::Keyboard::A: left_ = down; return;
     case sf::Keyboard::D: right_ = down; return;

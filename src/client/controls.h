@@ -3,8 +3,8 @@
 // opponent's head or chest punches it with the left or right hand; dragging one of your own
 // hands moves it (the target follows the mouse in the plane facing the camera through the
 // hand); clicking anywhere else places that hand's Move target there (the study's players
-// asked to move hands by clicking instead of dragging); W/S step along the rail; A/D orbit
-// the camera. Every input, a player's or a script's, arrives through handle().
+// asked to move hands by clicking instead of dragging); W/S step along the rail; F/E duck
+// and rise (the crouch); A/D orbit the camera. Every input, a player's or a script's, arrives through handle().
 //
 // Mouse summary (buttons swap with --swap-buttons):
 //   left/right click opponent's head or chest   Punch with the left/right hand
@@ -94,6 +94,8 @@ class Controls {
   const std::optional<HandDrag>& drag() const { return drag_; }
   /// The rail command last sent, in [-1, 1].
   double rail() const { return rail_; }
+  /// The crouch command last sent, in [-1, 1] (-1 the duck key, +1 the rise key).
+  double crouch() const { return crouch_; }
   /// The hand (0 left, 1 right) a mouse button drives, -1 for other buttons.
   int handForButton(sf::Mouse::Button button) const;
   /// The configuration.
@@ -105,6 +107,7 @@ class Controls {
   void mouseUp(const InputEvent& e);
   void key(sf::Keyboard::Key k, bool down);
   void sendRail();
+  void sendCrouch();
   void sendMove(const Eigen::Vector3d& target, bool force);
   void togglePause(bool with_help);
   bool matchOver() const;
@@ -124,7 +127,8 @@ class Controls {
   Eigen::Vector3d hand_start_ = Eigen::Vector3d::Zero();  // the grabbed hand at the press
   std::optional<Eigen::Vector3d> last_sent_;
   bool forward_ = false, back_ = false, left_ = false, right_ = false, up_ = false, down_ = false;
-  double rail_ = 0;
+  bool duck_ = false, rise_ = false;
+  double rail_ = 0, crouch_ = 0;
 };
 
 }  // namespace kumite::client

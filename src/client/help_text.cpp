@@ -11,6 +11,7 @@ std::vector<std::pair<std::string, std::string>> controlsHelp(bool swap_buttons)
       {"Drag your own hand", "move it with the mouse"},
       {"Click your own hand", "cancel its task"},
       {"W / S", "step forward / back"},
+      {"F / E", "duck / rise (hold)"},
       {"A / D", "orbit the camera"},
       {"T / V / C", "top view / side view / normal view"},
       {"Up / Down, wheel", "tilt / zoom the camera"},

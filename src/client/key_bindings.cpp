@@ -15,6 +15,8 @@ const std::vector<KeyAction>& keyActions() {
     std::vector<KeyAction> a = {
         {"forward", "step forward on the rail", {Key::W}},
         {"back", "step back on the rail", {Key::S}},
+        {"duck", "duck: lower the pelvis while held", {Key::F}},
+        {"rise", "rise: raise the pelvis back while held", {Key::E}},
         {"orbit-left", "turn the camera left", {Key::A}},
         {"orbit-right", "turn the camera right", {Key::D}},
         {"tilt-up", "tilt the camera up", {Key::Up}},

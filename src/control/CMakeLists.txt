@@ -1,5 +1,6 @@
 add_library(kumite_control STATIC
   ai.cpp
+  ai_duck.cpp
   sparring.cpp
   aim.cpp
   cmaes.cpp

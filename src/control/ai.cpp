@@ -61,7 +61,8 @@ AiCommander::AiCommander(const Model& model, int fighter, int level, std::uint64
       fighter_(fighter),
       level_(std::clamp(level, 1, 3)),
       seed_(mix64(seed ^ (0xa1ull + static_cast<std::uint64_t>(fighter)))),
-      lifecycle_(model) {}
+      lifecycle_(model),
+      duck_(model, level_, seed_) {}
 
 int AiCommander::generations() const { return model_.ai[static_cast<std::size_t>(level_ - 1)].generations; }
 
@@ -83,6 +84,7 @@ void AiCommander::decide(const Screen& screen, FighterTasks& tasks, double& rail
   const SeenFighter& opp = seen.fighters[them];
   const SeenFighter& own = screen.fighters[me];
   const double delay_s = static_cast<double>(frame - seen.frame) * model_.paper.dt;
+  duck_.decide(opp, own, seen.frame, frame, delay_s);
   auto punching = [&](int hand) {
     return tasks[static_cast<std::size_t>(hand)].kind == TaskKind::Punch && active(tasks[static_cast<std::size_t>(hand)]);
   };

@@ -98,8 +98,8 @@ StateCost stateCost(const CostModel& costs, const World& world, int f, const Fig
     if (now) {
       memory.punched[static_cast<std::size_t>(h)] = true;
     } else if (memory.punched[static_cast<std::size_t>(h)]) {
-      const Eigen::Vector3d relax =
-          frame_tf * (costs.guard_hand[static_cast<std::size_t>(h)] + Eigen::Vector3d(world.railPosition(f), 0, 0));
+      // The guard moves with the pelvis, along the rail and down with a crouch.
+      const Eigen::Vector3d relax = frame_tf * (costs.guard_hand[static_cast<std::size_t>(h)] + world.pelvisOffset(f));
       const double d = (hand - relax).norm() / (p.sigma_hand_relax * m.planner.hand_relax_sigma_scale);
       c.punch += d * d;
     } else {

@@ -155,14 +155,14 @@ struct Planner::Impl {
 
   // The opponent's motion over the horizon, predicted once: both fighters simulated, the
   // opponent by its shared plan then held targets, this fighter by `own` (the shifted best).
-  std::shared_ptr<const FighterTrack> predictOpponent(const MatchState& s, const Plan& own, double rail,
+  std::shared_ptr<const FighterTrack> predictOpponent(const MatchState& s, const Plan& own, BodyCommand body,
                                                       const std::vector<Action>& opponent, double& physics_ms) const {
     World& w = *predictor;
     w.load(s);
     w.recordTrack(1 - fighter);
     const auto t0 = std::chrono::steady_clock::now();
     for (int i = 0; i < horizon_frames; ++i) {
-      const Action a = own.actionForFrame(i, rail);
+      const Action a = own.actionForFrame(i, body);
       const Action& opp = opponentAction(s, 1 - fighter, opponent, i);
       if (!(fighter == 0 ? w.step(a, opp) : w.step(opp, a)).stepped) break;
     }
@@ -170,7 +170,7 @@ struct Planner::Impl {
     return std::make_shared<const FighterTrack>(w.takeTrack());
   }
 
-  double rollout(World& w, const MatchState& s, const Plan& plan, const FighterTasks& tasks, double rail,
+  double rollout(World& w, const MatchState& s, const Plan& plan, const FighterTasks& tasks, BodyCommand body,
                  const std::vector<Action>& opponent, double& physics_ms, bool& exploded) const {
     w.load(s);
     RolloutMemory memory;
@@ -178,7 +178,7 @@ struct Planner::Impl {
     int visited = 0, saturated = 0;
     exploded = false;
     for (int i = 0; i < horizon_frames; ++i) {
-      const Action own = plan.actionForFrame(i, rail);
+      const Action own = plan.actionForFrame(i, body);
       const Action& opp = opponentAction(s, 1 - fighter, opponent, i);
       const auto t0 = std::chrono::steady_clock::now();
       const FrameEvents ev = fighter == 0 ? w.step(own, opp) : w.step(opp, own);
@@ -196,7 +196,7 @@ struct Planner::Impl {
     return visited ? total / visited : 0.0;
   }
 
-  PlanResult plan(const MatchState& s, const FighterTasks& given, double rail, const std::vector<Action>& opponent,
+  PlanResult plan(const MatchState& s, const FighterTasks& given, BodyCommand body, const std::vector<Action>& opponent,
                   const PlanBudget& budget) {
     const auto t0 = std::chrono::steady_clock::now();
     // The tasks active at the frame planned from: a rollout pursues them over the whole
@@ -219,7 +219,7 @@ struct Planner::Impl {
     Plan best_plan = shifted_best;
     std::vector<double> physics(static_cast<std::size_t>(pool.size()), 0.0);
     if (predictor) {
-      const auto track = predictOpponent(s, shifted_best, rail, opponent, physics[0]);
+      const auto track = predictOpponent(s, shifted_best, body, opponent, physics[0]);
       for (auto& w : worlds) w->followTrack(track);
     }
     for (int g = 0; g < std::max(1, budget.generations); ++g) {
@@ -254,7 +254,7 @@ struct Planner::Impl {
         const auto ui = static_cast<std::size_t>(i);
         bool exploded = false;
         const Plan p = Plan::fromParams(start, x[ui], timing);
-        cost[ui] = rollout(*worlds[static_cast<std::size_t>(worker)], s, p, tasks, rail, opponent,
+        cost[ui] = rollout(*worlds[static_cast<std::size_t>(worker)], s, p, tasks, body, opponent,
                            physics[static_cast<std::size_t>(worker)], exploded);
         blew[ui] = exploded;
       });
@@ -274,7 +274,7 @@ struct Planner::Impl {
     }
     best = best_plan;
     r.cost = best_cost;
-    r.action = best->actionForFrame(0, rail);
+    r.action = best->actionForFrame(0, body);
     for (double p : physics) r.physics_ms += p;
     r.ms = msSince(t0);
     return r;
@@ -285,17 +285,17 @@ Planner::Planner(const Model& model, int fighter, ThreadPool& pool, std::uint64_
     : impl_(std::make_unique<Impl>(model, fighter, pool, seed)) {}
 Planner::~Planner() = default;
 
-PlanResult Planner::plan(const MatchState& state, const FighterTasks& tasks, double rail, const std::vector<Action>& opponent,
-                         const PlanBudget& budget) {
-  return impl_->plan(state, tasks, rail, opponent, budget);
+PlanResult Planner::plan(const MatchState& state, const FighterTasks& tasks, BodyCommand body,
+                         const std::vector<Action>& opponent, const PlanBudget& budget) {
+  return impl_->plan(state, tasks, body, opponent, budget);
 }
 
-Action Planner::skip(const MatchState& state, double rail) {
+Action Planner::skip(const MatchState& state, BodyCommand body) {
   impl_->shiftForward(state);
-  return impl_->best->actionForFrame(0, rail);
+  return impl_->best->actionForFrame(0, body);
 }
 
-std::vector<Action> Planner::prediction(int frames, double rail) const {
+std::vector<Action> Planner::prediction(int frames, BodyCommand body) const {
   std::vector<Action> out;
   if (!impl_->best) return out;
   // Entry i - 1 is the action for frame start + i: the spline at (i + 1)·dt, the end of that
@@ -304,7 +304,7 @@ std::vector<Action> Planner::prediction(int frames, double rail) const {
   // dt + τ_OpponentHorizon (0.15 s = 4.5 frames: the 5th entry is taken half-way through its
   // frame, not at its end).
   const double dt = impl_->model.paper.dt, end = dt + impl_->model.paper.tau_opponent_horizon;
-  for (int i = 1; i <= frames; ++i) out.push_back(Action::fromTargets(impl_->best->at(std::min((i + 1) * dt, end)), rail));
+  for (int i = 1; i <= frames; ++i) out.push_back(Action::fromTargets(impl_->best->at(std::min((i + 1) * dt, end)), body));
   return out;
 }
 

@@ -97,6 +97,9 @@ void InstantReplaySession::setTask(int hand, const Task& task) {
 void InstantReplaySession::setRail(double fraction) {
   if (!replay_) live_.setRail(fraction);
 }
+void InstantReplaySession::setCrouch(double fraction) {
+  if (!replay_) live_.setCrouch(fraction);
+}
 void InstantReplaySession::setPaused(bool p) {
   if (replay_)
     replay_->setPaused(p);

@@ -63,6 +63,7 @@ class InstantReplaySession final : public Session {
   /// Commands go to the live match, except during an instant replay (ignored then).
   void setTask(int hand, const Task& task) override;
   void setRail(double fraction) override;
+  void setCrouch(double fraction) override;
   /// During an instant replay: pauses the replay; otherwise the live match.
   void setPaused(bool paused) override;
   bool paused() const override;

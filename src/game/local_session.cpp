@@ -24,7 +24,7 @@ namespace {
 struct Job {
   MatchState state;
   std::array<FighterTasks, 2> tasks;
-  std::array<double, 2> rail{};
+  std::array<BodyCommand, 2> body{};
   std::array<std::vector<Action>, 2> opponent;  // [f]: what fighter f's planner assumes of the other
   std::array<PlanBudget, 2> budget;
 };
@@ -48,7 +48,7 @@ struct LocalSession::Impl {
   std::array<std::unique_ptr<AiCommander>, 2> ai;
   std::unique_ptr<SparringCommander> sparring;  // practice: commands the opponent instead of ai[]
   std::array<FighterTasks, 2> tasks;
-  std::array<double, 2> rail{};
+  std::array<BodyCommand, 2> body{};          // each fighter's rail and crouch commands
   std::array<std::vector<Action>, 2> shared;  // each fighter's last shared prediction
   std::vector<SessionEvent> events;
   SessionStatus status;
@@ -104,7 +104,7 @@ struct LocalSession::Impl {
     world.load(cur);
     for (auto& p : planners) p->reset();
     tasks = {};
-    rail = {};
+    body = {};
     shared = {};
     // A new partner for each match: its punch rate counts from the match's start.
     if (config.sparring)
@@ -128,9 +128,9 @@ struct LocalSession::Impl {
       Result r;
       auto planOne = [&](int, int f) {
         const auto fi = static_cast<std::size_t>(f);
-        r.stats[fi] = planners[fi]->plan(j.state, j.tasks[fi], j.rail[fi], j.opponent[fi], j.budget[fi]);
+        r.stats[fi] = planners[fi]->plan(j.state, j.tasks[fi], j.body[fi], j.opponent[fi], j.budget[fi]);
         r.action[fi] = r.stats[fi].action;
-        r.prediction[fi] = planners[fi]->prediction(planners[fi]->opponentFrames(), j.rail[fi]);
+        r.prediction[fi] = planners[fi]->prediction(planners[fi]->opponentFrames(), j.body[fi]);
       };
       if (side)
         side->parallelFor(2, planOne);
@@ -161,13 +161,16 @@ struct LocalSession::Impl {
     if (cur.result != MatchResult::Running) return;
     for (int f = 0; f < 2; ++f) {
       const auto fi = static_cast<std::size_t>(f);
-      if (ai[fi]) ai[fi]->decide(world, tasks[fi], rail[fi]);  // from the screen alone, never the other's tasks
-      if (sparring && f != config.local_fighter) sparring->decide(world, tasks[fi], rail[fi]);
+      if (ai[fi]) {
+        ai[fi]->decide(world, tasks[fi], body[fi].rail);  // from the screen alone, never the other's tasks
+        body[fi].crouch = ai[fi]->crouch();
+      }
+      if (sparring && f != config.local_fighter) sparring->decide(world, tasks[fi], body[fi].rail);
     }
     Job j;
     j.state = cur;
     j.tasks = tasks;
-    j.rail = rail;
+    j.body = body;
     j.opponent = {shared[1], shared[0]};
     j.budget = {budgetFor(0), budgetFor(1)};
     {
@@ -270,7 +273,12 @@ void LocalSession::setTask(int hand, const Task& task) {
 
 void LocalSession::setRail(double fraction) {
   if (std::isnan(fraction)) fraction = 0;
-  impl_->rail[static_cast<std::size_t>(impl_->config.local_fighter)] = std::clamp(fraction, -1.0, 1.0);
+  impl_->body[static_cast<std::size_t>(impl_->config.local_fighter)].rail = std::clamp(fraction, -1.0, 1.0);
+}
+
+void LocalSession::setCrouch(double fraction) {
+  if (std::isnan(fraction)) fraction = 0;
+  impl_->body[static_cast<std::size_t>(impl_->config.local_fighter)].crouch = std::clamp(fraction, -1.0, 1.0);
 }
 
 void LocalSession::setPaused(bool p) {

@@ -12,7 +12,21 @@ namespace {
 constexpr std::size_t kMaxText = 4096;
 // Counts are checked against what the remaining bytes could hold before anything is
 // allocated: a corrupted count cannot ask for gigabytes.
-constexpr std::size_t kActionBytes = 2 * (kActuatedDof + 1);
+// Version 1 is frozen at the action of its day: 16 targets and the rail command, no crouch.
+constexpr std::size_t kV1ActionBytes = 2 * (kActuatedDof + 1);
+
+void writeV1Action(ByteWriter& w, const Action& a) {
+  if (a.crouch != 0) throw std::invalid_argument("a version-1 match record cannot hold a crouch command");
+  for (std::int16_t t : a.target) w.i16(t);
+  w.i16(a.rail);
+}
+
+Action readV1Action(ByteReader& r) {
+  Action a;
+  for (auto& t : a.target) t = r.i16();
+  a.rail = r.i16();
+  return a;
+}
 
 std::uint32_t readCount(ByteReader& r, std::size_t min_bytes_each, const char* what) {
   const std::uint32_t n = r.u32();
@@ -49,7 +63,7 @@ std::vector<std::uint8_t> MatchRecord::toBytes() const {
   w.u16(hash_interval);
   w.u32(static_cast<std::uint32_t>(actions.size()));
   for (const auto& pair : actions)
-    for (const Action& a : pair) writeAction(w, a);
+    for (const Action& a : pair) writeV1Action(w, a);
   w.u32(static_cast<std::uint32_t>(checks.size()));
   for (const Check& c : checks) {
     w.u32(c.frame);
@@ -88,10 +102,10 @@ MatchRecord MatchRecord::fromBytes(std::span<const std::uint8_t> bytes) {
   for (auto& n : m.names) n = r.str(kMaxText);
   m.input_delay = r.u8();
   m.hash_interval = r.u16();
-  const std::uint32_t frames = readCount(r, 2 * kActionBytes, "actions");
+  const std::uint32_t frames = readCount(r, 2 * kV1ActionBytes, "actions");
   m.actions.resize(frames);
   for (auto& pair : m.actions)
-    for (Action& a : pair) a = readAction(r);
+    for (Action& a : pair) a = readV1Action(r);
   const std::uint32_t checks = readCount(r, 21, "checks");
   m.checks.resize(checks);
   for (Check& c : m.checks) {

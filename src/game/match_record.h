@@ -6,7 +6,8 @@
 //   model_hash u64, simulation_hash u64, seed u64, start_distance f64, local_fighter u8,
 //   names: 2 texts (fighter 0 = host, fighter 1 = joiner), input_delay u8 (the handshake's),
 //   hash_interval u16,
-//   frames u32, then per frame: fighter 0's action, fighter 1's action (16 x i16 + i16 each),
+//   frames u32, then per frame: fighter 0's action, fighter 1's action (16 x i16 + i16 each:
+//   targets and rail; version 1 predates the crouch, whose command it cannot hold),
 //   checks u32, then per hash comparison: frame u32, own u64, peer u64, kind u8 (HashEvent::Kind),
 //   desyncs u32, then per desync: frame u32, text (what differed),
 //   result: final frame u32, final hash u64, scores 2 x i32, result u8 (MatchResult),
@@ -74,7 +75,8 @@ struct MatchRecord {
   bool agreed = false;
   std::string reason;
 
-  /// The bytes of the file.
+  /// The bytes of the file; throws std::invalid_argument for an action with a crouch
+  /// command, which version 1 cannot hold (in-memory records of a match can).
   std::vector<std::uint8_t> toBytes() const;
   /// Decodes a file; throws DecodeError on anything malformed or of another version.
   static MatchRecord fromBytes(std::span<const std::uint8_t> bytes);

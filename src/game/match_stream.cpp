@@ -71,6 +71,8 @@ std::string actionRule(const Action& a, const std::string& where) {
     if (a.target[i] < -kMaxTarget) return where + ".target[" + num(i) + "]: -32768 is outside ±32767";
   if (a.rail < -Action::kRailScale || a.rail > Action::kRailScale)
     return where + ".rail: " + std::to_string(a.rail) + " is outside ±" + std::to_string(Action::kRailScale);
+  if (a.crouch < -Action::kCrouchScale || a.crouch > Action::kCrouchScale)
+    return where + ".crouch: " + std::to_string(a.crouch) + " is outside ±" + std::to_string(Action::kCrouchScale);
   return {};
 }
 
@@ -128,7 +130,8 @@ void read(ByteReader& r, StreamHeader& e) {
   e.version = r.u16();
   if (e.version < kStreamVersion)
     r.fail("match stream version " + num(e.version) +
-           " was written by an earlier Kumite (its tasks have no curved-punch paths); this program reads version " +
+           " was written by an earlier Kumite (its actions have no crouch command, its states are of an older layout); "
+           "this program reads version " +
            num(kStreamVersion) + " only");
   if (e.version != kStreamVersion)
     r.fail("match stream version " + num(e.version) + ", this program reads version " + num(kStreamVersion));

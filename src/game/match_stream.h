@@ -28,7 +28,8 @@
 //   Frames    3  off 1 first_frame u32, off 5 count u16 (1..kMaxStreamBatch), then `count`
 //                frames, numbered first_frame, first_frame + 1, ... (first_frame + count - 1
 //                must not pass the u32 range). Each frame:
-//                  actions: 2 x (16 x target i16 in ±32767, rail i16 in ±Action::kRailScale)
+//                  actions: 2 x (16 x target i16 in ±32767, rail i16 in ±Action::kRailScale,
+//                             crouch i16 in ±Action::kCrouchScale)
 //                  tasks u8: 1 = both fighters' tasks follow, 0 = the same as the previous
 //                    frame of this entry (the first frame always has 1; 1 is written only
 //                    when they changed), then if 1: 2 fighters x 2 hands x StreamTask
@@ -36,7 +37,7 @@
 //                    or Chest, every other kind None), position 3 x f64 (m, each |x| <= 100),
 //                    start_frame u32, path: PathBytes (src/game/hud_tasks.h; only a Punch
 //                    has a path)                                              (67 bytes)
-//                (69 bytes per frame, 337 when the tasks change)
+//                (73 bytes per frame, 341 when the tasks change)
 //   Control   4  off 1 frame u32 from which they apply, off 5 game_speed f32 ([0.12, 1.0]),
 //                off 9 paused u8                                              (10 bytes)
 //   Hash      5  off 1 frame u32, off 5 hash u64 of the host's confirmed state whose frame
@@ -70,7 +71,7 @@ namespace kumite {
 /// "KMSH" as a little-endian u32: the first field of a Header entry.
 inline constexpr std::uint32_t kStreamMagic = 0x48534d4bu;
 /// Version of this layout; bump it whenever any entry changes.
-inline constexpr std::uint16_t kStreamVersion = 2;  // 2: tasks carry a curved punch's path
+inline constexpr std::uint16_t kStreamVersion = 3;  // 3: actions carry the crouch command (2: curved punch paths)
 /// Largest entry decodeStreamEntry() accepts, bytes.
 inline constexpr std::size_t kMaxStreamEntryBytes = 64 * 1024;
 /// Largest snapshot payload (MatchState bytes).

@@ -59,7 +59,7 @@ PeerMatch::PeerMatch(PeerContext& ctx, const net::LinkEvent& started, const Peer
                                                                   ctx.plan_ms, ctx.frameMs(started.welcome.game_speed)})),
              config_.input_delay > 0),
       tasks_(waiting.tasks),
-      rail_(waiting.rail) {
+      body_(waiting.body) {
   const std::uint32_t d0 = welcome_.input_delay;
   names_[static_cast<std::size_t>(me_)] = config_.name;
   names_[static_cast<std::size_t>(1 - me_)] = started.hello.name;
@@ -120,7 +120,7 @@ void PeerMatch::publishInputs() {
   in.confirmed = cur_;
   in.opponent = channel_.remote().view(cur_.frame);
   in.tasks = tasks_;
-  in.rail = rail_;
+  in.body = body_;
   in.cap = cur_.frame + static_cast<std::uint32_t>(delay_.frames());
   in.budget.generations = planGenerations(model_, config_);
   // Network play is never reproducible run to run (packet timing decides what is known),
@@ -394,7 +394,12 @@ void PeerMatch::setTask(int hand, const Task& task) {
 }
 
 void PeerMatch::setRail(double fraction) {
-  rail_ = fraction;
+  body_.rail = fraction;
+  inputs_dirty_ = true;
+}
+
+void PeerMatch::setCrouch(double fraction) {
+  body_.crouch = fraction;
   inputs_dirty_ = true;
 }
 

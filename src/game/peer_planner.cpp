@@ -79,12 +79,13 @@ PlannedFrame PeerPlanner::planOne(const PlanInputs& in) {
   const auto frame = static_cast<std::uint32_t>(own_.size());
   const MatchState state = predictState(world_, in.confirmed, frame, fighter_, own_, in.opponent);
   FighterTasks tasks = in.tasks;
-  double rail = in.rail;
+  BodyCommand body = in.body;
   if (ai_) {
-    ai_->decide(world_, ai_tasks_, ai_rail_);
+    ai_->decide(world_, ai_tasks_, ai_body_.rail);
+    ai_body_.crouch = ai_->crouch();
     lifecycle_.expire(ai_tasks_, state.fighters[static_cast<std::size_t>(fighter_)], frame);
     tasks = ai_tasks_;
-    rail = ai_rail_;
+    body = ai_body_;
   } else {
     lifecycle_.expire(tasks, state.fighters[static_cast<std::size_t>(fighter_)], frame);
   }
@@ -96,13 +97,13 @@ PlannedFrame PeerPlanner::planOne(const PlanInputs& in) {
   // Two or more frames due at once: this frame's deadline has passed.
   r.skipped = frame + 1 < in.cap;
   if (r.skipped) {
-    r.frame.action = planner_.skip(state, rail);
+    r.frame.action = planner_.skip(state, body);
   } else {
-    r.stats = planner_.plan(state, tasks, rail, opponent, in.budget);
+    r.stats = planner_.plan(state, tasks, body, opponent, in.budget);
     r.frame.action = r.stats.action;
   }
   r.frame.frame = frame;
-  r.frame.predicted = planner_.prediction(std::min<int>(planner_.opponentFrames(), static_cast<int>(kMaxPredicted)), rail);
+  r.frame.predicted = planner_.prediction(std::min<int>(planner_.opponentFrames(), static_cast<int>(kMaxPredicted)), body);
   r.frame.hud = encodeHudTasks(tasks);
   r.tasks = tasks;
   own_.push_back(r.frame.action);

@@ -25,7 +25,7 @@ struct PlanInputs {
   MatchState confirmed;         ///< the newest confirmed state (frame c)
   ActionStream::View opponent;  ///< the opponent's actions from frame c on
   FighterTasks tasks;           ///< the player's tasks (ignored when an AI commands)
-  double rail = 0;              ///< the player's rail command
+  BodyCommand body;             ///< the player's rail and crouch commands
   std::uint32_t cap = 0;        ///< plan frames up to this one (c + D)
   PlanBudget budget;
 };
@@ -72,7 +72,7 @@ class PeerPlanner {
   Planner planner_;
   std::unique_ptr<AiCommander> ai_;
   FighterTasks ai_tasks_{};
-  double ai_rail_ = 0;
+  BodyCommand ai_body_;
   World world_;              // the predicted state lives here
   std::vector<Action> own_;  // every own action so far, frame 0 first (the thread's copy)
 

@@ -243,7 +243,14 @@ void PeerSession::setRail(double fraction) {
   if (std::isnan(fraction)) fraction = 0;
   fraction = std::clamp(fraction, -1.0, 1.0);
   if (PeerMatch* m = impl_->match()) return m->setRail(fraction);
-  std::get<PeerConnecting>(impl_->stage).rail = fraction;
+  std::get<PeerConnecting>(impl_->stage).body.rail = fraction;
+}
+
+void PeerSession::setCrouch(double fraction) {
+  if (std::isnan(fraction)) fraction = 0;
+  fraction = std::clamp(fraction, -1.0, 1.0);
+  if (PeerMatch* m = impl_->match()) return m->setCrouch(fraction);
+  std::get<PeerConnecting>(impl_->stage).body.crouch = fraction;
 }
 
 void PeerSession::setPaused(bool p) {

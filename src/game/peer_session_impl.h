@@ -76,8 +76,8 @@ struct PeerContext {
 struct PeerConnecting {
   MatchState start;      // shown while waiting
   FighterTasks tasks{};  // what the player set meanwhile, handed to the match
-  double rail = 0;
-  bool ended = false;  // refused, unreachable or quit before the match began
+  BodyCommand body;      // the rail and crouch commands set meanwhile
+  bool ended = false;    // refused, unreachable or quit before the match began
   SessionStatus status;
 };
 
@@ -100,6 +100,7 @@ class PeerMatch {
   void quit(const std::string& reason);
   void setTask(int hand, const Task& task);
   void setRail(double fraction);
+  void setCrouch(double fraction);
   void setPaused(bool paused);
   void setGameSpeed(double speed);
 
@@ -180,7 +181,7 @@ class PeerMatch {
   net::InputDelay delay_;
   std::unique_ptr<net::PeerPlanner> planner_;
   FighterTasks tasks_{}, planned_tasks_{};
-  double rail_ = 0;
+  BodyCommand body_;
   double accum_ = 0;
   bool inputs_dirty_ = true, perturbed_ = false;
   PeerClock::time_point started_at_, last_rate_;

@@ -165,6 +165,7 @@ std::array<FighterTasks, 2> RedisSpectatorSession::tasks() const { return impl_-
 SessionStatus RedisSpectatorSession::status() const { return impl_->status; }
 void RedisSpectatorSession::setTask(int, const Task&) {}
 void RedisSpectatorSession::setRail(double) {}
+void RedisSpectatorSession::setCrouch(double) {}
 void RedisSpectatorSession::setPaused(bool) { impl_->message("only the host can pause the match"); }
 bool RedisSpectatorSession::paused() const { return impl_->follower.paused(); }
 void RedisSpectatorSession::setGameSpeed(double) { impl_->message("only the host can change the game speed"); }

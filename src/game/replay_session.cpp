@@ -54,6 +54,7 @@ SessionStatus ReplaySession::status() const {
 
 void ReplaySession::setTask(int, const Task&) {}
 void ReplaySession::setRail(double) {}
+void ReplaySession::setCrouch(double) {}
 void ReplaySession::setPaused(bool p) { paused_ = p; }
 bool ReplaySession::paused() const { return paused_; }
 void ReplaySession::setGameSpeed(double speed) {

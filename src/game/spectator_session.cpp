@@ -272,6 +272,7 @@ std::array<FighterTasks, 2> SpectatorSession::tasks() const { return impl_->foll
 SessionStatus SpectatorSession::status() const { return impl_->status; }
 void SpectatorSession::setTask(int, const Task&) {}
 void SpectatorSession::setRail(double) {}
+void SpectatorSession::setCrouch(double) {}
 void SpectatorSession::setPaused(bool) { impl_->message("the host pauses and resumes the match; a spectator only watches"); }
 bool SpectatorSession::paused() const { return impl_->follower.paused(); }
 void SpectatorSession::setGameSpeed(double) { impl_->message("the host sets the game speed; a spectator only watches"); }

@@ -3,6 +3,7 @@ add_library(kumite_sim STATIC
   action_bytes.cpp
   actuators.cpp
   arm_hits.cpp
+  crouch.cpp
   joint_space.cpp
   bytes.cpp
   data_dir.cpp

@@ -11,11 +11,20 @@ std::int16_t quantizeTarget(double radians) {
   return static_cast<std::int16_t>(units);
 }
 
-Action Action::fromTargets(const std::array<double, kActuatedDof>& radians, double rail_fraction) {
+namespace {
+
+std::int16_t quantizeFraction(double fraction, int scale) {
+  if (std::isnan(fraction)) return 0;
+  return static_cast<std::int16_t>(std::clamp(std::round(fraction * scale), -double(scale), double(scale)));
+}
+
+}  // namespace
+
+Action Action::fromTargets(const std::array<double, kActuatedDof>& radians, BodyCommand command) {
   Action a;
   for (std::size_t i = 0; i < radians.size(); ++i) a.target[i] = quantizeTarget(radians[i]);
-  if (std::isnan(rail_fraction)) rail_fraction = 0;
-  a.rail = static_cast<std::int16_t>(std::clamp(std::round(rail_fraction * kRailScale), -double(kRailScale), double(kRailScale)));
+  a.rail = quantizeFraction(command.rail, kRailScale);
+  a.crouch = quantizeFraction(command.crouch, kCrouchScale);
   return a;
 }
 
@@ -28,5 +37,7 @@ std::array<double, kActuatedDof> Action::targetsRadians() const {
 }
 
 double Action::railFraction() const { return std::clamp(rail / double(kRailScale), -1.0, 1.0); }
+
+double Action::crouchFraction() const { return std::clamp(crouch / double(kCrouchScale), -1.0, 1.0); }
 
 }  // namespace kumite

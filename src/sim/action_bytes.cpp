@@ -8,12 +8,14 @@ namespace kumite {
 void writeAction(ByteWriter& w, const Action& a) {
   for (std::int16_t t : a.target) w.i16(t);
   w.i16(a.rail);
+  w.i16(a.crouch);
 }
 
 Action readAction(ByteReader& r) {
   Action a;
   for (auto& t : a.target) t = r.i16();
   a.rail = r.i16();
+  a.crouch = r.i16();
   return a;
 }
 

@@ -19,6 +19,7 @@ constexpr std::uint32_t kMagic = 0x54534d4b;  // "KMST" little-endian
 Action readCheckedAction(ByteReader& r) {
   const Action a = readAction(r);
   if (a.rail < -Action::kRailScale || a.rail > Action::kRailScale) r.fail("rail command out of range");
+  if (a.crouch < -Action::kCrouchScale || a.crouch > Action::kCrouchScale) r.fail("crouch command out of range");
   return a;
 }
 
@@ -45,6 +46,8 @@ std::vector<std::uint8_t> MatchState::toBytes(const Model& model) const {
   for (const auto& f : fighters) {
     w.f64(f.rail_pos);
     w.f64(f.rail_vel);
+    w.f64(f.crouch_pos);
+    w.f64(f.crouch_vel);
     w.u16(static_cast<std::uint16_t>(f.joint_pos.size()));
     for (double v : f.joint_pos) w.f64(v);
     w.u16(static_cast<std::uint16_t>(f.joint_vel.size()));
@@ -82,6 +85,8 @@ MatchState MatchState::fromBytes(std::span<const std::uint8_t> bytes, const Mode
   for (auto& f : s.fighters) {
     f.rail_pos = r.f64();
     f.rail_vel = r.f64();
+    f.crouch_pos = r.f64();
+    f.crouch_vel = r.f64();
     if (r.u16() != coords) r.fail("joint position count does not match the model");
     f.joint_pos.resize(coords);
     for (auto& v : f.joint_pos) v = r.f64();

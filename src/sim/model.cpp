@@ -113,14 +113,32 @@ Rail parseRail(const KvFile& f, const KvSection& s) {
   return r;
 }
 
+Crouch parseCrouch(const KvFile& f, const KvSection& s, double pelvis_height) {
+  Crouch c;
+  c.lower = f.number(s, "lower");
+  c.upper = f.number(s, "upper");
+  if (!(c.lower <= 0 && c.upper >= 0 && c.lower < c.upper))
+    f.fail(s, "upper", "crouch limits must satisfy lower <= 0 <= upper, lower < upper");
+  if (c.lower <= -pelvis_height)
+    f.fail(s, "lower", "must keep the pelvis above the floor (its pivot is " + std::to_string(pelvis_height) + " m up)");
+  c.speed_max = f.number(s, "speed_max");
+  requirePositive(f, s, "speed_max", c.speed_max);
+  c.accel_max = f.number(s, "accel_max");
+  requirePositive(f, s, "accel_max", c.accel_max);
+  return c;
+}
+
 void loadCharacter(Model& m, const std::filesystem::path& path) {
   const KvFile f = KvFile::read(path);
   bool rail_seen = false;
+  const KvSection* crouch = nullptr;
   for (const auto& s : f.sections()) {
     if (s.type.empty()) continue;  // leading keys, if any, are reported by rejectUnused
     if (s.type == "rail") {
       m.rail = parseRail(f, s);
       rail_seen = true;
+    } else if (s.type == "crouch") {
+      crouch = &s;
     } else if (s.type == "bone") {
       m.bones.push_back(parseBone(f, s, m.bones));
     } else {
@@ -128,8 +146,10 @@ void loadCharacter(Model& m, const std::filesystem::path& path) {
     }
   }
   if (!rail_seen) throw DataError(path.string(), 0, "rail", "missing section [rail]");
+  if (!crouch) throw DataError(path.string(), 0, "crouch", "missing section [crouch]");
   if (m.bones.empty() || m.bones[0].joint != JointType::Rail)
     throw DataError(path.string(), 0, "bone", "the first bone must be the rail root (parent = none, joint = rail)");
+  m.crouch = parseCrouch(f, *crouch, m.bones[0].pivot.z());
   int dof = 0;
   for (auto& b : m.bones) {
     if (b.joint == JointType::Rail) continue;
@@ -301,6 +321,8 @@ void loadParams(Model& m, const std::filesystem::path& path) {
     l.counter_wait = count(s, "counter_wait", 0, 3000);
     l.strike_cover = f.number(s, "strike_cover");
     if (l.strike_cover < 0 || l.strike_cover > 1) f.fail(s, "strike_cover", "must be in [0, 1]");
+    l.duck_chance = f.number(s, "duck_chance");
+    if (l.duck_chance < 0 || l.duck_chance > 1) f.fail(s, "duck_chance", "must be in [0, 1]");
   }
   f.rejectUnused();
 }
@@ -416,6 +438,7 @@ void writeSimulation(const Model& m, ByteWriter& w) {
   }
   for (double v : {rail.lower, rail.upper, rail.speed_max, rail.gain, rail.force_max, rail.limit_stiffness, rail.limit_damping})
     w.f64(v);
+  for (double v : {m.crouch.lower, m.crouch.upper, m.crouch.speed_max, m.crouch.accel_max}) w.f64(v);
   w.f64(paper.dt);
   w.i32(physics.substeps);
   w.i32(physics.solver_iterations);
@@ -463,6 +486,7 @@ void writeControl(const Model& m, ByteWriter& w) {
     w.f64(l.strike_gap);
     w.i32(l.counter_wait);
     w.f64(l.strike_cover);
+    w.f64(l.duck_chance);
   }
 }
 

@@ -94,14 +94,15 @@ Action sparring(const Model& m, int fighter, std::uint32_t frame) {
     std::uint32_t until;
     KeyPose pose;
     double rail;
+    double crouch;  // down from frame 18 to 36 of the cycle, up again from 36
   };
   static constexpr Beat kBeats[] = {
-      {10, KeyPose::Guard, 1.0},          {18, KeyPose::PunchHeadRight, 0.5}, {28, KeyPose::Guard, 0.0},
-      {36, KeyPose::PunchChestLeft, 0.5}, {46, KeyPose::Block, -0.3},         {52, KeyPose::PunchHeadLeft, 0.2},
-      {60, KeyPose::Guard, -0.8},
+      {10, KeyPose::Guard, 1.0, 0.0},           {18, KeyPose::PunchHeadRight, 0.5, 0.0}, {28, KeyPose::Guard, 0.0, -1.0},
+      {36, KeyPose::PunchChestLeft, 0.5, -0.5}, {46, KeyPose::Block, -0.3, 1.0},         {52, KeyPose::PunchHeadLeft, 0.2, 1.0},
+      {60, KeyPose::Guard, -0.8, 0.0},
   };
   for (const Beat& b : kBeats)
-    if (t < b.until) return Action::fromTargets(keyPose(m, b.pose), b.rail);
+    if (t < b.until) return Action::fromTargets(keyPose(m, b.pose), {b.rail, b.crouch});
   return Action::guard(m);
 }
 
@@ -125,7 +126,8 @@ Action random(const Model& m, std::uint64_t seed, int fighter, std::uint32_t fra
       v = std::clamp(v, b.lower[static_cast<std::size_t>(d)], b.upper[static_cast<std::size_t>(d)]);
     }
   const double rail = std::round(unit(mix64(h + 100)) * 3.0 - 1.5) * 0.7;
-  return Action::fromTargets(t, rail);
+  const double crouch = std::round(unit(mix64(h + 101)) * 3.0 - 1.5) * 0.8;
+  return Action::fromTargets(t, {rail, crouch});
 }
 
 }  // namespace

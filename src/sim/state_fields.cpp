@@ -106,6 +106,8 @@ void walkState(MatchState& s, const Model* model, F&& f) {
     const std::string p = "fighters[" + std::to_string(fi) + "].";
     add(k + "rail.pos", p + "rail_pos", fi, "rail", "position", "m", &fs.rail_pos);
     add(k + "rail.vel", p + "rail_vel", fi, "rail", "velocity", "m/s", &fs.rail_vel);
+    add(k + "crouch.pos", p + "crouch_pos", fi, "crouch", "position", "m", &fs.crouch_pos);
+    add(k + "crouch.vel", p + "crouch_vel", fi, "crouch", "velocity", "m/s", &fs.crouch_vel);
     std::size_t c = 0;
     for (const Bone& b : bonesOf(model)) {
       const int n = b.joint == JointType::Ball ? 4 : b.joint == JointType::Hinge ? 1 : 0;
@@ -147,6 +149,7 @@ void walkState(MatchState& s, const Model* model, F&& f) {
         "target", "target", "1e-4 rad", [&](std::size_t d) { return Slot(&fs.action.target[d]); }, fs.action.target.size(),
         "action.target");
     add(k + "rail.command", p + "action.rail", fi, "rail", "command", "1/1000 of the speed limit", &fs.action.rail);
+    add(k + "crouch.command", p + "action.crouch", fi, "crouch", "command", "1/1000 of the speed limit", &fs.action.crouch);
     for (std::size_t h = 0; h < 2; ++h) {
       HandState& hs = fs.hands[h];
       const std::string part = h == 0 ? "left_hand" : "right_hand";

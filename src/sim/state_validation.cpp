@@ -54,6 +54,14 @@ void validateState(const MatchState& s, const Model& model, const std::string& w
         within(f, -20 * model.rail.speed_max, 20 * model.rail.speed_max, "m/s");
       else if (q == "command")
         within(f, -Action::kRailScale, Action::kRailScale, "");
+    } else if (f.part == "crouch") {
+      // The crouch rule keeps both exactly within the limits (crouch.h).
+      if (q == "position")
+        within(f, model.crouch.lower, model.crouch.upper, "m");
+      else if (q == "velocity")
+        within(f, -model.crouch.speed_max, model.crouch.speed_max, "m/s");
+      else if (q == "command")
+        within(f, -Action::kCrouchScale, Action::kCrouchScale, "");
     } else if (q.rfind("target", 0) == 0) {
       // An action's joint targets may be any int16, as on the wire: the planner's samples reach
       // past the joint limits (quantized to the int16 ends) and the drives clamp them.

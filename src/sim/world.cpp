@@ -1,5 +1,6 @@
 // The Bullet world behind World. Two btMultiBody fighters with fixed bases; bone i is link
-// i; bone 0 (the pelvis) slides on a prismatic joint: the rail.
+// i; bone 0 (the pelvis) slides on a prismatic joint: the rail. The crouch moves a
+// fighter's fixed base up and down (kinematically, crouch.h) before each substep.
 //
 // Determinism (DESIGN.md): every frame starts with resetCaches(), which load() also calls,
 // so a World that ran for an hour and one built a moment ago compute the same frame from
@@ -24,6 +25,7 @@
 #include "actuators.h"
 #include "joint_space.h"
 #include "kumite/sim/arm_hits.h"
+#include "kumite/sim/crouch.h"
 #include "kumite/sim/scoring.h"
 
 namespace kumite {
@@ -185,19 +187,20 @@ struct World::Impl {
     return false;
   }
 
-  // Fighter 0 stands at -d/2 facing +x, fighter 1 at +d/2 facing -x.
-  btTransform baseTransform(int f) const {
+  // Fighter 0 stands at -d/2 facing +x, fighter 1 at +d/2 facing -x, its base `crouch` m
+  // above the floor.
+  btTransform baseTransform(int f, double crouch) const {
     const double d = book.start_distance;
     btTransform t;
     t.setIdentity();
-    t.setOrigin(btVector3(f == 0 ? -d / 2 : d / 2, 0, 0));
+    t.setOrigin(btVector3(f == 0 ? -d / 2 : d / 2, 0, crouch));
     t.setRotation(f == 0 ? btQuaternion::getIdentity() : btQuaternion(btVector3(0, 0, 1), SIMD_PI));
     return t;
   }
 
   void setPhysics(int f, const FighterState& s) {
     btMultiBody& mb = *bodies[static_cast<std::size_t>(f)];
-    const btTransform base = baseTransform(f);
+    const btTransform base = baseTransform(f, s.crouch_pos);
     mb.setBasePos(base.getOrigin());
     mb.setWorldToBaseRot(base.getRotation().inverse());
     mb.setBaseVel(btVector3(0, 0, 0));
@@ -244,7 +247,7 @@ struct World::Impl {
   }
 
   // Doubles per track entry.
-  int trackStride() const { return 2 + model.jointCoordCount() + kActuatedDof; }
+  int trackStride() const { return 3 + model.jointCoordCount() + kActuatedDof; }
 
   // Appends fighter `f`'s physics to the recording.
   void recordEntry(int f) {
@@ -252,6 +255,7 @@ struct World::Impl {
     std::vector<double>& c = recorded.coords;
     c.push_back(coords_scratch.rail_pos);
     c.push_back(coords_scratch.rail_vel);
+    c.push_back(book.fighters[static_cast<std::size_t>(f)].crouch_pos);
     c.insert(c.end(), coords_scratch.joint_pos.begin(), coords_scratch.joint_pos.end());
     c.insert(c.end(), coords_scratch.joint_vel.begin(), coords_scratch.joint_vel.end());
   }
@@ -269,8 +273,9 @@ struct World::Impl {
     const auto np = static_cast<std::size_t>(model.jointCoordCount());
     coords_scratch.rail_pos = c[0];
     coords_scratch.rail_vel = c[1];
-    coords_scratch.joint_pos.assign(c + 2, c + 2 + np);
-    coords_scratch.joint_vel.assign(c + 2 + np, c + 2 + np + kActuatedDof);
+    coords_scratch.crouch_pos = c[2];
+    coords_scratch.joint_pos.assign(c + 3, c + 3 + np);
+    coords_scratch.joint_vel.assign(c + 3 + np, c + 3 + np + kActuatedDof);
     setPhysics(track_fighter, coords_scratch);
     placeTrackFighter();
   }
@@ -316,6 +321,20 @@ struct World::Impl {
       cache->removeOverlappingPair(p.m_pProxy0, p.m_pProxy1, &dispatcher);
     }
     world.updateAabbs();
+  }
+
+  // Moves simulated fighter `f`'s base by the crouch rule for one substep of `h` seconds
+  // under its action's command; its links and colliders go with it.
+  void stepCrouchOf(int f, double h) {
+    FighterState& fs = book.fighters[static_cast<std::size_t>(f)];
+    const CrouchMotion m = stepCrouch(model.crouch, {fs.crouch_pos, fs.crouch_vel}, fs.action.crouchFraction(), h);
+    fs.crouch_vel = m.vel;
+    if (m.pos == fs.crouch_pos) return;
+    fs.crouch_pos = m.pos;
+    btMultiBody& mb = *bodies[static_cast<std::size_t>(f)];
+    mb.setBasePos(baseTransform(f, m.pos).getOrigin());
+    mb.forwardKinematics(scratch_q, scratch_m);
+    mb.updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
   }
 
   // Fighter `f`'s mass matrix and gravity from its bones' frames now. Once per frame: the
@@ -577,6 +596,8 @@ FrameEvents World::step(const Action& a, const Action& b) {
     if (f != tf) w.updateJointSpace(f);
   for (int s = 0; s < n; ++s) {
     if (tf >= 0) w.followEntry(s);
+    for (int f = 0; f < 2; ++f)
+      if (f != tf) w.stepCrouchOf(f, h);
     std::array<std::array<BodyVel, 4>, 2> pre;
     for (int f = 0; f < 2; ++f) {
       auto& p = pre[static_cast<std::size_t>(f)];
@@ -662,8 +683,12 @@ Eigen::Vector3d World::handPosition(int f, int h) const { return boneCenter(f, m
 
 double World::railPosition(int f) const { return impl_->bodies[static_cast<std::size_t>(f)]->getJointPos(0); }
 
+double World::crouchPosition(int f) const { return impl_->bodies[static_cast<std::size_t>(f)]->getBasePos().z(); }
+
+Eigen::Vector3d World::pelvisOffset(int f) const { return {railPosition(f), 0, crouchPosition(f)}; }
+
 Eigen::Isometry3d World::fighterFrame(int f) const {
-  const btTransform t = impl_->baseTransform(f);
+  const btTransform t = impl_->baseTransform(f, 0);
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
   out.linear() = eig(t.getRotation()).toRotationMatrix();
   out.translation() = eig(t.getOrigin());

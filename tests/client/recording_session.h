@@ -25,6 +25,7 @@ class RecordingSession final : public Session {
   SessionStatus status() const override { return {}; }
   void setTask(int hand, const Task& task) override;
   void setRail(double fraction) override { rails.push_back(fraction); }
+  void setCrouch(double fraction) override { crouches.push_back(fraction); }
   void setPaused(bool p) override { paused_ = p; }
   bool paused() const override { return paused_; }
   void setGameSpeed(double s) override { speed_ = s; }
@@ -34,6 +35,7 @@ class RecordingSession final : public Session {
   MatchState state;                            ///< what current() shows; tests may edit it
   std::vector<std::pair<int, Task>> task_log;  ///< every setTask call
   std::vector<double> rails;                   ///< every setRail call
+  std::vector<double> crouches;                ///< every setCrouch call
   int restarts = 0;
 
  private:

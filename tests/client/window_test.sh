@@ -156,6 +156,28 @@ at_least "yellow Move-line pixels" "$(count "$scratch/drag.png" shade $yellow 40
 at_most "yellow pixels before any Move" "$(count "$scratch/base.png" shade $yellow 40 $scene)" 10
 at_least "yellow key names on the Esc help screen" "$(count "$scratch/help.png" near 240 228 66 60 $scene)" 300
 
+# --- The crouch: F held ducks the own fighter down to its lower limit (the state's crouch
+# position, data/character.kv [crouch] lower = -0.30), E held brings it back to standing.
+cat >"$scratch/crouch.txt" <<'SCRIPT'
+frame 1 report
+frame 1 key F down
+frame 14 report
+frame 14 key F up
+frame 15 key E down
+frame 30 report
+frame 30 key E up
+frame 31 report
+SCRIPT
+run crouch --frames 31 --speed 1.0 --script "$scratch/crouch.txt" || fail "crouch run failed: $(cat "$scratch/crouch.err")"
+expect_field "before F" "$(line crouch 1)" crouch_pos 0.000
+l=$(line crouch 2)
+expect_field "F held" "$l" crouch -1
+expect_field "F held 13 frames" "$l" crouch_pos -0.300
+l=$(line crouch 3)
+expect_field "E held" "$l" crouch 1
+expect_field "E held 15 frames" "$l" crouch_pos 0.000
+expect_field "E released" "$(line crouch 4)" crouch 0
+
 # --- A curved punch: a drag from the own hand released on the chest; its path drawn in the
 # punch colour. Paused with Space first, so both pictures show the same frozen moment: the
 # straight punch's green (hand and target) against the curved one's (the same, and the path).

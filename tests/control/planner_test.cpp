@@ -12,11 +12,14 @@ namespace {
 
 // Runs fighter 0's planner for up to `frames` frames against a passive guard; returns the
 // hits of fighter 0 and leaves the world in its final state.
-std::vector<Hit> runTask(World& w, Planner& p, const FighterTasks& tasks, int frames, double* best_error = nullptr) {
+// `body`: fighter 0's rail and crouch commands.
+std::vector<Hit> runTask(World& w, Planner& p, const FighterTasks& tasks, int frames, double* best_error = nullptr,
+                         BodyCommand body = {}) {
   const Model& m = w.model();
   std::vector<Hit> hits;
   for (int f = 0; f < frames; ++f) {
-    const PlanResult r = p.plan(w.save(), tasks, 0.0, {}, PlanBudget{m.paper.n_cmaes_updates, 0});
+    const PlanResult r = p.plan(w.save(), tasks, body, {}, PlanBudget{m.paper.n_cmaes_updates, 0});
+    REQUIRE(r.action.body() == body);  // the player's commands pass through the plan unchanged
     const FrameEvents ev = w.step(r.action, Action::guard(m));
     for (const Hit& h : ev.hits)
       if (h.fighter == 0) hits.push_back(h);
@@ -58,6 +61,25 @@ TEST_CASE("a punch lands on a passive opponent holding its guard", "[planner]") 
     tasks[seed % 2] = Task::punch(seed == 2 ? HitTarget::Head : HitTarget::Chest, 0);
     const auto hits = runTask(w, p, tasks, 15);
     landed += !hits.empty() && hits[0].points > 0;
+  }
+  CHECK(landed >= 2);
+}
+
+TEST_CASE("a punch from a ducked fighter lands while it holds the duck", "[planner][crouch]") {
+  const Model& m = test::builtinModel();
+  ThreadPool pool(2);
+  int landed = 0;
+  for (std::uint64_t seed : {1, 2, 3}) {
+    Planner p(m, 0, pool, seed);
+    World w(m);
+    MatchState s = initialState(m, 0.72);
+    s.fighters[0].crouch_pos = m.crouch.lower;
+    w.load(s);
+    FighterTasks tasks{};
+    tasks[seed % 2] = Task::punch(seed == 2 ? HitTarget::Head : HitTarget::Chest, 0);
+    const auto hits = runTask(w, p, tasks, 15, nullptr, BodyCommand{0.0, -1.0});
+    landed += !hits.empty() && hits[0].points > 0;
+    CHECK(w.crouchPosition(0) == m.crouch.lower);
   }
   CHECK(landed >= 2);
 }

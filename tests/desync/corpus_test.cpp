@@ -49,11 +49,14 @@ std::vector<std::pair<std::string, std::vector<std::uint8_t>>> samples() {
   r.end = RecordEnd::FrameLimit;
   r.agreed = true;
   r.reason = "stopped after frame 150";
-  out.emplace_back("record_corpus/sparring150.bin", r.toBytes());
+  MatchRecord v1 = r;  // version 1 predates the crouch: its actions without it
+  for (auto& pair : v1.actions)
+    for (Action& x : pair) x.crouch = 0;
+  out.emplace_back("record_corpus/sparring150.bin", v1.toBytes());
   Record v2 = recordOfNetworkMatch(m, r, keyframes);
   v2.program_version = "kumite 0.0.0";  // the seeds do not change with the version
   out.emplace_back("record_corpus/sparring150-v2.bin", encodeRecord(v2));
-  MatchRecord empty = r;
+  MatchRecord empty = v1;
   empty.actions.clear();
   empty.checks.clear();
   empty.desyncs.clear();

@@ -179,7 +179,7 @@ for _ in range(n):
         continue
     q = e + 7
     for f in range(first, target):
-        q += 68                      # both fighters' actions
+        q += 72                      # both fighters' actions (2 x 18 int16)
         q += 1 + (268 if b[q] else 0)  # the tasks (4 x 67 bytes), when they changed
     b[q] ^= 0x40                     # fighter 0's first target
     break

@@ -27,8 +27,8 @@ MatchRecord sample(const Model& m, int frames) {
   w.load(initialState(m, 1.0));
   for (int f = 0; f < frames; ++f) {
     const auto frame = static_cast<std::uint32_t>(f);
-    const std::array<Action, 2> a{scenarioAction(m, Scenario::Random, 42, 0, frame),
-                                  scenarioAction(m, Scenario::Random, 42, 1, frame)};
+    std::array<Action, 2> a{scenarioAction(m, Scenario::Random, 42, 0, frame), scenarioAction(m, Scenario::Random, 42, 1, frame)};
+    for (Action& x : a) x.crouch = 0;  // version 1 predates the crouch
     r.actions.push_back(a);
     w.step(a[0], a[1]);
     if ((f + 1) % 30 == 0) r.checks.push_back({frame + 1, w.save().hash(m), w.save().hash(m), 0});

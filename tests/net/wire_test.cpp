@@ -25,6 +25,7 @@ Action sampleAction(std::uint32_t k) {
   for (std::size_t i = 0; i < a.target.size(); ++i)
     a.target[i] = static_cast<std::int16_t>(static_cast<int>((i * 2011 + k * 97ull) % 65535) - 32767);
   a.rail = static_cast<std::int16_t>(static_cast<int>((k * 331ull) % 2001) - 1000);
+  a.crouch = static_cast<std::int16_t>(static_cast<int>((k * 577ull) % 2001) - 1000);
   return a;
 }
 
@@ -133,8 +134,9 @@ struct FrameOffsets {
   std::size_t base, k;
   std::size_t target(std::size_t i) const { return base + 4 + 2 * i; }
   std::size_t rail() const { return base + 36; }
-  std::size_t predictedCount() const { return base + 38; }
-  std::size_t hud(std::size_t hand) const { return base + 39 + 34 * k + 55 * hand; }
+  std::size_t crouch() const { return base + 38; }
+  std::size_t predictedCount() const { return base + 40; }
+  std::size_t hud(std::size_t hand) const { return base + 41 + 36 * k + 55 * hand; }
 };
 
 }  // namespace
@@ -155,7 +157,7 @@ TEST_CASE("the byte layout is the documented one", "[wire]") {
   const auto s = samples();
   const auto hello = encode(s[0].second);
   REQUIRE(hello.size() >= 7);
-  CHECK(std::vector<std::uint8_t>(hello.begin(), hello.begin() + 7) == std::vector<std::uint8_t>{1, 'K', 'M', 'T', 'E', 3, 0});
+  CHECK(std::vector<std::uint8_t>(hello.begin(), hello.begin() + 7) == std::vector<std::uint8_t>{1, 'K', 'M', 'T', 'E', 4, 0});
   CHECK(hello.size() == 34 + std::get<Hello>(s[0].second).name.size());
   CHECK(encode(Welcome{}).size() == 26);
   CHECK(encode(Ack{5}) == std::vector<std::uint8_t>{5, 5, 0, 0, 0});
@@ -166,8 +168,8 @@ TEST_CASE("the byte layout is the documented one", "[wire]") {
   CHECK(encode(Refuse{"ab"}) == std::vector<std::uint8_t>{3, 2, 0, 'a', 'b'});
   CHECK(encode(Bye{ByeCode::Desync, ""}) == std::vector<std::uint8_t>{11, 3, 0, 0});
   CHECK(encode(Snapshot{1, {9}}) == std::vector<std::uint8_t>{7, 1, 0, 0, 0, 1, 0, 0, 0, 9});
-  CHECK(encode(s[4].second).size() == 2 + kMaxBatch * (149 + 34 * kMaxPredicted));
-  CHECK(encode(s[4].second).size() == 13474);
+  CHECK(encode(s[4].second).size() == 2 + kMaxBatch * (151 + 36 * kMaxPredicted));
+  CHECK(encode(s[4].second).size() == 14050);
 
   // One FrameAction, field by field.
   Actions a;
@@ -178,6 +180,7 @@ TEST_CASE("the byte layout is the documented one", "[wire]") {
   CHECK(b[2] == 4);
   CHECK(b[5] == 1);
   CHECK(static_cast<std::int16_t>(b[at.rail()] | b[at.rail() + 1] << 8) == a.frames[0].action.rail);
+  CHECK(static_cast<std::int16_t>(b[at.crouch()] | b[at.crouch() + 1] << 8) == a.frames[0].action.crouch);
   CHECK(b[at.predictedCount()] == 1);
   CHECK(std::equal(a.frames[0].hud.begin(), a.frames[0].hud.end(), b.begin() + static_cast<std::ptrdiff_t>(at.hud(0))));
   CHECK(b.size() == at.hud(2));
@@ -255,7 +258,9 @@ TEST_CASE("packets that are not one message are refused with the reason", "[wire
 TEST_CASE("bad Hello fields are refused with the reason", "[wire]") {
   const auto b = encode(samples()[0].second);
   CHECK_THAT(refusal(patched(b, 1, 'X')), Catch::Contains("bad magic"));
-  CHECK_THAT(refusal(patchedLe<std::uint16_t>(b, 5, 1)), Catch::Contains("protocol version 1, this program speaks version 3"));
+  CHECK_THAT(refusal(patchedLe<std::uint16_t>(b, 5, 1)), Catch::Contains("protocol version 1, this program speaks version 4"));
+  // A peer of the build before the crouch (protocol 3) is told the same way.
+  CHECK_THAT(refusal(patchedLe<std::uint16_t>(b, 5, 3)), Catch::Contains("protocol version 3, this program speaks version 4"));
   CHECK_THAT(refusal(patched(b, 15, 2)), Catch::Contains("role 2"));
 
   const auto withName = [](const std::string& name) {
@@ -335,7 +340,9 @@ TEST_CASE("bad Actions fields are refused with the reason", "[wire]") {
   CHECK_THAT(refusal(patchedLe<std::int16_t>(b, f0.rail(), 1001)), Catch::Contains("action.rail: 1001 is outside ±1000"));
   CHECK_THAT(refusal(patchedLe<std::int16_t>(b, f1.rail(), -1001)), Catch::Contains("frames[1] (frame 11).action.rail"));
   CHECK_THAT(refusal(patchedLe<std::int16_t>(b, f0.target(5), -32768)), Catch::Contains("target[5]: -32768"));
-  CHECK_THAT(refusal(patchedLe<std::int16_t>(b, f0.base + 39 + 34 + 32, 2000)), Catch::Contains("predicted[1].rail"));
+  CHECK_THAT(refusal(patchedLe<std::int16_t>(b, f0.crouch(), 1001)), Catch::Contains("action.crouch: 1001 is outside ±1000"));
+  CHECK_THAT(refusal(patchedLe<std::int16_t>(b, f0.base + 41 + 36 + 32, 2000)), Catch::Contains("predicted[1].rail"));
+  CHECK_THAT(refusal(patchedLe<std::int16_t>(b, f0.base + 41 + 36 + 34, -2000)), Catch::Contains("predicted[1].crouch"));
   CHECK_THAT(refusal(patchedLe<std::uint32_t>(b, f1.base, 13)), Catch::Contains("frames must be consecutive"));
   CHECK_THAT(refusal(patchedLe<std::uint32_t>(b, f1.base, 10)), Catch::Contains("consecutive"));
   // The HUD bytes are the game layer's to judge (hud_tasks_test.cpp): any value passes here.

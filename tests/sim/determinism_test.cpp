@@ -44,7 +44,7 @@ TEST_CASE("golden hash of the scripted 300-frame sparring scenario", "[determini
   for (std::uint32_t f = 0; f < 300; ++f) stepScenario(w, Scenario::Sparring, 0, f);
   const MatchState s = w.save();
   CHECK(s.frame == 300);
-  CHECK(hashHex(s.hash(m)) == "c7023b92783c0b33");
+  CHECK(hashHex(s.hash(m)) == "d0fe2beb3926fc3b");
 }
 
 TEST_CASE("sync test: every frame steps the same from its bytes in a fresh or a used World", "[determinism]") {
@@ -53,7 +53,7 @@ TEST_CASE("sync test: every frame steps the same from its bytes in a fresh or a 
   const std::uint64_t seed = 11;
   World running(m), used(m);
   running.load(initialState(m, 0.8));  // close enough for the arms to meet
-  int contact_frames = 0, hits = 0;
+  int contact_frames = 0, hits = 0, ducked_frames = 0, crouch_moving = 0;
   for (std::uint32_t f = 0; f < 600; ++f) {
     const auto bytes = running.save().toBytes(m);
     const MatchState s = MatchState::fromBytes(bytes, m);
@@ -73,10 +73,17 @@ TEST_CASE("sync test: every frame steps the same from its bytes in a fresh or a 
     REQUIRE(used.save().toBytes(m) == want);
     contact_frames += armToArmContact(m, running);
     hits += static_cast<int>(ev.hits.size());
+    const MatchState after = running.save();
+    ducked_frames += after.fighters[0].crouch_pos < -0.05 || after.fighters[1].crouch_pos < -0.05;
+    crouch_moving += after.fighters[0].crouch_vel != 0 || after.fighters[1].crouch_vel != 0;
   }
-  INFO("arm-to-arm contact frames " << contact_frames << ", scoring hits " << hits);
+  INFO("arm-to-arm contact frames " << contact_frames << ", scoring hits " << hits << ", ducked frames " << ducked_frames
+                                    << ", crouch moving " << crouch_moving);
   CHECK(contact_frames >= 100);
   CHECK(hits >= 1);
+  // The crouch is exercised too: fighters duck and rise throughout.
+  CHECK(ducked_frames >= 100);
+  CHECK(crouch_moving >= 50);
 }
 
 TEST_CASE("the same scenario gives the same bytes in two worlds run side by side", "[determinism]") {

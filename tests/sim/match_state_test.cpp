@@ -27,6 +27,11 @@ MatchState busyState() {
   s.fighters[1].hands[1].last_hit_points = 7;
   s.fighters[1].hands[1].last_hit_target = HitTarget::Head;
   s.fighters[0].arm_weak_until[1] = static_cast<std::int32_t>(s.frame) + 3;
+  s.fighters[0].crouch_pos = -0.05;  // one rising, one half-way down and still going
+  s.fighters[0].crouch_vel = 0.3;
+  s.fighters[1].crouch_pos = -0.125;
+  s.fighters[1].crouch_vel = -0.75;
+  s.fighters[1].action.crouch = -Action::kCrouchScale;
   return s;
 }
 
@@ -57,6 +62,10 @@ TEST_CASE("changing any single field of a state changes its hash", "[state]") {
         {p + "rail_pos", [f](MatchState& s) { s.fighters[f].rail_pos = std::nextafter(s.fighters[f].rail_pos, 1.0); }});
     edits.push_back(
         {p + "rail_vel", [f](MatchState& s) { s.fighters[f].rail_vel = std::nextafter(s.fighters[f].rail_vel, 1.0); }});
+    edits.push_back(
+        {p + "crouch_pos", [f](MatchState& s) { s.fighters[f].crouch_pos = std::nextafter(s.fighters[f].crouch_pos, -1.0); }});
+    edits.push_back(
+        {p + "crouch_vel", [f](MatchState& s) { s.fighters[f].crouch_vel = std::nextafter(s.fighters[f].crouch_vel, 1.0); }});
     for (std::size_t i = 0; i < base.fighters[f].joint_pos.size(); ++i)
       edits.push_back({p + "joint_pos[" + std::to_string(i) + "]",
                        [f, i](MatchState& s) { s.fighters[f].joint_pos[i] = std::nextafter(s.fighters[f].joint_pos[i], 2.0); }});
@@ -68,6 +77,7 @@ TEST_CASE("changing any single field of a state changes its hash", "[state]") {
       edits.push_back(
           {p + "action.target[" + std::to_string(i) + "]", [f, i](MatchState& s) { s.fighters[f].action.target[i] ^= 1; }});
     edits.push_back({p + "action.rail", [f](MatchState& s) { s.fighters[f].action.rail ^= 1; }});
+    edits.push_back({p + "action.crouch", [f](MatchState& s) { s.fighters[f].action.crouch ^= 1; }});
     for (std::size_t hnd = 0; hnd < 2; ++hnd) {
       const std::string q = p + "hands[" + std::to_string(hnd) + "].";
       edits.push_back({q + "touching", [f, hnd](MatchState& s) { s.fighters[f].hands[hnd].touching ^= true; }});
@@ -140,6 +150,11 @@ TEST_CASE("wrong magic, version or model hash is refused with the reason", "[sta
   CHECK_THROWS_WITH(MatchState::fromBytes(bad, m),
                     Catch::Contains("state version 1, this build reads " + std::to_string(MatchState::kVersion)) &&
                         Catch::Contains("older build"));
+  // Nor is one of the layout before the crouch (version 2).
+  bad = bytes;
+  bad[4] = 2;
+  CHECK_THROWS_WITH(MatchState::fromBytes(bad, m),
+                    Catch::Contains("state version 2, this build reads 3") && Catch::Contains("older build"));
   bad = bytes;
   bad[6] ^= 0x10;
   CHECK_THROWS_WITH(MatchState::fromBytes(bad, m), Catch::Contains("model hash"));

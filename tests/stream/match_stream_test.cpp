@@ -26,6 +26,7 @@ Action sampleAction(std::uint32_t frame) {
   for (std::size_t i = 0; i < a.target.size(); ++i)
     a.target[i] = static_cast<std::int16_t>(static_cast<int>(frame * 31 + i * 1001) % 60000 - 30000);
   a.rail = static_cast<std::int16_t>(static_cast<int>(frame % 2001) - 1000);
+  a.crouch = static_cast<std::int16_t>(1000 - static_cast<int>(frame * 7 % 2001));
   return a;
 }
 
@@ -130,7 +131,7 @@ constexpr std::size_t kHeaderName1 = kHeaderDistance + 8 + 2 + std::string_view(
 constexpr std::size_t kHeaderHashInterval = kHeaderName1 + 2 + 5;
 constexpr std::size_t kHeaderInputDelay = kHeaderHashInterval + 2;
 // Offsets in a Frames entry: frame k's actions and tasks (the first frame carries tasks).
-constexpr std::size_t kFrame0Tasks = 7 + 68;  // the tasks flag of frame 0
+constexpr std::size_t kFrame0Tasks = 7 + 72;  // the tasks flag of frame 0
 
 }  // namespace
 
@@ -147,14 +148,14 @@ TEST_CASE("every match stream entry survives encode and decode unchanged", "[str
 TEST_CASE("the documented sizes of stream entries hold", "[stream]") {
   CHECK(encodeStreamEntry(StreamControl{1, 1.0f, false}).size() == 10);
   CHECK(encodeStreamEntry(StreamHash{1, 2}).size() == 13);
-  // Frames: 7 bytes of framing, 69 per frame, 4 x 67 = 268 more when the tasks change.
+  // Frames: 7 bytes of framing, 73 per frame, 4 x 67 = 268 more when the tasks change.
   const StreamFrames same = [] {
     StreamFrames f = sampleFrames(0, 1);
     f.frames.push_back(f.frames[0]);
     f.frames.push_back(f.frames[0]);
     return f;
   }();
-  CHECK(encodeStreamEntry(same).size() == 7 + 3 * 69 + 268);
+  CHECK(encodeStreamEntry(same).size() == 7 + 3 * 73 + 268);
 }
 
 TEST_CASE("every truncation of every stream entry is refused", "[stream]") {
@@ -177,9 +178,11 @@ TEST_CASE("stream entries of unknown kinds, magic or version are refused", "[str
   CHECK_THAT(refusal(patched(header, 0, 8)), Catch::Contains("unknown kind 8"));
   CHECK_THAT(refusal(patched(header, 0, 255)), Catch::Contains("unknown kind 255"));
   CHECK_THAT(refusal(patched(header, 1, 'X')), Catch::Contains("bad magic"));
-  CHECK_THAT(refusal(patchedLe<std::uint16_t>(header, 5, 3)), Catch::Contains("version 3, this program reads version 2"));
-  // Version 1, before curved punches: an earlier Kumite's, refused with that reason.
+  CHECK_THAT(refusal(patchedLe<std::uint16_t>(header, 5, 4)), Catch::Contains("version 4, this program reads version 3"));
+  // Versions 1 and 2, before the crouch: an earlier Kumite's, refused with that reason.
   CHECK_THAT(refusal(patchedLe<std::uint16_t>(header, 5, 1)), Catch::Contains("version 1 was written by an earlier Kumite"));
+  CHECK_THAT(refusal(patchedLe<std::uint16_t>(header, 5, 2)),
+             Catch::Contains("version 2 was written by an earlier Kumite") && Catch::Contains("no crouch command"));
   CHECK_THAT(refusal({}), Catch::Contains("empty"));
 }
 
@@ -203,6 +206,7 @@ TEST_CASE("stream entries with out-of-range enums and booleans are refused", "[s
   CHECK_THAT(refusal(patched(frames, kFrame0Tasks, 0)), Catch::Contains("must carry the tasks"));
   CHECK_THAT(refusal(patchedLe<std::int16_t>(frames, 7 + 32, 1001)), Catch::Contains("rail: 1001"));
   CHECK_THAT(refusal(patchedLe<std::int16_t>(frames, 7, -32768)), Catch::Contains("-32768"));
+  CHECK_THAT(refusal(patchedLe<std::int16_t>(frames, 7 + 34, 1001)), Catch::Contains("crouch: 1001 is outside ±1000"));
   // Frame 1 repeats frame 0's tasks (flag 0); re-sending them unchanged is not canonical.
   const StreamFrames two = [] {
     StreamFrames f = sampleFrames(0, 1);
@@ -210,7 +214,7 @@ TEST_CASE("stream entries with out-of-range enums and booleans are refused", "[s
     return f;
   }();
   auto noncanonical = encodeStreamEntry(two);
-  const std::size_t flag1 = 7 + 337 + 68;
+  const std::size_t flag1 = 7 + 341 + 72;
   REQUIRE(noncanonical.at(flag1) == 0);
   noncanonical[flag1] = 1;
   const auto tasks0 =

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <deque>
 
+#include "kumite/control/ai_duck.h"
 #include "kumite/control/screen.h"
 #include "kumite/control/task.h"
 #include "kumite/sim/world.h"
@@ -55,6 +56,10 @@ class AiCommander {
   /// How many incoming punches it has seen, and how many of those it decided to block.
   int punchesSeen() const { return seen_count_; }
   int punchesBlocked() const { return block_count_; }
+  /// The crouch command its duck decided in the last decide() (control/ai_duck.h).
+  double crouch() const { return duck_.command(); }
+  /// Its duck decisions.
+  const AiDuck& duck() const { return duck_; }
 
  private:
   const Model& model_;
@@ -72,6 +77,7 @@ class AiCommander {
   int counter_hand_ = -1;        // the hand its step in counters with, -1 none
   bool strike_cover_ = false;    // this attack: the free hand covers while the other strikes
   int seen_count_ = 0, block_count_ = 0;
+  AiDuck duck_;
 };
 
 }  // namespace kumite

@@ -63,8 +63,8 @@ class Plan {
   Targets at(double tau) const;
   /// Joint targets of the action for frame start + i (the spline at (i + 1)·dt).
   Targets targetsForFrame(int i) const { return at((i + 1) * timing_.dt); }
-  /// The quantized action for frame start + i with rail command `rail`.
-  Action actionForFrame(int i, double rail) const { return Action::fromTargets(targetsForFrame(i), rail); }
+  /// The quantized action for frame start + i with body commands `body`.
+  Action actionForFrame(int i, BodyCommand body) const { return Action::fromTargets(targetsForFrame(i), body); }
   /// The plan one frame later (see the header comment).
   Plan shifted() const;
 

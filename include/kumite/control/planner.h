@@ -45,17 +45,18 @@ class Planner {
   Planner(const Planner&) = delete;
   Planner& operator=(const Planner&) = delete;
 
-  /// Plans fighter's action for frame state.frame. `tasks` are the fighter's tasks, `rail`
-  /// its rail command (held over the horizon), `opponent` the opponent's predicted actions
-  /// for the next frames (then its last one is held; empty: it holds its current action).
-  PlanResult plan(const MatchState& state, const FighterTasks& tasks, double rail, const std::vector<Action>& opponent,
+  /// Plans fighter's action for frame state.frame. `tasks` are the fighter's tasks, `body`
+  /// its rail and crouch commands (held over the horizon: the rollouts move and crouch as
+  /// the player does), `opponent` the opponent's predicted actions for the next frames (then
+  /// its last one is held; empty: it holds its current action).
+  PlanResult plan(const MatchState& state, const FighterTasks& tasks, BodyCommand body, const std::vector<Action>& opponent,
                   const PlanBudget& budget);
   /// The deadline was missed: advance without planning (the previous best plan shifted).
-  Action skip(const MatchState& state, double rail);
+  Action skip(const MatchState& state, BodyCommand body);
   /// The actions the current best plan implies for the next `frames` frames (what the
   /// opponent's planner may see: the first τ_OpponentHorizon of the plan, exactly: the last
   /// of opponentFrames() entries is the plan at τ_OpponentHorizon, held from then on).
-  std::vector<Action> prediction(int frames, double rail) const;
+  std::vector<Action> prediction(int frames, BodyCommand body) const;
   /// Frames covered by τ_OpponentHorizon.
   int opponentFrames() const;
   /// The best plan found last.

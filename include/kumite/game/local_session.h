@@ -46,6 +46,7 @@ class LocalSession final : public Session {
   SessionStatus status() const override;
   void setTask(int hand, const Task& task) override;
   void setRail(double fraction) override;
+  void setCrouch(double fraction) override;
   void setPaused(bool paused) override;
   bool paused() const override;
   void setGameSpeed(double speed) override;

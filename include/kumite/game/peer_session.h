@@ -126,6 +126,7 @@ class PeerSession final : public Session {
   SessionStatus status() const override;
   void setTask(int hand, const Task& task) override;
   void setRail(double fraction) override;
+  void setCrouch(double fraction) override;
   /// Host: announces a pause (or resume) for a future frame. Joiner: refused with a message.
   void setPaused(bool paused) override;
   bool paused() const override;

@@ -67,6 +67,7 @@ class RedisSpectatorSession final : public Session {
   void setTask(int hand, const Task& task) override;
   /// Ignored.
   void setRail(double fraction) override;
+  void setCrouch(double fraction) override;
   /// The host pauses the match; a spectator cannot (a message says so).
   void setPaused(bool paused) override;
   bool paused() const override;

@@ -46,6 +46,7 @@ class ReplaySession final : public Session {
   void setTask(int hand, const Task& task) override;
   /// Ignored.
   void setRail(double fraction) override;
+  void setCrouch(double fraction) override;
   void setPaused(bool paused) override;
   bool paused() const override;
   /// Sets the playback speed, clamped to kMinSpeed..kMaxSpeed.

@@ -93,6 +93,9 @@ class Session {
   virtual void setTask(int hand, const Task& task) = 0;
   /// The local fighter's rail command in [-1, 1] (W/S).
   virtual void setRail(double fraction) = 0;
+  /// The local fighter's crouch command in [-1, 1] (the duck key -1, the rise key +1); held
+  /// like the rail command. Backends without a local fighter ignore it.
+  virtual void setCrouch(double fraction) = 0;
   /// Pauses or resumes (the host's decision in network play).
   virtual void setPaused(bool paused) = 0;
   /// True while paused.

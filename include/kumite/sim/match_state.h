@@ -36,6 +36,8 @@ struct HandState {
 struct FighterState {
   double rail_pos = 0;             ///< m along the rail, positive towards the opponent
   double rail_vel = 0;             ///< m/s
+  double crouch_pos = 0;           ///< m: the pelvis below (negative) or above standing (Model::crouch)
+  double crouch_vel = 0;           ///< m/s, positive up
   std::vector<double> joint_pos;   ///< Model::jointCoordCount() values: quaternion (x,y,z,w) per ball, angle per hinge
   std::vector<double> joint_vel;   ///< kActuatedDof values: ball angular velocity in the child frame, hinge rate
   Action action;                   ///< the action applied in the last frame (actuator targets)
@@ -51,8 +53,9 @@ struct FighterState {
 
 /// The whole match at the start of frame `frame`.
 struct MatchState {
-  /// Version of the byte layout; bump it whenever the layout changes. 2: arm_weak_until.
-  static constexpr std::uint16_t kVersion = 2;
+  /// Version of the byte layout; bump it whenever the layout changes. 2: arm_weak_until;
+  /// 3: the crouch (crouch_pos, crouch_vel, the action's crouch command).
+  static constexpr std::uint16_t kVersion = 3;
 
   std::uint32_t frame = 0;
   double start_distance = 1.0;  ///< m between the pelvises at rail position 0
@@ -73,11 +76,11 @@ struct MatchState {
   friend bool operator==(const MatchState&, const MatchState&) = default;
 };
 
-/// Both fighters in the guard pose at rail position 0, `distance` apart (default: the model's).
+/// Both fighters standing in the guard pose at rail position 0, `distance` apart (default: the model's).
 MatchState initialState(const Model& model, double distance = 0);
 
 /// Puts fighter state `f` at rest exactly in the pose given by joint `targets` (rad), its
-/// action holding that pose; rail, score and hands are left as they are.
+/// action holding that pose; rail, crouch, score and hands are left as they are.
 void setFighterPose(const Model& model, FighterState& f, const std::array<double, kActuatedDof>& targets);
 
 /// A human-readable list of the fields where two states differ, with the largest difference

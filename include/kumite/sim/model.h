@@ -67,6 +67,16 @@ struct Rail {
   double limit_damping = 0;    ///< N·s/m beyond a rail limit
 };
 
+/// The pelvis's vertical travel (ducking), ours: the whole fighter is lowered and raised
+/// under the rail by the crouch command. It moves kinematically (the body does not feel
+/// its acceleration, contacts do not push it), with a limited speed and acceleration.
+struct Crouch {
+  double lower = 0;      ///< m, the lowest pelvis offset below standing (negative)
+  double upper = 0;      ///< m, the highest (0: standing)
+  double speed_max = 0;  ///< m/s, the crouch command's full scale
+  double accel_max = 0;  ///< m/s², how fast the vertical speed follows the command
+};
+
 /// The paper's Appendix table (units converted to SI and radians).
 struct PaperParams {
   double dt = 1.0 / 30;                ///< frame time, s
@@ -172,12 +182,14 @@ struct AiLevel {
   double strike_gap = 0.76;   ///< m between the pelvises it steps in to when it strikes
   int counter_wait = 0;     ///< frames it waits at home for the opponent to throw before it attacks anyway (0: attacks when due)
   double strike_cover = 0;  ///< probability that, per attack, its free hand covers while the other strikes
+  double duck_chance = 0;   ///< probability that it ducks under an incoming head punch it does not block (ai_duck.h)
 };
 
-/// Everything constant about a match: character, rail and parameters.
+/// Everything constant about a match: character, rail, crouch and parameters.
 struct Model {
   std::vector<Bone> bones;  ///< parents before children; bones[0] is the rail root
   Rail rail;
+  Crouch crouch;
   PaperParams paper;
   PhysicsParams physics;
   ScoreParams score;

@@ -16,8 +16,8 @@ namespace kumite {
 /// A named way of producing both fighters' actions without a planner.
 enum class Scenario {
   Guard,     ///< both hold the guard pose, rail at rest
-  Sparring,  ///< scripted: step in, punch head and chest with either hand, block, step out
-  Random,    ///< seeded random poses around the guard, punches and rail moves
+  Sparring,  ///< scripted: step in, punch head and chest with either hand, duck, block, rise, step out
+  Random,    ///< seeded random poses around the guard, punches, rail and crouch moves
 };
 
 /// The scenario's name as the command line spells it ("guard", "sparring", "random").

@@ -23,7 +23,7 @@ struct StateField {
   /// The C++ path of the value in MatchState, e.g. "fighters[1].joint_vel[7]".
   std::string path;
   int fighter = -1;      ///< 0 or 1; -1 for the match's own fields (frame, start_distance, result)
-  std::string part;      ///< "rail", a bone name, "left_hand"/"right_hand", or "" for the fighter or match
+  std::string part;      ///< "rail", "crouch", a bone name, "left_hand"/"right_hand", or "" for the fighter or match
   std::string quantity;  ///< readable: "quaternion x", "angular velocity y", "target", "score", ...
   std::string unit;      ///< "m", "m/s", "rad", "rad/s", "" for counts and flags
   bool integer = false;  ///< true: an integer, flag or enum (perturbations round to whole steps)

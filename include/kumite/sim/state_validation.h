@@ -16,6 +16,8 @@ namespace kumite {
 /// The ranges, per field:
 ///  - frame ≤ 10^9; start distance in (0, 20] m; result a known value;
 ///  - rail position within the rail's limits ± 1 m; rail velocity |v| ≤ 20 × speed_max;
+///  - crouch position within the crouch limits, its velocity |v| ≤ its speed_max, its command
+///    within ±Action::kCrouchScale;
 ///  - ball joints: unit quaternions (±1e-6); hinges: the joint limits ± π;
 ///  - joint velocities |v| ≤ 2 × max_joint_speed (Bullet clamps them at max_joint_speed);
 ///  - action targets within the joint limits ± 1 rad; rail command within ±Action::kRailScale;

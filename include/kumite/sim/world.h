@@ -72,7 +72,7 @@ struct FighterTrack {
   int stride = 0;                 ///< doubles per entry
   /// Entry k * substeps + s is the state at the start of substep s of frame first_frame + k
   /// (entry 0: the state recording started at). Each entry: rail position, rail velocity,
-  /// joint_pos, joint_vel (FighterState's layout).
+  /// crouch position, joint_pos, joint_vel (FighterState's layout).
   std::vector<double> coords;
   /// Number of entries.
   int entries() const { return stride > 0 ? static_cast<int>(coords.size()) / stride : 0; }
@@ -142,7 +142,12 @@ class World {
   Eigen::Vector3d handPosition(int f, int h) const;
   /// Rail position of fighter `f`.
   double railPosition(int f) const;
-  /// The world transform of fighter `f`'s frame at rail position 0 (x towards the opponent).
+  /// Crouch position of fighter `f`: its pelvis below (negative) or above standing, m.
+  double crouchPosition(int f) const;
+  /// Where fighter `f`'s pelvis is in its own frame relative to standing at rail position 0:
+  /// (rail position, 0, crouch position). Points that move with the fighter add it.
+  Eigen::Vector3d pelvisOffset(int f) const;
+  /// The world transform of fighter `f`'s frame standing at rail position 0 (x towards the opponent).
   Eigen::Isometry3d fighterFrame(int f) const;
   /// Bone pairs in contact (distance ≤ 0) after the last step.
   std::vector<ContactPair> contacts() const;
