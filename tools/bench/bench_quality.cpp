@@ -113,14 +113,16 @@ PunchPath curvePath(const World& w, int hand, HitTarget target, Curve curve) {
 }
 
 // One punch trial; with `curve`, the trial's drawn path is measured against, and followed
-// when `follow` (else the punch is straight).
+// when `follow` (else the punch is straight). The puncher starts `crouch` m ducked and holds it.
 PunchTrial punchTrial(const Model& m, const Model& blocker, ThreadPool& pool, int trial, bool blocking, double distance,
-                      std::optional<Curve> curve = std::nullopt, bool follow = false) {
+                      std::optional<Curve> curve = std::nullopt, bool follow = false, double crouch = 0) {
   Planner p(m, 0, pool, 2000 + static_cast<std::uint64_t>(trial));
   Planner opp(m, 1, pool, 3000 + static_cast<std::uint64_t>(trial));
   AiCommander ai(blocker, 1, 3, 4000 + static_cast<std::uint64_t>(trial));
   World w(m);
-  w.load(initialState(m, distance));
+  MatchState start = initialState(m, distance);
+  start.fighters[0].crouch_pos = -crouch;
+  w.load(start);
   const int hand = trial % 2;
   const HitTarget target = (trial / (curve ? 4 : 2)) % 2 ? HitTarget::Chest : HitTarget::Head;
   FighterTasks tasks{}, opp_tasks{};
@@ -285,8 +287,10 @@ int runQualityBench(const std::vector<std::string>& args) {
       "threads", po::value<int>()->default_value(0)->value_name("N"), "planner threads (0: all cores)")(
       "only", po::value<std::string>()->value_name("TASK"), "run one task: move, punch, block or curve")(
       "distance", po::value<double>()->default_value(kPunchDistance)->value_name("M"),
-      "punch trials: metres between the pelvises")("json", po::value<std::string>()->value_name("FILE"),
-                                                   "also write the results as JSON");
+      "punch trials: metres between the pelvises")(
+      "crouch", po::value<double>()->default_value(0.0)->value_name("M"),
+      "punch and block trials: the puncher starts ducked this many metres (0 to the [crouch] travel) and stays there")(
+      "json", po::value<std::string>()->value_name("FILE"), "also write the results as JSON");
   app::addDataOption(opts);
   const auto vm = app::parseArgs(args, opts);
   if (vm.count("help")) {
@@ -301,6 +305,10 @@ int runQualityBench(const std::vector<std::string>& args) {
   const double distance = vm["distance"].as<double>();
   if (!(distance >= 0.5 && distance <= 2.0)) throw app::UsageError("--distance must be between 0.5 and 2.0 m");
   const Model m = app::loadModelFrom(vm);
+  const double crouch = vm["crouch"].as<double>();
+  if (!(crouch >= 0 && crouch <= -m.crouch.lower))
+    throw app::UsageError("--crouch must be between 0 and " + std::to_string(-m.crouch.lower) +
+                          " m (data/character.kv [crouch] lower)");
   ThreadPool pool(vm["threads"].as<int>());
   const Model blocker = blockingAi(m);
   nlohmann::ordered_json json = {{"trials", trials},
@@ -341,18 +349,20 @@ int runQualityBench(const std::vector<std::string>& args) {
     app::Progress progress(blocking ? "punch vs blocking AI" : "punch vs passive guard", static_cast<std::uint64_t>(trials),
                            app::stderrIsTerminal());
     for (int i = 0; i < trials; ++i) {
-      t.push_back(punchTrial(m, blocker, pool, i, blocking, distance));
+      t.push_back(punchTrial(m, blocker, pool, i, blocking, distance, std::nullopt, false, crouch));
       progress.update(static_cast<std::uint64_t>(i + 1));
     }
     progress.finish();
     const PunchSummary s = summarize(t);
     std::printf(
-        "  punch at %.2f m vs %-13s scoring hits %5.1f%% (head %.0f%%, chest %.0f%%; %.0f%% hit the other target instead), "
+        "  punch at %.2f m%s vs %-13s scoring hits %5.1f%% (head %.0f%%, chest %.0f%%; %.0f%% hit the other target instead), "
         "median impact %.2f m/s, "
         "median points %.0f, median frames to hit %.0f\n",
-        distance, blocking ? "blocking AI:" : "passive guard:", 100 * s.rate, 100 * s.head_rate, 100 * s.chest_rate,
-        100 * s.other_rate, s.median_speed, s.median_points, s.median_frames);
-    json[blocking ? "punch_blocking" : "punch_passive"] = {{"hit_rate", s.rate},
+        distance, crouch > 0 ? (" ducked " + std::to_string(crouch).substr(0, 4) + " m").c_str() : "",
+        blocking ? "blocking AI:" : "passive guard:", 100 * s.rate, 100 * s.head_rate, 100 * s.chest_rate, 100 * s.other_rate,
+        s.median_speed, s.median_points, s.median_frames);
+    json[blocking ? "punch_blocking" : "punch_passive"] = {{"crouch_m", crouch},
+                                                           {"hit_rate", s.rate},
                                                            {"median_speed", s.median_speed},
                                                            {"median_points", s.median_points},
                                                            {"median_frames", s.median_frames},
