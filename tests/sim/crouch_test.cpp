@@ -139,3 +139,26 @@ TEST_CASE("the crouch limits are part of the simulation hash", "[crouch][model]"
   test::replaceInFile(dir.path() / "character.kv", "accel_max = 30", "accel_max = 20");
   CHECK(loadModel(dir.path()).simulationHash() != test::builtinModel().simulationHash());
 }
+
+TEST_CASE("a track fighter ducks along its track: the planner's rollouts see the opponent's crouch", "[crouch][track]") {
+  const Model& m = test::builtinModel();
+  MatchState s = initialState(m);
+  s.fighters[1].action.crouch = -Action::kCrouchScale;
+  World rec(m);
+  rec.load(s);
+  rec.recordTrack(1);
+  std::vector<double> head_z;
+  for (int i = 0; i < 8; ++i) {
+    rec.step(s.fighters[0].action, s.fighters[1].action);
+    head_z.push_back(rec.boneCenter(1, m.head).z());
+  }
+  auto track = std::make_shared<const FighterTrack>(rec.takeTrack());
+  World follow(m, 1);
+  follow.load(s);
+  follow.followTrack(track);
+  for (int i = 0; i < 8; ++i) {
+    follow.step(s.fighters[0].action, s.fighters[1].action);
+    CHECK(follow.boneCenter(1, m.head).z() == Approx(head_z[static_cast<std::size_t>(i)]).margin(1e-9));
+  }
+  CHECK(follow.crouchPosition(1) == m.crouch.lower);
+}
