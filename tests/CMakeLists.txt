@@ -47,6 +47,7 @@ add_subdirectory(desync)
 add_subdirectory(stream)
 add_subdirectory(replay)
 add_subdirectory(redis)
+add_subdirectory(asan)
 add_test(NAME "netcond: command line" COMMAND bash ${PROJECT_SOURCE_DIR}/tools/netcond/cli_test.sh $<TARGET_FILE:kumite-netcond>)
 add_test(NAME "bench: kumite-bench command line" COMMAND bash ${PROJECT_SOURCE_DIR}/tools/bench/cli_test.sh $<TARGET_FILE:kumite-bench> $<TARGET_FILE:kumite>)
 # The decoders' libFuzzer targets need clang: the script builds them in their own folder

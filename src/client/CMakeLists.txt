@@ -47,3 +47,6 @@ add_library(kumite_client STATIC
 target_link_libraries(kumite_client
   PUBLIC kumite_sim kumite_game kumite_replay kumite_command_line sfml-graphics sfml-window sfml-system sfml-audio
   PRIVATE kumite_internal OpenGL::GL X11::X11 Fontconfig::Fontconfig)
+# Unity builds (CMAKE_UNITY_BUILD): scene_renderer.cpp's colour() overloads replay_mode.cpp's
+# (both in anonymous namespaces), so it is compiled on its own.
+set_source_files_properties(scene_renderer.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

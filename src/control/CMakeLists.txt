@@ -15,3 +15,6 @@ target_link_libraries(kumite_control PUBLIC kumite_sim kumite_rng Threads::Threa
 # The named random streams stand alone (no Bullet): the network conditioner uses them too.
 add_library(kumite_rng STATIC rng.cpp)
 target_link_libraries(kumite_rng PUBLIC kumite_options)
+# Unity builds (CMAKE_UNITY_BUILD, the asan preset): planner.cpp repeats plan.cpp's kBlock in
+# its anonymous namespace, so it is compiled on its own.
+set_source_files_properties(planner.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

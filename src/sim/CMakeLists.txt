@@ -23,3 +23,6 @@ target_include_directories(kumite_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # folder to the data folder, relative so that the installed tree can move.
 file(RELATIVE_PATH KUMITE_DATA_FROM_BINDIR /prefix/${CMAKE_INSTALL_BINDIR} /prefix/${CMAKE_INSTALL_DATADIR}/kumite/data)
 set_property(SOURCE data_dir.cpp APPEND PROPERTY COMPILE_DEFINITIONS KUMITE_DATA_FROM_BINDIR="${KUMITE_DATA_FROM_BINDIR}")
+# Unity builds (CMAKE_UNITY_BUILD, the asan preset): scenario.cpp repeats model.cpp's kDeg in
+# its anonymous namespace, so it is compiled on its own.
+set_source_files_properties(scenario.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -1,0 +1,28 @@
+// Commits one memory or undefined-behaviour error on purpose, named by its argument (heap,
+// leak, ub), so the asan: canary tests can check that the sanitizer build reports it: the
+// proof that the asan: unit-test runs beside them really run under the sanitizers.
+
+#include <climits>
+#include <cstdio>
+#include <string_view>
+
+int main(int argc, char** argv) {
+  const std::string_view what = argc > 1 ? argv[1] : "";
+  // volatile: the compiler must not see the error coming and fold it away.
+  volatile int index = 4;
+  if (what == "heap") {
+    int* four = new int[4];
+    four[index] = 1;  // one past the end
+    delete[] four;
+  } else if (what == "leak") {
+    int* volatile leaked = new int[4];
+    leaked = nullptr;  // the only pointer to it is gone
+  } else if (what == "ub") {
+    volatile int big = INT_MAX;
+    std::printf("%d\n", big + index);  // signed overflow
+  } else {
+    std::fprintf(stderr, "usage: kumite-asan-canary heap|leak|ub\n");
+    return 2;
+  }
+  return 0;
+}
