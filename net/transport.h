@@ -46,12 +46,12 @@ using PeerId = std::uint32_t;
 
 /// How a Transport is set up. The defaults suit internet play.
 struct TransportConfig {
-  std::string bind_address = "0.0.0.0";      ///< listening only: the local address to bind
-  std::size_t max_peers = 8;                 ///< simultaneous connections (leave room to refuse with a reason)
-  std::uint8_t channels = 2;                 ///< channels per connection (0 .. channels-1)
-  std::uint32_t timeout_ms = 5000;           ///< a peer whose acknowledgements stop for this long is lost
-  std::uint32_t ping_interval_ms = 500;      ///< keep-alive interval while nothing reliable is sent
-  std::size_t max_packet_bytes = 64 * 1024;  ///< larger incoming packets are discarded by ENet
+  std::string bind_address = "0.0.0.0";                   ///< listening only: the local address to bind
+  std::size_t max_peers = 8;                              ///< simultaneous connections (leave room to refuse with a reason)
+  std::uint8_t channels = 2;                              ///< channels per connection (0 .. channels-1)
+  std::uint32_t timeout_ms = 5000;                        ///< a peer whose acknowledgements stop for this long is lost
+  std::uint32_t ping_interval_ms = 500;                   ///< keep-alive interval while nothing reliable is sent
+  std::size_t max_packet_bytes = std::size_t{64} * 1024;  ///< larger incoming packets are discarded by ENet
 };
 
 /// Why a connection ended.

@@ -68,7 +68,7 @@ inline constexpr std::uint32_t kMagic = 0x45544d4bu;
 /// Version of this layout; bump it whenever any message changes.
 inline constexpr std::uint16_t kProtocolVersion = 3;  // 3: the HUD tasks carry a curved punch's path
 /// Largest packet decode() accepts, bytes.
-inline constexpr std::size_t kMaxPacketBytes = 64 * 1024;
+inline constexpr std::size_t kMaxPacketBytes = std::size_t{64} * 1024;
 /// Longest player name, bytes of UTF-8.
 inline constexpr std::size_t kMaxNameBytes = 32;
 /// Longest Refuse or Bye reason, bytes of UTF-8.
@@ -78,7 +78,7 @@ inline constexpr std::size_t kMaxBatch = 32;
 /// Most predicted actions in one FrameAction.
 inline constexpr std::size_t kMaxPredicted = 8;
 /// Largest Snapshot payload (MatchState bytes).
-inline constexpr std::size_t kMaxSnapshotBytes = 16 * 1024;
+inline constexpr std::size_t kMaxSnapshotBytes = std::size_t{16} * 1024;
 /// Slowest game speed (the fraction of real time at which the 30 Hz frames run).
 inline constexpr float kMinGameSpeed = 0.12f;
 /// Fastest game speed: real time.
@@ -88,7 +88,7 @@ inline constexpr std::uint8_t kMaxInputDelay = 30;
 /// Largest start distance, m (0 means "the model's default").
 inline constexpr double kMaxStartDistance = 10.0;
 /// Largest Stream payload.
-inline constexpr std::size_t kMaxStreamPayloadBytes = 60 * 1024;
+inline constexpr std::size_t kMaxStreamPayloadBytes = std::size_t{60} * 1024;
 /// Bytes of FrameAction::hud.
 inline constexpr std::size_t kHudBytes = 110;
 /// Welcome::fighter of a spectator.

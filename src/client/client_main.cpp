@@ -165,7 +165,7 @@ WindowEnd runClient(const std::vector<std::string>& args) {
   hooks.hardest_hits = [&shown] { return shown.hardestHits(); };
   if (const auto folder = replayFolder())
     hooks.save = [&keeper, folder = *folder](const std::string& name) {
-      const std::filesystem::path path = summaryRecordPath(name, folder);
+      std::filesystem::path path = summaryRecordPath(name, folder);
       saveRecordTo(keeper.recorder(), path);
       return path;
     };

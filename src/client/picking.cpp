@@ -30,7 +30,7 @@ Pick Picker::pick(const Ray& ray) const {
 }
 
 Pick Picker::opponentAt(const Camera& camera, const Viewport& viewport, const Eigen::Vector2d& pixel) const {
-  const Pick p = pick(camera.ray(pixel, viewport));
+  Pick p = pick(camera.ray(pixel, viewport));
   if (p.kind != PickKind::OwnHand && p.kind != PickKind::OwnBody) return p;
   // Behind the player's own shapes: the opponent's head or chest capsule the ray passes
   // through, nearest first. The distance from a point running along the ray to a capsule's

@@ -23,7 +23,7 @@ class LineParser {
     return words_[next_++];
   }
   std::string oneOf(const std::string& what, std::initializer_list<const char*> choices) {
-    const std::string w = word(what);
+    std::string w = word(what);
     for (const char* c : choices)
       if (w == c) return w;
     std::string list;

@@ -199,7 +199,7 @@ std::vector<int> Cmaes::tell(const std::vector<Eigen::VectorXd>& candidates, con
   };
 
   // Selection: the μ best steps y = (x − m)/σ, injected and repaired ones clipped.
-  const std::vector<int> order = rankByFitness(fitness);
+  std::vector<int> order = rankByFitness(fitness);
   CmaesState& s = state_;
   const int n = k.n;
   Eigen::MatrixXd y(n, k.mu);

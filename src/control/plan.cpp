@@ -105,11 +105,11 @@ std::vector<int> shiftParams(Eigen::VectorXd& params, const PlanTiming& timing, 
   const double rest = std::max(0.0, params[kActuatedDof]);
   Eigen::VectorXd out = params;
   for (int b = 0; b + 1 < points; ++b) {
-    out.segment(b * kBlock, kBlock) = params.segment((b + 1) * kBlock, kBlock);
+    out.segment(Eigen::Index{b} * kBlock, kBlock) = params.segment(Eigen::Index{b + 1} * kBlock, kBlock);
     source[static_cast<std::size_t>(b)] = b + 1;
   }
   if (points > 1) out[kActuatedDof] += rest;
-  out.segment((points - 1) * kBlock, kBlock) = params.segment((points - 1) * kBlock, kBlock);
+  out.segment(Eigen::Index{points - 1} * kBlock, kBlock) = params.segment(Eigen::Index{points - 1} * kBlock, kBlock);
   out[(points - 1) * kBlock + kActuatedDof] = timing.max_interval;
   source[static_cast<std::size_t>(points - 1)] = points - 1;
   params = out;

@@ -12,7 +12,7 @@ namespace {
 constexpr std::size_t kMaxText = 4096;
 // Counts are checked against what the remaining bytes could hold before anything is
 // allocated: a corrupted count cannot ask for gigabytes.
-constexpr std::size_t kActionBytes = 2 * (kActuatedDof + 1);
+constexpr std::size_t kActionBytes = std::size_t{2} * (kActuatedDof + 1);
 
 std::uint32_t readCount(ByteReader& r, std::size_t min_bytes_each, const char* what) {
   const std::uint32_t n = r.u32();

@@ -72,9 +72,9 @@ inline constexpr std::uint32_t kStreamMagic = 0x48534d4bu;
 /// Version of this layout; bump it whenever any entry changes.
 inline constexpr std::uint16_t kStreamVersion = 2;  // 2: tasks carry a curved punch's path
 /// Largest entry decodeStreamEntry() accepts, bytes.
-inline constexpr std::size_t kMaxStreamEntryBytes = 64 * 1024;
+inline constexpr std::size_t kMaxStreamEntryBytes = std::size_t{64} * 1024;
 /// Largest snapshot payload (MatchState bytes).
-inline constexpr std::size_t kMaxStreamSnapshotBytes = 16 * 1024;
+inline constexpr std::size_t kMaxStreamSnapshotBytes = std::size_t{16} * 1024;
 /// Most frames in one Frames entry (8 s of game time).
 inline constexpr std::size_t kMaxStreamBatch = 240;
 /// Longest player name, bytes of UTF-8 (as on the wire).

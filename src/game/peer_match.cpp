@@ -155,7 +155,7 @@ void PeerMatch::takePlans() {
 }
 
 void PeerMatch::takeFinished() {
-  for (net::FinishedFrame& f : channel_.takeFinished()) finished_.push_back(std::move(f));
+  for (const net::FinishedFrame& f : channel_.takeFinished()) finished_.push_back(f);
 }
 
 std::array<FighterTasks, 2> PeerMatch::hudTasksOf(const net::FinishedFrame& f) const {
@@ -292,7 +292,7 @@ void PeerMatch::onLinkEvent(const net::LinkEvent& e) {
     case K::Started: break;  // the handshake happens once
     case K::Received: onMessage(e.message); break;
     case K::Refused:
-    case K::Failed: finish(RecordEnd::PeerLost, e.text, false, SessionEvent::Kind::PeerLost); break;
+    case K::Failed:
     case K::Lost: finish(RecordEnd::PeerLost, e.text, false, SessionEvent::Kind::PeerLost); break;
     case K::ProtocolError: finish(RecordEnd::ProtocolError, e.text, false, SessionEvent::Kind::PeerLost); break;
     case K::SpectatorJoined:

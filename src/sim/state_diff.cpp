@@ -4,9 +4,10 @@
 #include "kumite/sim/state_diff.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <map>
 
 #include "kumite/sim/world.h"
@@ -29,7 +30,7 @@ std::vector<FieldDifference> differences(const std::vector<StateField>& fa, cons
     const auto it = by_path.find(f.path);
     if (it == by_path.end()) continue;
     // Bit-for-bit: -0.0 and 0.0 hash differently, so they differ here too.
-    if (std::memcmp(&f.value, &it->second->value, sizeof(double)) != 0 || f.value != it->second->value)
+    if (std::bit_cast<std::uint64_t>(f.value) != std::bit_cast<std::uint64_t>(it->second->value) || f.value != it->second->value)
       out.push_back({f, it->second->value});
   }
   std::stable_sort(out.begin(), out.end(), [](const FieldDifference& x, const FieldDifference& y) {

@@ -22,9 +22,9 @@ TEST_CASE("capsule meshes lie on the capsule surface with outward unit normals",
   Mesh m;
   appendCapsule(m, c, 12, 3);
   const std::size_t n = m.positions.size() / 3;
-  REQUIRE(n == 2u * (3 + 1) * (12 + 1));
+  REQUIRE(n == std::size_t{2} * (3 + 1) * (12 + 1));
   CHECK(m.normals.size() == m.positions.size());
-  CHECK(m.indices.size() == 6u * 12u * (2u * (3 + 1) - 1));
+  CHECK(m.indices.size() == std::size_t{6} * 12 * (2 * (3 + 1) - 1));
   for (std::size_t i = 0; i < n; ++i) {
     const Vector3d p(m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2]);
     const Vector3d nn(m.normals[3 * i], m.normals[3 * i + 1], m.normals[3 * i + 2]);

@@ -10,9 +10,9 @@ using kumite::UsageError;
 
 namespace {
 
-ClientOptions parse(std::vector<std::string> args) { return parseClientOptions(args); }
+ClientOptions parse(const std::vector<std::string>& args) { return parseClientOptions(args); }
 
-std::string errorOf(std::vector<std::string> args) {
+std::string errorOf(const std::vector<std::string>& args) {
   try {
     parseClientOptions(args);
   } catch (const UsageError& e) {

@@ -28,7 +28,7 @@ Plan::Targets filled(double v) {
 Plan rising() {
   Eigen::VectorXd p(3 * (kActuatedDof + 1));
   for (int k = 0; k < 3; ++k) {
-    p.segment(k * 17, kActuatedDof).setConstant(k + 1.0);
+    p.segment(Eigen::Index{k} * 17, kActuatedDof).setConstant(k + 1.0);
     p[k * 17 + kActuatedDof] = std::array{0.1, 0.2, 0.3}[static_cast<std::size_t>(k)];
   }
   return Plan::fromParams(filled(0.0), p, timing());

@@ -39,7 +39,8 @@ namespace {
 
 struct Pair {
   PeerSession host, join;
-  Pair(const Model& m, PeerSessionConfig h, PeerSessionConfig j) : host(m, h), join(m, withPort(j, host.listeningPort())) {}
+  Pair(const Model& m, const PeerSessionConfig& h, PeerSessionConfig j)
+      : host(m, h), join(m, withPort(std::move(j), host.listeningPort())) {}
   static PeerSessionConfig withPort(PeerSessionConfig c, std::uint16_t port) {
     c.join_port = port;
     return c;

@@ -41,7 +41,7 @@ struct Side {
 };
 
 // Services every side in turn until `done` or the deadline; true if `done`.
-bool pumpUntil(std::vector<Side*> sides, const std::function<bool()>& done,
+bool pumpUntil(const std::vector<Side*>& sides, const std::function<bool()>& done,
                std::chrono::milliseconds deadline = std::chrono::seconds(3)) {
   const auto end = Clock::now() + deadline;
   while (Clock::now() < end) {
@@ -124,7 +124,7 @@ TEST_CASE("send refuses unknown peers, missing channels and oversize packets", "
   CHECK_FALSE(p.client.t.send(p.client_side + 100, 0, payload(4, 0), true));
   CHECK_FALSE(p.client.t.send(p.client_side, 2, payload(4, 0), true));
   CHECK_FALSE(p.client.t.send(p.client_side, 0, payload(64 * 1024 + 1, 0), true));
-  CHECK(p.client.t.send(p.client_side, 0, payload(64 * 1024, 0), true));
+  CHECK(p.client.t.send(p.client_side, 0, payload(std::size_t{64} * 1024, 0), true));
   CHECK_FALSE(p.client.t.peer(p.client_side + 100));
 }
 

@@ -364,7 +364,7 @@ TEST_CASE("the replays folder keeps the last 20 matches", "[replay]") {
   const std::filesystem::path folder = dir.path() / "replays";
   std::filesystem::path first, last;
   for (int i = 0; i < 23; ++i) {
-    last = saveToReplayFolder(folder, r, std::time_t(1'800'000'000) + i * 60);
+    last = saveToReplayFolder(folder, r, std::time_t(1'800'000'000) + std::time_t{i} * 60);
     if (i == 0) first = last;
   }
   const auto kept = listReplays(folder);
@@ -406,14 +406,14 @@ TEST_CASE("the match summary offers the three hardest hits to watch again", "[re
   recorder.started(live.current(), 1.0, false);
   std::vector<Hit> all;
   while (live.current().frame < live.lastFrame()) {
-    const MatchState before = live.current();
+    const auto before = live.current().frame;
     shown.update(m.paper.dt);
     for (const SessionEvent& e : shown.pollEvents())
       if (e.kind == SessionEvent::Kind::Hit) all.push_back(e.hit);
     // Record what the stand-in steps, as a backend would.
     for (const StreamEntry& e : timeline->entries())
-      if (const auto* f = std::get_if<StreamFrames>(&e); f && before.frame >= f->first_frame && before.frame < f->endFrame())
-        recorder.stepped(f->frames[before.frame - f->first_frame].actions, {}, live.current());
+      if (const auto* f = std::get_if<StreamFrames>(&e); f && before >= f->first_frame && before < f->endFrame())
+        recorder.stepped(f->frames[before - f->first_frame].actions, {}, live.current());
   }
   REQUIRE(all.size() >= 3);
   std::sort(all.begin(), all.end(), [](const Hit& a, const Hit& b) { return a.speed > b.speed; });

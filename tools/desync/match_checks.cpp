@@ -307,7 +307,7 @@ DriftReport driftReport(const MatchRun& run, const Model& model) {
   d.hash_checks = static_cast<int>(run.frames / run.hash_interval) + 1;  // frame 0 is checked too
   std::map<std::uint32_t, bool> frames;
   for (const DesyncEvent& e : run.desyncs) {
-    if (frames.count(e.frame)) continue;
+    if (frames.contains(e.frame)) continue;
     frames[e.frame] = true;
     // The joiner writes its own state and the host's snapshot of the desynced frame.
     const fs::path own = fs::path(run.dump_dir) / ("desync-" + std::to_string(e.frame) + "-join.txt");

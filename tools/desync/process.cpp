@@ -10,7 +10,7 @@
 #include <thread>
 #include <unistd.h>
 
-extern char** environ;
+extern char** environ;  // NOLINT(cppcoreguidelines-avoid-non-const-global-variables): the C library's, for posix_spawn
 
 namespace kumite::desync {
 
