@@ -72,7 +72,7 @@ std::vector<FinishedFrame> PlayerChannel::takeFinished() {
     const ActionStream& second = me == 0 ? remote_ : local_;
     f.actions = {first.at(f.frame), second.at(f.frame)};
     f.hud = {first.hudAt(f.frame), second.hudAt(f.frame)};
-    done.push_back(std::move(f));
+    done.push_back(f);
   }
   return done;
 }

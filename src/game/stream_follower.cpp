@@ -189,7 +189,7 @@ void StreamFollower::onFrames(const StreamFrames& f) {
 
 void StreamFollower::onHash(const StreamHash& h) {
   if (phase_ == FollowPhase::Following && h.frame <= cur_.frame) {
-    if (own_hashes_.count(h.frame)) checkHash(h.frame, h.hash);
+    if (own_hashes_.contains(h.frame)) checkHash(h.frame, h.hash);
     return;
   }
   hashes_[h.frame] = h.hash;
@@ -256,7 +256,7 @@ void StreamFollower::afterStep() {
   while (!hashes_.empty() && hashes_.begin()->first <= cur_.frame) {
     const auto [frame, hash] = *hashes_.begin();
     hashes_.erase(hashes_.begin());
-    if (own_hashes_.count(frame)) checkHash(frame, hash);
+    if (own_hashes_.contains(frame)) checkHash(frame, hash);
   }
   checkPendingSnapshot();
   checkFinished();

@@ -61,7 +61,7 @@ TEST_CASE("the field table covers every byte of the state's bytes", "[state_fiel
     CHECK(changed);
   }
   // Not fields: magic (4), version (2), model hash (8) and each fighter's two u16 counts.
-  CHECK(touched.size() == base.size() - 14 - 2 * 2 * 2);
+  CHECK(touched.size() == base.size() - 14 - std::size_t{2} * 2 * 2);
 }
 
 TEST_CASE("field keys name fighter, bone and quantity", "[state_fields]") {

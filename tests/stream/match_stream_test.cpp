@@ -24,7 +24,7 @@ namespace {
 Action sampleAction(std::uint32_t frame) {
   Action a;
   for (std::size_t i = 0; i < a.target.size(); ++i)
-    a.target[i] = static_cast<std::int16_t>(static_cast<int>(std::size_t{frame * 31} + i * 1001) % 60000 - 30000);
+    a.target[i] = static_cast<std::int16_t>(static_cast<int>(static_cast<std::size_t>(frame * 31) + i * 1001) % 60000 - 30000);
   a.rail = static_cast<std::int16_t>(static_cast<int>(frame % 2001) - 1000);
   return a;
 }

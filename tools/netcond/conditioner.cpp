@@ -130,6 +130,7 @@ void Conditioner::schedule(Direction d, std::uint64_t client, std::vector<std::u
   clients_[client].pending += static_cast<std::size_t>(copies);
   const auto due = now + std::chrono::microseconds(decision.delay_us);
   for (int i = 0; i < copies; ++i) {
+    // NOLINTNEXTLINE(bugprone-use-after-move): only the last copy moves the bytes.
     queue_.push_back({due, next_order_++, d, client, now, i + 1 < copies ? bytes : std::move(bytes)});
     std::push_heap(queue_.begin(), queue_.end(), std::greater<>());
   }
