@@ -105,8 +105,8 @@ ClientOptions parseClientOptions(const std::vector<std::string>& args, const std
   }
   // A bad value names the option where it came from: the command line or the settings file.
   const auto bad = [&](const std::string& name, const std::string& problem) {
-    return UsageError(on_command_line.count(name) ? "--" + name + " " + problem
-                                                  : settings.string() + ": " + name + " " + problem);
+    return UsageError(on_command_line.contains(name) ? "--" + name + " " + problem
+                                                     : settings.string() + ": " + name + " " + problem);
   };
 
   ClientOptions o;

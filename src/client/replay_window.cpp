@@ -11,7 +11,7 @@
 namespace kumite::client {
 
 int runReplayWindow(const std::vector<std::string>& window_args, const Model& model,
-                    std::shared_ptr<const ReplayTimeline> timeline, const ReplaySessionConfig& config) {
+                    const std::shared_ptr<const ReplayTimeline>& timeline, const ReplaySessionConfig& config) {
   const ClientOptions o = parseClientOptions(window_args);
   std::vector<ScriptCommand> script;
   if (!o.script.empty()) {

@@ -15,6 +15,6 @@ namespace kumite::client {
 /// 0, 1 when a screenshot could not be written, or 4 without a display; throws
 /// UsageError for a bad option.
 int runReplayWindow(const std::vector<std::string>& window_args, const Model& model,
-                    std::shared_ptr<const ReplayTimeline> timeline, const ReplaySessionConfig& config);
+                    const std::shared_ptr<const ReplayTimeline>& timeline, const ReplaySessionConfig& config);
 
 }  // namespace kumite::client

@@ -7,7 +7,7 @@
 # that the programs beside it really run under the sanitizers.
 set(asan_options "ASAN_OPTIONS=halt_on_error=1:detect_leaks=1" "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1")
 set(asan_canary_reports
-  heap "AddressSanitizer: heap-buffer-overflow"
+  heap "AddressSanitizer: heap-use-after-free"
   leak "LeakSanitizer: detected memory leaks"
   ub "runtime error: signed integer overflow")
 

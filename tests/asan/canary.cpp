@@ -11,11 +11,12 @@ int main(int argc, char** argv) {
   // volatile: the compiler must not see the error coming and fold it away.
   volatile int index = 4;
   if (what == "heap") {
+    // A use after free: UBSan cannot see it, so the report can only come from ASan.
     int* four = new int[4];
-    four[index] = 1;  // one past the end
     delete[] four;
+    four[index - 1] = 1;
   } else if (what == "leak") {
-    int* volatile leaked = new int[4];
+    [[maybe_unused]] int* volatile leaked = new int[4];
     leaked = nullptr;  // the only pointer to it is gone
   } else if (what == "ub") {
     volatile int big = INT_MAX;

@@ -336,7 +336,7 @@ TEST_CASE("reordering holds the chosen datagrams back", "[netcond]") {
   for (std::size_t k = 0; k < got.size(); ++k) position[indexOf(got[k].bytes)] = k;
   for (std::uint32_t i : held)
     for (std::uint32_t j = i + 1; j < n; ++j)
-      if (!held.count(j)) {
+      if (!held.contains(j)) {
         CHECK(position[i] > position[j]);
         break;
       }
