@@ -13,7 +13,7 @@ constexpr std::size_t kMaxText = 4096;
 // Counts are checked against what the remaining bytes could hold before anything is
 // allocated: a corrupted count cannot ask for gigabytes.
 // Version 1 is frozen at the action of its day: 16 targets and the rail command, no crouch.
-constexpr std::size_t kV1ActionBytes = 2 * (kActuatedDof + 1);
+constexpr std::size_t kV1ActionBytes = std::size_t{2} * (kActuatedDof + 1);
 
 void writeV1Action(ByteWriter& w, const Action& a) {
   if (a.crouch != 0) throw std::invalid_argument("a version-1 match record cannot hold a crouch command");
