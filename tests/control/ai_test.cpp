@@ -306,3 +306,14 @@ TEST_CASE("a local match plays the same frames with its planners side by side or
   CHECK(a.frame == 40);
   CHECK(a.hash(m) == b.hash(m));
 }
+
+TEST_CASE("the AI levels keep their characters in order: each higher level plans more, reacts sooner and punches more often",
+          "[ai]") {
+  const Model& m = test::builtinModel();
+  for (std::size_t l = 1; l < m.ai.size(); ++l) {
+    INFO("level " << l << " against level " << l + 1);
+    CHECK(m.ai[l].generations > m.ai[l - 1].generations);
+    CHECK(m.ai[l].reaction_frames < m.ai[l - 1].reaction_frames);
+    CHECK(m.ai[l].punch_interval < m.ai[l - 1].punch_interval);
+  }
+}

@@ -13,7 +13,8 @@
 //   screen after its reaction time, never the punch task)
 //   and to hold its cover between punches (cover chance 1), not to punch itself (its own
 //   punches would take a hand out of the defence and mix counter-attacks into the measure),
-//   moved by its own planner. The punch starts after 15 frames in reach, the time the AI
+//   moved by its own planner (the game's [planner] rollouts, or --blocker-rollouts NAME: the
+//   puncher keeps the game's). The punch starts after 15 frames in reach, the time the AI
 //   has between punches in a match to take its cover; the fighter punching holds its
 //   guard (Null tasks) until then.
 // - Curved punch (the paper's players' "Further suggestions"): the same two set-ups, the
@@ -117,7 +118,7 @@ PunchPath curvePath(const World& w, int hand, HitTarget target, Curve curve) {
 PunchTrial punchTrial(const Model& m, const Model& blocker, ThreadPool& pool, int trial, bool blocking, double distance,
                       std::optional<Curve> curve = std::nullopt, bool follow = false) {
   Planner p(m, 0, pool, 2000 + static_cast<std::uint64_t>(trial));
-  Planner opp(m, 1, pool, 3000 + static_cast<std::uint64_t>(trial));
+  Planner opp(blocker, 1, pool, 3000 + static_cast<std::uint64_t>(trial));
   AiCommander ai(blocker, 1, 3, 4000 + static_cast<std::uint64_t>(trial));
   World w(m);
   w.load(initialState(m, distance));
@@ -200,9 +201,10 @@ PunchSummary summarize(const std::vector<PunchTrial>& t) {
 }
 
 // The blocking AI's model: level 3 blocking every punch it sees and covering up, never
-// waiting for a counter (the trial takes its punches away: it only defends).
-Model blockingAi(const Model& m) {
-  Model blocker = m;
+// waiting for a counter (the trial takes its punches away: it only defends); its planner's
+// rollouts are `rollouts` (empty: the game's).
+Model blockingAi(const Model& m, const std::string& rollouts = "") {
+  Model blocker = rollouts.empty() ? m : m.withRollouts(rollouts);
   blocker.ai[2].block_chance = 1.0;
   blocker.ai[2].cover_chance = 1.0;
   blocker.ai[2].counter_wait = 0;
@@ -285,8 +287,10 @@ int runQualityBench(const std::vector<std::string>& args) {
       "threads", po::value<int>()->default_value(0)->value_name("N"), "planner threads (0: all cores)")(
       "only", po::value<std::string>()->value_name("TASK"), "run one task: move, punch, block or curve")(
       "distance", po::value<double>()->default_value(kPunchDistance)->value_name("M"),
-      "punch trials: metres between the pelvises")("json", po::value<std::string>()->value_name("FILE"),
-                                                   "also write the results as JSON");
+      "punch trials: metres between the pelvises")(
+      "blocker-rollouts", po::value<std::string>()->value_name("NAME"),
+      "the blocking AI's planner uses [rollouts NAME] (default: [planner] rollouts, as the puncher's)")(
+      "json", po::value<std::string>()->value_name("FILE"), "also write the results as JSON");
   app::addDataOption(opts);
   const auto vm = app::parseArgs(args, opts);
   if (vm.count("help")) {
@@ -302,16 +306,27 @@ int runQualityBench(const std::vector<std::string>& args) {
   if (!(distance >= 0.5 && distance <= 2.0)) throw app::UsageError("--distance must be between 0.5 and 2.0 m");
   const Model m = app::loadModelFrom(vm);
   ThreadPool pool(vm["threads"].as<int>());
-  const Model blocker = blockingAi(m);
+  const std::string blocker_rollouts = vm.count("blocker-rollouts") ? vm["blocker-rollouts"].as<std::string>() : "";
+  const Model blocker = [&] {
+    try {
+      return blockingAi(m, blocker_rollouts);
+    } catch (const std::invalid_argument& e) {
+      throw app::UsageError(std::string("--blocker-rollouts: ") + e.what());
+    }
+  }();
   nlohmann::ordered_json json = {{"trials", trials},
                                  {"cmaes",
                                   {{"sigma_punch", m.planner.cmaes_sigma_punch},
                                    {"sigma_move", m.planner.cmaes_sigma_move},
                                    {"rate_scale", m.planner.cmaes_rate_scale},
                                    {"covariance", m.planner.cmaes_diagonal ? "diagonal" : "full"}}}};
-  std::printf("quality: %d trials per task, CMA-ES sigma punch %.2f move %.2f, rate scale %.2f, %s covariance\n", trials,
-              m.planner.cmaes_sigma_punch, m.planner.cmaes_sigma_move, m.planner.cmaes_rate_scale,
-              m.planner.cmaes_diagonal ? "diagonal" : "full");
+  std::printf(
+      "quality: %d trials per task, CMA-ES sigma punch %.2f move %.2f, rate scale %.2f, %s covariance; rollouts %s, the "
+      "blocking AI's %s\n",
+      trials, m.planner.cmaes_sigma_punch, m.planner.cmaes_sigma_move, m.planner.cmaes_rate_scale,
+      m.planner.cmaes_diagonal ? "diagonal" : "full", m.planner.rollouts.c_str(), blocker.planner.rollouts.c_str());
+  json["rollouts"] = m.planner.rollouts;
+  json["blocker_rollouts"] = blocker.planner.rollouts;
   if (only.empty() || only == "move") {
     std::vector<double> err, reached;
     app::Progress progress("move trials", static_cast<std::uint64_t>(trials), app::stderrIsTerminal());
