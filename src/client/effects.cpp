@@ -12,8 +12,6 @@ namespace {
 constexpr double kGravity = -3.0;  // m/s²: gentle, so sparks hang in the air a moment
 constexpr double kFlashSeconds = 0.25;
 
-double unit(std::uint64_t h) { return static_cast<double>(h >> 11) * 0x1.0p-53; }
-
 }  // namespace
 
 double Popup::alpha() const {
@@ -26,13 +24,13 @@ void Effects::hit(const Eigen::Vector3d& where, int points, const Rgb& spark, co
   const int count = 12 + 3 * strength;
   for (int i = 0; i < count; ++i) {
     const std::uint64_t h = mix64(seed * 1000003 + static_cast<std::uint64_t>(i));
-    const double a = 2 * std::numbers::pi * unit(h), z = 2 * unit(mix64(h)) - 1;
-    const double speed = (0.4 + 1.4 * unit(mix64(h + 1))) * (0.6 + 0.06 * strength);
+    const double a = 2 * std::numbers::pi * unitOfHash(h), z = 2 * unitOfHash(mix64(h)) - 1;
+    const double speed = (0.4 + 1.4 * unitOfHash(mix64(h + 1))) * (0.6 + 0.06 * strength);
     const double r = std::sqrt(std::max(0.0, 1 - z * z));
     Particle p;
     p.position = where;
     p.velocity = speed * Eigen::Vector3d(r * std::cos(a), r * std::sin(a), std::abs(z) * 0.8 + 0.2);
-    p.life = 0.45 + 0.4 * unit(mix64(h + 2));
+    p.life = 0.45 + 0.4 * unitOfHash(mix64(h + 2));
     p.colour = spark;
     particles_.push_back(p);
   }

@@ -10,17 +10,12 @@
 namespace kumite {
 namespace {
 
-double unit(std::uint64_t h) { return static_cast<double>(h >> 11) * 0x1.0p-53; }
-
 // A fist is a threat when it closes on one of the fighter's targets at kThreatSpeed or more
 // (a guard's hand drifts at a few cm/s; a punch passes 1 m/s in its first frame), from no
 // farther than a punch reaches, on a line that passes near the target.
 constexpr double kThreatSpeed = 1.0;  // m/s
 constexpr double kThreatReach = 0.8;  // m, fist to target
 constexpr double kThreatMiss = 0.3;   // m, target to the fist's line of travel
-// A fist that stopped being a threat for more than this many frames and comes again is a
-// new punch (a new chance to block it).
-constexpr std::int64_t kNewPunchFrames = 3;
 // The punch starts while the step in is still closing this last bit of the distance.
 constexpr double kStrikeLead = 0.06;  // m
 
@@ -73,7 +68,7 @@ void AiCommander::decide(const Screen& screen, FighterTasks& tasks, double& rail
   const std::uint32_t frame = screen.frame;
   const auto me = static_cast<std::size_t>(fighter_), them = 1 - me;
   auto active = [&](const Task& t) { return lifecycle_.active(t, frame); };
-  auto roll = [&](std::uint64_t salt) { return unit(mix64(seed_ ^ mix64(frame * 0x9e37ull + salt))); };
+  auto roll = [&](std::uint64_t salt) { return unitOfHash(mix64(seed_ ^ mix64(frame * 0x9e37ull + salt))); };
 
   // Perception: the opponent as it was reaction_frames ago (a jump in frames — a new match,
   // a loaded snapshot — starts the memory afresh); its own body as it is now.
@@ -185,7 +180,7 @@ void AiCommander::decide(const Screen& screen, FighterTasks& tasks, double& rail
       Task& t = tasks[static_cast<std::size_t>(h)];
       if (active(t) && !(t.kind == TaskKind::Move && frame >= t.start_frame + 10)) continue;
       const std::uint64_t segment = frame / 15;
-      if (unit(mix64(seed_ ^ mix64(segment * 0x51ull + 61 + static_cast<std::uint64_t>(h)))) >= lv.cover_chance) continue;
+      if (unitOfHash(mix64(seed_ ^ mix64(segment * 0x51ull + 61 + static_cast<std::uint64_t>(h)))) >= lv.cover_chance) continue;
       t = cover(h);
     }
 

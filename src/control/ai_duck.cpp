@@ -8,16 +8,11 @@
 namespace kumite {
 namespace {
 
-// A fist that stopped coming for more than this many frames and comes again is a new punch
-// (a new chance to duck), as for blocking in ai.cpp.
-constexpr std::int64_t kNewPunchFrames = 3;
 // Frames it stays down after the fist was last seen coming: a punch that missed is pulled
 // back through the same space.
 constexpr std::int64_t kStayDownFrames = 6;
 // Below standing by more than this, m, it rises.
 constexpr double kStandingSlack = 0.005;
-
-double unit(std::uint64_t h) { return static_cast<double>(h >> 11) * 0x1.0p-53; }
 
 }  // namespace
 
@@ -42,7 +37,7 @@ void AiDuck::decide(const SeenFighter& seen, const SeenFighter& own, std::uint32
     if (!threat.incoming || threat.target != HitTarget::Head) continue;
     const auto uh = static_cast<std::size_t>(h);
     if (static_cast<std::int64_t>(seen_frame) > last_incoming_[uh] + kNewPunchFrames) {
-      ducking_[uh] = chance_ > 0 && unit(mix64(seed_ ^ mix64(seen_frame * 0x9e37ull + 71 + uh))) < chance_;
+      ducking_[uh] = chance_ > 0 && unitOfHash(mix64(seed_ ^ mix64(seen_frame * 0x9e37ull + 71 + uh))) < chance_;
       ++seen_count_;
       duck_count_ += ducking_[uh];
     }

@@ -25,7 +25,6 @@ void setBone(const Model& m, std::array<double, kActuatedDof>& t, const BoneAngl
 }
 
 // A uniform double in [0, 1) from 53 bits of a hash.
-double unit(std::uint64_t h) { return static_cast<double>(h >> 11) * 0x1.0p-53; }
 
 }  // namespace
 
@@ -110,23 +109,23 @@ Action sparring(const Model& m, int fighter, std::uint32_t frame) {
 Action random(const Model& m, std::uint64_t seed, int fighter, std::uint32_t frame) {
   const std::uint64_t segment = frame / 8;
   std::uint64_t h = mix64(seed ^ mix64(static_cast<std::uint64_t>(fighter) * 0x100000001b3ull + segment));
-  const double pick = unit(h);
+  const double pick = unitOfHash(h);
   std::array<double, kActuatedDof> t;
   if (pick < 0.45) {
     static constexpr KeyPose kPoses[] = {KeyPose::PunchHeadLeft, KeyPose::PunchHeadRight, KeyPose::PunchChestLeft,
                                          KeyPose::PunchChestRight, KeyPose::Block};
-    t = keyPose(m, kPoses[static_cast<std::size_t>(unit(mix64(h + 1)) * 5)]);
+    t = keyPose(m, kPoses[static_cast<std::size_t>(unitOfHash(mix64(h + 1)) * 5)]);
   } else {
     t = m.guardTargets();
-    for (std::size_t i = 0; i < t.size(); ++i) t[i] += (unit(mix64(h + 2 + i)) - 0.5) * 70.0 * kDeg;
+    for (std::size_t i = 0; i < t.size(); ++i) t[i] += (unitOfHash(mix64(h + 2 + i)) - 0.5) * 70.0 * kDeg;
   }
   for (const auto& b : m.bones)
     for (int d = 0; d < actuatedDof(b.joint); ++d) {
       auto& v = t[static_cast<std::size_t>(b.first_dof + d)];
       v = std::clamp(v, b.lower[static_cast<std::size_t>(d)], b.upper[static_cast<std::size_t>(d)]);
     }
-  const double rail = std::round(unit(mix64(h + 100)) * 3.0 - 1.5) * 0.7;
-  const double crouch = std::round(unit(mix64(h + 101)) * 3.0 - 1.5) * 0.8;
+  const double rail = std::round(unitOfHash(mix64(h + 100)) * 3.0 - 1.5) * 0.7;
+  const double crouch = std::round(unitOfHash(mix64(h + 101)) * 3.0 - 1.5) * 0.8;
   return Action::fromTargets(t, {rail, crouch});
 }
 

@@ -48,8 +48,6 @@ namespace po = boost::program_options;
 namespace kumite::bench {
 namespace {
 
-double unit(std::uint64_t h) { return static_cast<double>(h >> 11) * 0x1.0p-53; }
-
 constexpr double kPunchDistance = 0.76;  // m between the pelvises (default of --distance)
 constexpr int kCoverLead = 15;           // frames the blocking AI has before the punch
 
@@ -73,8 +71,8 @@ MoveTrial moveTrial(const Model& m, ThreadPool& pool, int trial) {
   w.load(initialState(m, 1.0));
   const int hand = trial % 2;
   const std::uint64_t h = mix64(0x5eedull + static_cast<std::uint64_t>(trial));
-  const Eigen::Vector3d offset(0.05 + 0.15 * unit(mix64(h + 1)), -0.10 + 0.20 * unit(mix64(h + 2)),
-                               -0.12 + 0.22 * unit(mix64(h + 3)));
+  const Eigen::Vector3d offset(0.05 + 0.15 * unitOfHash(mix64(h + 1)), -0.10 + 0.20 * unitOfHash(mix64(h + 2)),
+                               -0.12 + 0.22 * unitOfHash(mix64(h + 3)));
   const Eigen::Vector3d target = w.handPosition(0, hand) + w.fighterFrame(0).linear() * offset;
   FighterTasks tasks{};
   tasks[static_cast<std::size_t>(hand)] = Task::move(target, 0);

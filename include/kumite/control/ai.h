@@ -24,6 +24,10 @@ namespace kumite {
 /// session derives it the same way, so a local and a network AI decide alike).
 std::uint64_t aiSeed(std::uint64_t match_seed, int fighter);
 
+/// A fist that stopped being a threat for more than this many frames and comes again is a new
+/// punch: a new chance to block it (AiCommander) or to duck under it (AiDuck).
+inline constexpr std::int64_t kNewPunchFrames = 3;
+
 /// What the AI made of an opponent's fist on the screen it reacts to.
 struct SeenThreat {
   bool incoming = false;               ///< the fist is closing fast on one of its targets

@@ -37,4 +37,7 @@ Action scenarioAction(const Model& model, Scenario scenario, std::uint64_t seed,
 /// SplitMix64: a small, fast, portable mixing function for seeded randomness.
 std::uint64_t mix64(std::uint64_t x);
 
+/// A mixed hash (mix64) as a uniform number in [0, 1): its top 53 bits.
+inline double unitOfHash(std::uint64_t h) { return static_cast<double>(h >> 11) * 0x1.0p-53; }
+
 }  // namespace kumite
