@@ -40,7 +40,7 @@ struct Timing {
   double mean = 0, p50 = 0, p95 = 0, max = 0;
 };
 
-Timing timeSeeks(const Model& model, std::shared_ptr<const Record> record, int seeks, std::uint64_t seed,
+Timing timeSeeks(const Model& model, const std::shared_ptr<const Record>& record, int seeks, std::uint64_t seed,
                  bool to_keyframes = false) {
   const auto timeline = std::make_shared<const ReplayTimeline>(model, record);
   ReplaySession session(model, timeline);
