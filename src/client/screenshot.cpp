@@ -43,7 +43,7 @@ std::filesystem::path screenshotPath(const std::filesystem::path& folder, std::t
   std::strftime(stamp, sizeof stamp, "kumite-%Y-%m-%d-%H%M%S", &local);
   std::error_code ec;
   for (int n = 1;; ++n) {
-    const std::filesystem::path p = folder / (std::string(stamp) + (n > 1 ? "-" + std::to_string(n) : "") + ".png");
+    std::filesystem::path p = folder / (std::string(stamp) + (n > 1 ? "-" + std::to_string(n) : "") + ".png");
     if (!std::filesystem::exists(p, ec)) return p;
   }
 }

@@ -57,8 +57,8 @@ struct Planner::Impl {
         std::lround(m.planner.rollout_horizon / m.paper.dt));  // the paper's τ_Horizon unless [rollouts] says less
     scale.resize(dim);
     for (int k = 0; k < points; ++k) {
-      scale.segment(k * kBlock, kActuatedDof).setConstant(m.paper.sigma_pose);
-      scale[k * kBlock + kActuatedDof] = m.planner.sigma_time;
+      scale.segment(Eigen::Index{k} * kBlock, kActuatedDof).setConstant(m.paper.sigma_pose);
+      scale[Eigen::Index{k} * kBlock + kActuatedDof] = m.planner.sigma_time;
     }
     const int track_fighter = m.planner.rollout_opponent_track ? 1 - f : -1;
     const WorldDef def{track_fighter, track_fighter >= 0 && m.planner.rollout_needed_pairs};
@@ -141,8 +141,9 @@ struct Planner::Impl {
     Eigen::MatrixXd out = Eigen::MatrixXd::Identity(dim, dim);
     for (int a = 0; a + 1 < points; ++a)
       for (int b = 0; b + 1 < points; ++b)
-        out.block(a * kBlock, b * kBlock, kBlock, kBlock) =
-            c.block(source[static_cast<std::size_t>(a)] * kBlock, source[static_cast<std::size_t>(b)] * kBlock, kBlock, kBlock);
+        out.block(Eigen::Index{a} * kBlock, Eigen::Index{b} * kBlock, kBlock, kBlock) =
+            c.block(Eigen::Index{source[static_cast<std::size_t>(a)]} * kBlock,
+                    Eigen::Index{source[static_cast<std::size_t>(b)]} * kBlock, kBlock, kBlock);
     if (model.planner.cmaes_diagonal) out = Eigen::MatrixXd(out.diagonal().asDiagonal());
     cma->setCovariance(out);
   }

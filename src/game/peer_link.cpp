@@ -104,11 +104,11 @@ bool PeerLink::send(const Message& message) {
 }
 
 bool PeerLink::sendToSpectator(PeerId peer, const Message& message) {
-  return spectators_.count(peer) > 0 && sendTo(peer, message);
+  return spectators_.contains(peer) && sendTo(peer, message);
 }
 
 void PeerLink::dropSpectator(PeerId peer, const std::string& reason) {
-  if (!spectators_.count(peer)) return;
+  if (!spectators_.contains(peer)) return;
   Bye bye;
   bye.code = ByeCode::Quit;
   bye.reason = reason.substr(0, kMaxReasonBytes);
@@ -174,7 +174,7 @@ std::vector<LinkEvent> PeerLink::service(int timeout_ms) {
     return out;
   }
   for (const TransportEvent& e : events) {
-    if (spectators_.count(e.peer)) {  // spectators are served before, during and after the match
+    if (spectators_.contains(e.peer)) {  // spectators are served before, during and after the match
       if (e.kind == TransportEvent::Kind::Received) onSpectatorReceived(e, out);
       if (e.kind == TransportEvent::Kind::Disconnected) onDisconnected(e, out);
       continue;

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <utility>
 
@@ -128,7 +129,7 @@ void PeerSession::Impl::onConnectingEvent(PeerConnecting& c, const net::LinkEven
   switch (e.kind) {
     case K::Log: ctx.event(SessionEvent::Kind::Message, e.text); break;
     case K::Started: {
-      const PeerConnecting waiting = c;
+      const PeerConnecting waiting = c;           // NOLINT(performance-unnecessary-copy-initialization): the emplace destroys c
       stage.emplace<PeerMatch>(ctx, e, waiting);  // `c` is gone from here on
       break;
     }
@@ -193,11 +194,17 @@ PeerSession::Phase PeerSession::Impl::phase() const {
 PeerSession::PeerSession(const Model& model, const PeerSessionConfig& config) : impl_(std::make_unique<Impl>(model, config)) {}
 
 PeerSession::~PeerSession() {
-  Impl& s = *impl_;
-  s.quit("the player left");
-  // Give the goodbye a moment to leave before the transport closes.
-  const auto until = Clock::now() + 200ms;
-  while (!s.ctx.link->closed() && Clock::now() < until) s.ctx.link->service(5);
+  // A destructor must not throw (that ends the program): leaving is best effort here, and a
+  // failure to write the record or to send the goodbye is only reported.
+  try {
+    Impl& s = *impl_;
+    s.quit("the player left");
+    // Give the goodbye a moment to leave before the transport closes.
+    const auto until = Clock::now() + 200ms;
+    while (!s.ctx.link->closed() && Clock::now() < until) s.ctx.link->service(5);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "kumite: leaving the match: %s\n", e.what());
+  }
 }
 
 void PeerSession::update(double wall_seconds) { impl_->update(wall_seconds); }

@@ -131,7 +131,7 @@ void PeerMatch::onStateHash(const net::StateHash& h) {
   keepEndingAlive();
   hashes_.recordPeer(h.frame, h.hash);
   // A frame off the H grid is the opponent's end: answer it, now or once we get there.
-  if (h.frame % hashInterval() != 0 && !sent_hashes_.count(h.frame)) {
+  if (h.frame % hashInterval() != 0 && !sent_hashes_.contains(h.frame)) {
     if (h.frame <= cur_.frame) {
       if (const MatchState* s = stateAt(h.frame)) sendHash(h.frame, s->hash(model_));
     } else {

@@ -94,7 +94,7 @@ class RedisReader {
   void checkStall();
   void markDown(const std::string& why);
   void sleepFor(std::chrono::milliseconds d);
-  void log(const std::string& text);
+  void log(const std::string& message);
 
   const RedisTarget target_;
   const RedisReaderOptions options_;

@@ -8,7 +8,7 @@
 
 namespace kumite {
 
-ReplaySession::ReplaySession(const Model& model, std::shared_ptr<const ReplayTimeline> timeline,
+ReplaySession::ReplaySession(const Model& model, const std::shared_ptr<const ReplayTimeline>& timeline,
                              const ReplaySessionConfig& config)
     : model_(model),
       player_(std::make_unique<ReplayPlayer>(model, timeline)),

@@ -14,7 +14,7 @@ std::filesystem::path defaultDataDir() {
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (!ec) {
-    const std::filesystem::path installed = (exe.parent_path() / KUMITE_DATA_FROM_BINDIR).lexically_normal();
+    std::filesystem::path installed = (exe.parent_path() / KUMITE_DATA_FROM_BINDIR).lexically_normal();
     if (std::filesystem::is_regular_file(installed / "params.kv", ec)) return installed;
   }
   return KUMITE_DATA_DIR;  // the build tree: the checkout's data/

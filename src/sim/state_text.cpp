@@ -62,7 +62,7 @@ MatchState parseStateText(const std::string& text, const Model& model) {
     const char* end = value.data() + value.size();
     const auto [p, ec] = std::from_chars(value.data(), end, v);
     if (value.empty() || ec != std::errc() || p != end || !std::isfinite(v)) fail("'" + value + "' is not a finite number");
-    if (seen.count(key)) fail("'" + key + "' given twice (first on line " + std::to_string(seen[key]) + ")");
+    if (seen.contains(key)) fail("'" + key + "' given twice (first on line " + std::to_string(seen[key]) + ")");
     seen[key] = line;
     try {
       setStateField(s, model, key, v);
@@ -71,7 +71,7 @@ MatchState parseStateText(const std::string& text, const Model& model) {
     }
   }
   for (const std::string& key : stateFieldKeys(model))
-    if (!seen.count(key)) throw DecodeError("match state text: field '" + key + "' is missing");
+    if (!seen.contains(key)) throw DecodeError("match state text: field '" + key + "' is missing");
   validateState(s, model, "match state text");
   return s;
 }

@@ -30,7 +30,8 @@ class ReplaySession final : public Session {
   static constexpr double kMinSpeed = 0.12, kMaxSpeed = 4.0;
 
   /// Plays `timeline` (a record indexed for `model`; both must outlive the session).
-  ReplaySession(const Model& model, std::shared_ptr<const ReplayTimeline> timeline, const ReplaySessionConfig& config = {});
+  ReplaySession(const Model& model, const std::shared_ptr<const ReplayTimeline>& timeline,
+                const ReplaySessionConfig& config = {});
   ~ReplaySession() override;
 
   void update(double wall_seconds) override;
