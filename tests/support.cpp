@@ -6,6 +6,8 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "kumite/sim/errors.h"
+
 namespace kumite::test {
 
 const Model& builtinModel() {
@@ -45,6 +47,18 @@ void replaceInFile(const std::filesystem::path& file, const std::string& from, c
   REQUIRE(pos != std::string::npos);
   text.replace(pos, from.size(), to);
   std::ofstream(file, std::ios::binary) << text;
+}
+
+std::string loadErrorWithEdit(const std::string& file, const std::string& from, const std::string& to) {
+  ScratchDir dir;
+  copyBuiltinData(dir.path());
+  replaceInFile(dir.path() / file, from, to);
+  try {
+    loadModel(dir.path());
+  } catch (const DataError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 }  // namespace kumite::test

@@ -30,6 +30,9 @@ class ScratchDir {
 void copyBuiltinData(const std::filesystem::path& dir);
 /// Replaces the first occurrence of `from` with `to` in `file`; fails the test if absent.
 void replaceInFile(const std::filesystem::path& file, const std::string& from, const std::string& to);
+/// Loads a copy of the built-in data with `from` replaced by `to` in `file` (e.g.
+/// "character.kv"); returns the DataError's message, or "" when it loads.
+std::string loadErrorWithEdit(const std::string& file, const std::string& from, const std::string& to);
 /// Reads a whole file.
 std::string readFile(const std::filesystem::path& file);
 

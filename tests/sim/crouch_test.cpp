@@ -27,16 +27,9 @@ double run(const Crouch& c, CrouchMotion& m, double command, int n) {
   return fastest;
 }
 
+// The data-file error of character.kv with one edit ("" if it loads).
 std::string loadWithEdit(const std::string& from, const std::string& to) {
-  ScratchDir dir;
-  test::copyBuiltinData(dir.path());
-  test::replaceInFile(dir.path() / "character.kv", from, to);
-  try {
-    loadModel(dir.path());
-  } catch (const DataError& e) {
-    return e.what();
-  }
-  return "";
+  return test::loadErrorWithEdit("character.kv", from, to);
 }
 
 }  // namespace

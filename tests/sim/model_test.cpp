@@ -10,23 +10,6 @@
 using namespace kumite;
 using kumite::test::ScratchDir;
 
-namespace {
-
-// Loads a copy of the built-in data with one edit; returns the error message ("" if it loads).
-std::string loadWithEdit(const std::string& file, const std::string& from, const std::string& to) {
-  ScratchDir dir;
-  test::copyBuiltinData(dir.path());
-  test::replaceInFile(dir.path() / file, from, to);
-  try {
-    loadModel(dir.path());
-  } catch (const DataError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-}  // namespace
-
 TEST_CASE("the built-in model has the paper's 9 bones and 16 actuated DOF", "[model]") {
   const Model& m = test::builtinModel();
   REQUIRE(m.bones.size() == 9);
@@ -116,7 +99,7 @@ TEST_CASE("a broken data file is refused naming the file, the field and the prob
       {"params.kv", "weak_frames = 45", "weak_frames = -1", "arm_hit.weak_frames", "must be in [0, 3000]"},
   };
   for (const Case& c : cases) {
-    const std::string msg = loadWithEdit(c.file, c.from, c.to);
+    const std::string msg = test::loadErrorWithEdit(c.file, c.from, c.to);
     INFO("edit '" << c.from << "' -> '" << c.to << "' gave: " << msg);
     CHECK(msg.find(c.file) != std::string::npos);
     CHECK(msg.find(c.expect) != std::string::npos);
