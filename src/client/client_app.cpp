@@ -551,6 +551,7 @@ void ClientApp::render() {
   HudInput hud(vp, palette_, cur);
   hud.local = me;
   hud.points_to_win = model_.score.points_to_win;
+  hud.score_rules = model_.score;
   hud.round_label = round_label_;
   hud.opponent_name = opponent_name_;
   hud.local_tasks = tasks[static_cast<std::size_t>(me)];

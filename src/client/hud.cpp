@@ -91,11 +91,18 @@ void Hud::scorePanel(sf::RenderTarget& t, const HudInput& in, int fighter, bool 
   rect(t, bx, by, bw, bh, sf::Color(255, 255, 255, 40));
   const float frac = std::clamp(float(score) / float(std::max(1, in.points_to_win)), 0.f, 1.f);
   rect(t, right ? bx : bx + bw * (1 - frac), by, bw * frac, bh, sfColour(c));
-  // Under the panel: arms still weak from a hard hit (the arm-hit rule).
+  // Under the panel: arms still weak from a hard hit (the arm-hit rule), then arms still
+  // recovering from their own scoring hit ([score] recovery_torque).
   const std::string arms = weakArmsLabel(in.state.fighters[static_cast<std::size_t>(fighter)], in.state.frame,
                                          PaperParams{}.dt);  // dt: the model requires 1/30
-  if (!arms.empty())
-    text(t, arms, right ? x + w - pad : x + pad, y + h + 6 * s, unsigned(17 * s), in.palette.hit, true, right ? 1.f : 0.f);
+  const std::string recovering =
+      recoveringArmsLabel(in.score_rules, in.state.fighters[static_cast<std::size_t>(fighter)], in.state.frame, PaperParams{}.dt);
+  float line_y = y + h + 6 * s;
+  for (const std::string& line : {arms, recovering}) {
+    if (line.empty()) continue;
+    text(t, line, right ? x + w - pad : x + pad, line_y, unsigned(17 * s), in.palette.hit, true, right ? 1.f : 0.f);
+    line_y += 20 * s;
+  }
 }
 
 void Hud::centrePanel(sf::RenderTarget& t, const HudInput& in, float w, float h, float& x, float& y) const {

@@ -35,9 +35,25 @@ int armWeakFramesLeft(const FighterState& f, int arm, std::uint32_t frame) {
       std::max<std::int64_t>(0, f.arm_weak_until[static_cast<std::size_t>(arm)] - static_cast<std::int64_t>(frame)));
 }
 
+int armRecoveryFramesLeft(const ScoreParams& rules, const FighterState& f, int arm, std::uint32_t frame) {
+  // The arm whose hand struck is the one still recovering; the other keeps the guard.
+  const std::int32_t start = f.hands[static_cast<std::size_t>(arm)].last_hit_frame;
+  if (rules.recovery_torque >= 1 || rules.recovery_frames <= 0 || start < 0) return 0;
+  const std::int64_t since = std::max<std::int64_t>(0, static_cast<std::int64_t>(frame) - start);
+  return static_cast<int>(std::max<std::int64_t>(0, rules.recovery_frames - since));
+}
+
+double recoveryTorqueScale(const ScoreParams& rules, const FighterState& f, int arm, std::uint32_t frame) {
+  const int left = armRecoveryFramesLeft(rules, f, arm, frame);
+  if (left == 0) return 1.0;
+  const double t = static_cast<double>(rules.recovery_frames - left) / rules.recovery_frames;
+  return rules.recovery_torque + (1 - rules.recovery_torque) * t;
+}
+
 double torqueScale(const Model& model, const FighterState& f, int bone, std::uint32_t frame) {
   const int arm = armOf(model, bone);
-  return arm >= 0 && armWeak(f, arm, frame) ? model.arm_hit.torque_factor : 1.0;
+  if (arm < 0) return 1.0;
+  return (armWeak(f, arm, frame) ? model.arm_hit.torque_factor : 1.0) * recoveryTorqueScale(model.score, f, arm, frame);
 }
 
 }  // namespace kumite

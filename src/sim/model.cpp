@@ -242,6 +242,8 @@ void loadParams(Model& m, const std::filesystem::path& path) {
   if (scope != "hand" && scope != "fighter") f.fail(sc, "recovery_scope", "must be hand or fighter, got '" + scope + "'");
   z.recovery_per_fighter = scope == "fighter";
   z.recovery_power = positive(sc, "recovery_power");
+  z.recovery_torque = f.number(sc, "recovery_torque");
+  if (!(z.recovery_torque > 0 && z.recovery_torque <= 1)) f.fail(sc, "recovery_torque", "must be in (0, 1]");
 
   const KvSection& ah = f.section("arm_hit");
   ArmHitParams& arm = m.arm_hit;
@@ -449,6 +451,7 @@ void writeSimulation(const Model& m, ByteWriter& w) {
   for (int v : {score.points_min, score.points_max, score.points_to_win, score.recovery_frames}) w.i32(v);
   w.u8(score.recovery_per_fighter ? 1 : 0);
   w.f64(score.recovery_power);
+  w.f64(score.recovery_torque);
   w.f64(m.arm_hit.speed_min);
   w.f64(m.arm_hit.torque_factor);
   w.i32(m.arm_hit.frames);

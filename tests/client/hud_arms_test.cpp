@@ -19,3 +19,19 @@ TEST_CASE("the HUD names the weakened arms and the time they stay weak", "[hud]"
   CHECK(client::weakArmsLabel(f, 100, dt) == "arms weak 1.4 s / 0.2 s");
   CHECK(client::weakArmsLabel(f, 106, dt) == "left arm weak 1.2 s");
 }
+
+TEST_CASE("the HUD names the arms still recovering from their own scoring hit", "[hud]") {
+  ScoreParams rules;
+  rules.recovery_frames = 60;
+  rules.recovery_torque = 0.5;
+  FighterState f;
+  const double dt = 1.0 / 30;
+  CHECK(client::recoveringArmsLabel(rules, f, 100, dt).empty());  // no hit yet
+  f.hands[1].last_hit_frame = 88;
+  CHECK(client::recoveringArmsLabel(rules, f, 100, dt) == "right arm recovering 1.6 s");
+  CHECK(client::recoveringArmsLabel(rules, f, 148, dt).empty());  // recovered
+  f.hands[0].last_hit_frame = 97;
+  CHECK(client::recoveringArmsLabel(rules, f, 100, dt) == "arms recovering 1.9 s / 1.6 s");
+  rules.recovery_torque = 1;  // the rule off: nothing to show
+  CHECK(client::recoveringArmsLabel(rules, f, 100, dt).empty());
+}

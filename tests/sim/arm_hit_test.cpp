@@ -155,3 +155,67 @@ TEST_CASE("arm hits: a soft touch on a forearm does nothing", "[arm_hit]") {
   CHECK(s.fighters[1].arm_weak_until == std::array<std::int32_t, 2>{0, 0});
   CHECK(s.fighters[1].score + s.fighters[0].score == 0);
 }
+
+TEST_CASE("recovery: an arm's torque limits start at recovery_torque after its hand's scoring hit and rise back to full",
+          "[arm_hit][score]") {
+  Model m = test::builtinModel();
+  m.score.recovery_frames = 60;
+  m.score.recovery_torque = 0.4;
+  m.score.recovery_per_fighter = true;
+  m.arm_hit.frames = 0;  // the arm-hit rule apart
+  FighterState f = initialState(m).fighters[0];
+  const int forearm_l = bone(m, "forearm_l"), forearm_r = bone(m, "forearm_r");
+  CHECK(recoveryTorqueScale(m.score, f, 0, 100) == 1.0);  // no hit yet
+  f.hands[1].last_hit_frame = 100;                        // the right hand scored during frame 100
+  CHECK(recoveryTorqueScale(m.score, f, 1, 100) == Approx(0.4));
+  CHECK(recoveryTorqueScale(m.score, f, 1, 130) == Approx(0.7));  // half-way
+  CHECK(recoveryTorqueScale(m.score, f, 1, 159) == Approx(0.4 + 0.6 * 59.0 / 60));
+  CHECK(recoveryTorqueScale(m.score, f, 1, 160) == 1.0);
+  CHECK(armRecoveryFramesLeft(m.score, f, 1, 100) == 60);
+  CHECK(armRecoveryFramesLeft(m.score, f, 1, 130) == 30);
+  CHECK(armRecoveryFramesLeft(m.score, f, 1, 160) == 0);
+  // Only the arm whose hand scored, whatever recovery_scope says for the points: the other
+  // arm keeps the guard; the trunk never weakens.
+  for (const bool per_fighter : {true, false}) {
+    m.score.recovery_per_fighter = per_fighter;
+    CHECK(torqueScale(m, f, forearm_l, 130) == 1.0);
+    CHECK(armRecoveryFramesLeft(m.score, f, 0, 130) == 0);
+    CHECK(torqueScale(m, f, forearm_r, 130) == Approx(0.7));
+    CHECK(torqueScale(m, f, m.hand[1], 130) == Approx(0.7));
+    CHECK(torqueScale(m, f, m.torso, 130) == 1.0);
+  }
+  // Both rules at once multiply.
+  m.arm_hit.frames = 45;
+  f.arm_weak_until[1] = 200;
+  CHECK(torqueScale(m, f, forearm_r, 130) == Approx(0.7 * m.arm_hit.torque_factor));
+  // Off: recovery_torque 1, or no recovery at all.
+  m.score.recovery_torque = 1;
+  CHECK(recoveryTorqueScale(m.score, f, 1, 101) == 1.0);
+  CHECK(armRecoveryFramesLeft(m.score, f, 1, 101) == 0);
+  m.score.recovery_torque = 0.4;
+  m.score.recovery_frames = 0;
+  CHECK(recoveryTorqueScale(m.score, f, 1, 101) == 1.0);
+}
+
+TEST_CASE("recovery: an arm whose hand just scored swings slower than a rested one", "[arm_hit][score]") {
+  Model m = test::builtinModel();
+  m.score.recovery_torque = 0.4;
+  const Bone& sh = m.bones[static_cast<std::size_t>(bone(m, "upper_arm_l"))];
+  const auto d = static_cast<std::size_t>(sh.first_dof + 1);
+  auto swing = [&](std::int32_t last_hit) {
+    MatchState s = initialState(m);
+    s.frame = 100;
+    s.fighters[1].hands[0].last_hit_frame = last_hit;
+    World w(m);
+    w.load(s);
+    auto targets = m.guardTargets();
+    targets[d] = sh.lower[1];
+    const Action a = Action::fromTargets(targets, 0.0);
+    w.step(a, a);
+    return std::abs(w.save().fighters[1].joint_vel[d]);
+  };
+  const double rested = swing(-1), just_hit = swing(99), recovered = swing(100 - m.score.recovery_frames);
+  INFO("left shoulder speed after one frame: rested " << rested << ", just scored " << just_hit << " rad/s");
+  CHECK(just_hit < 0.7 * rested);
+  CHECK(recovered == rested);  // bit for bit once recovered
+}

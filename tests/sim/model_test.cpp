@@ -94,6 +94,8 @@ TEST_CASE("a broken data file is refused naming the file, the field and the prob
       {"params.kv", "[rollouts baseline]", "[rollouts]", "params.kv", "needs a name"},
       {"params.kv", "cover_chance = 0.6", "cover_chance = 1.5", "ai.level3.cover_chance", "must be in [0, 1]"},
       {"params.kv", "recovery_power = 2", "recovery_power = 0", "score.recovery_power", "must be > 0"},
+      {"params.kv", "recovery_torque = 0.5", "recovery_torque = 0", "score.recovery_torque", "must be in (0, 1]"},
+      {"params.kv", "recovery_torque = 0.5", "recovery_torque = 1.5", "score.recovery_torque", "must be in (0, 1]"},
       {"params.kv", "strike_cover = 1", "strike_cover = 1.5", "ai.level3.strike_cover", "must be in [0, 1]"},
       {"params.kv", "torque_factor = 0.35", "torque_factor = 1.5", "arm_hit.torque_factor", "must be in [0, 1]"},
       {"params.kv", "weak_frames = 45", "weak_frames = -1", "arm_hit.weak_frames", "must be in [0, 3000]"},

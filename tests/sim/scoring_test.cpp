@@ -135,7 +135,10 @@ TEST_CASE("points rise with the closing speed of the impact", "[score]") {
 }
 
 TEST_CASE("one contact scores once: a hand pressing on keeps its single hit", "[score]") {
-  const Model& m = test::builtinModel();
+  // Full strength after the hit (recovery_torque off): the arm must stay on the head, not be
+  // pushed off by the rail as a recovering arm is, to test one contact.
+  Model m = test::builtinModel();
+  m.score.recovery_torque = 1;
   World w(m);
   w.load(test::strikeState(m, HitTarget::Head, 5.0));
   const auto hits = test::holdAndStep(w, 30);  // the rail keeps pushing in

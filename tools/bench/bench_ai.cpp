@@ -7,7 +7,10 @@
 // - punches it could have seen coming: an opponent punch whose fist the screen showed closing
 //   on the AI's head or chest (control/ai.h readThreat) at least reaction_frames + 1 frames
 //   before the punch ended (landed or ran out); "stopped" = of those, the share that did
-//   not score.
+//   not score;
+// - punches thrown and where the hits land: per fighter, the punches it started and the pelvis
+//   gap (rail distance) at each of its scoring hits, to tell hits taken at home from hits taken
+//   while stepping in.
 
 #include <cstdio>
 #include <iostream>
@@ -34,7 +37,9 @@ constexpr double kClinchContact = 0.005;  // m between arm capsules
 struct Watch {
   std::vector<double> chest_distance;
   int frames = 0, clinch = 0;
-  std::array<int, 2> seen{}, stopped{};  // [f]: punches fighter f could have seen coming, and those that did not score
+  std::array<int, 2> seen{}, stopped{};        // [f]: punches fighter f could have seen coming, and those that did not score
+  std::array<int, 2> thrown{};                 // [f]: punches fighter f started
+  std::array<std::vector<double>, 2> hit_gap;  // [f]: pelvis gap at each of fighter f's scoring hits
 };
 
 // One punch of one hand, as the watcher follows it.
@@ -55,6 +60,9 @@ class Watcher {
     const Screen screen = Screen::of(world_);
     w.chest_distance.push_back((world_.boneCenter(0, m_.torso) - world_.boneCenter(1, m_.torso)).norm());
     ++w.frames;
+    const double gap = std::abs(world_.boneCenter(0, m_.pelvis).x() - world_.boneCenter(1, m_.pelvis).x());
+    for (const SessionEvent& e : events)
+      if (e.kind == SessionEvent::Kind::Hit) w.hit_gap[static_cast<std::size_t>(e.hit.fighter)].push_back(gap);
     bool punch_on = false;
     for (int a = 0; a < 2; ++a)
       for (int h = 0; h < 2; ++h) {
@@ -65,7 +73,10 @@ class Watcher {
         const bool is_punch = t.kind == TaskKind::Punch && life_.active(t, s.frame);
         punch_on |= is_punch;
         if (p.live && (!is_punch || t.start_frame != p.start)) close(a, h, s.frame, w);
-        if (is_punch && !p.live) p = PunchWatch{true, t.start_frame, -1, false};
+        if (is_punch && !p.live) {
+          p = PunchWatch{true, t.start_frame, -1, false};
+          ++w.thrown[static_cast<std::size_t>(a)];
+        }
         if (p.live && p.first_incoming < 0 &&
             readThreat(screen.fighters[static_cast<std::size_t>(a)], h, screen.fighters[static_cast<std::size_t>(1 - a)], 0)
                 .incoming)
@@ -154,6 +165,10 @@ void merge(Watch& into, const Watch& w) {
   into.chest_distance.insert(into.chest_distance.end(), w.chest_distance.begin(), w.chest_distance.end());
   into.frames += w.frames;
   into.clinch += w.clinch;
+  for (std::size_t f = 0; f < 2; ++f) {
+    into.thrown[f] += w.thrown[f];
+    into.hit_gap[f].insert(into.hit_gap[f].end(), w.hit_gap[f].begin(), w.hit_gap[f].end());
+  }
 }
 
 std::string pct(int part, int whole) {
@@ -162,6 +177,14 @@ std::string pct(int part, int whole) {
     std::snprintf(b, sizeof b, "%.0f%% of %d", 100.0 * part / whole, whole);
   else
     std::snprintf(b, sizeof b, "none of 0");
+  return b;
+}
+
+// A median in metres, or "-" for no hits.
+std::string metres(const std::vector<double>& v) {
+  if (v.empty()) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f m", quantile(v, 0.5));
   return b;
 }
 
@@ -254,16 +277,25 @@ int runAiBench(const std::vector<std::string>& args) {
       std::printf("%6d %10d %10d %8d %8d %8d %8d %8d  %s\n", lv, t.points_a, t.points_b, t.hits_a, t.hits_b, t.wins_a, t.wins_b,
                   t.draws, result);
       merge(all, t.watch);
-      json["levels"].push_back({{"level", lv},
-                                {"points_ai", t.points_a},
-                                {"points_player", t.points_b},
-                                {"hits_ai", t.hits_a},
-                                {"hits_player", t.hits_b},
-                                {"wins_ai", t.wins_a},
-                                {"wins_player", t.wins_b},
-                                {"draws", t.draws},
-                                {"seen", seen[static_cast<std::size_t>(lv - 1)]},
-                                {"stopped", stopped[static_cast<std::size_t>(lv - 1)]}});
+      const std::vector<double>& gap_ai = t.watch.hit_gap[1];
+      const std::vector<double>& gap_pl = t.watch.hit_gap[0];
+      std::printf("         punches thrown ai %d, player %d; hits land at a pelvis gap of (median) ai %s, player %s\n",
+                  t.watch.thrown[1], t.watch.thrown[0], metres(gap_ai).c_str(), metres(gap_pl).c_str());
+      json["levels"].push_back(
+          {{"level", lv},
+           {"points_ai", t.points_a},
+           {"points_player", t.points_b},
+           {"hits_ai", t.hits_a},
+           {"hits_player", t.hits_b},
+           {"wins_ai", t.wins_a},
+           {"wins_player", t.wins_b},
+           {"draws", t.draws},
+           {"thrown_ai", t.watch.thrown[1]},
+           {"thrown_player", t.watch.thrown[0]},
+           {"hit_gap_median_ai_m", gap_ai.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(quantile(gap_ai, 0.5))},
+           {"hit_gap_median_player_m", gap_pl.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(quantile(gap_pl, 0.5))},
+           {"seen", seen[static_cast<std::size_t>(lv - 1)]},
+           {"stopped", stopped[static_cast<std::size_t>(lv - 1)]}});
     }
     progress.finish();
     for (int lv : levels) level_line(lv);

@@ -31,8 +31,19 @@ bool armWeak(const FighterState& f, int arm, std::uint32_t frame);
 /// Frames left of arm `arm`'s weakness at the start of frame `frame` (0: full strength).
 int armWeakFramesLeft(const FighterState& f, int arm, std::uint32_t frame);
 
+/// Frames left, at frame `frame`, until arm `arm` of `f` has recovered its full torque after its
+/// own hand's last scoring hit ([score] recovery_torque and recovery_frames); 0 when it has, or
+/// when the rule is off (recovery_torque 1).
+int armRecoveryFramesLeft(const ScoreParams& rules, const FighterState& f, int arm, std::uint32_t frame);
+
+/// What the torque limits of arm `arm` of `f` are multiplied by while frame `frame` is stepped
+/// for its recovery: recovery_torque right after its hand's scoring hit, rising linearly to 1
+/// at recovery_frames (the other arm, and the points' recovery_scope, do not enter).
+double recoveryTorqueScale(const ScoreParams& rules, const FighterState& f, int arm, std::uint32_t frame);
+
 /// What the torque limits of `bone` of `f` are multiplied by while frame `frame` is stepped:
-/// rules.torque_factor for a bone of a weakened arm, 1 otherwise.
+/// for an arm bone, [arm_hit] torque_factor while the arm is weakened, times its recovery share
+/// (recoveryTorqueScale); 1 for the trunk.
 double torqueScale(const Model& model, const FighterState& f, int bone, std::uint32_t frame);
 
 }  // namespace kumite

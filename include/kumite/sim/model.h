@@ -118,6 +118,8 @@ struct ScoreParams {
   int recovery_frames = 0;            ///< a hit this many frames or fewer after the previous one scores in proportion (0: off)
   bool recovery_per_fighter = false;  ///< recovery counts from the fighter's last hit with either hand (false: the same hand's)
   double recovery_power = 1;          ///< a recovering hit scores points * (frames since / recovery_frames)^recovery_power
+  double recovery_torque = 1;  ///< the arm whose hand scored starts at this share of its torque limits, rising linearly to 1 at
+                               ///< recovery_frames (1: off)
 };
 
 /// Hits on arms (ours, from the paper's "Further suggestions"): a hard hit on an upper arm or
