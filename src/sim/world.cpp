@@ -77,6 +77,17 @@ struct World::Impl {
   int recording = -1;  // fighter being recorded, -1: none
   FighterTrack recorded;
   FighterState coords_scratch;  // a track entry on its way into or out of Bullet
+  // The track fighter placed at each entry of the track: what placeTrackFighter() computes
+  // there (its links' transforms and velocities, the obstacles' transforms) is the same for
+  // every rollout that follows the track, so each entry is computed once per track and copied
+  // after that (bit for bit what computing it again gives).
+  struct Placement {
+    bool done = false;
+    std::vector<btTransform> link, before;       // colliders' world transforms; obstacles' interpolation transforms
+    btAlignedObjectArray<btVector3> omega, vel;  // compTreeLinkVelocities at the entry
+  };
+  std::vector<Placement> placements;  // per track entry
+  const Placement* placed = nullptr;  // the placement the track fighter is at (null: its multibody's own, computed)
 
   bool needed_pairs_only;
   // The bones that take arm hits (upper arms, forearms), and their velocities at the start
@@ -264,6 +275,7 @@ struct World::Impl {
   // and the obstacles with it. Without a track it stays where it is.
   void followEntry(int substep) {
     if (!track || track->entries() == 0) {
+      placed = nullptr;
       placeTrackFighter();
       return;
     }
@@ -277,7 +289,28 @@ struct World::Impl {
     coords_scratch.joint_pos.assign(c + 3, c + 3 + np);
     coords_scratch.joint_vel.assign(c + 3 + np, c + 3 + np + kActuatedDof);
     setPhysics(track_fighter, coords_scratch);
+    Placement& p = placements[static_cast<std::size_t>(e)];
+    const auto& links = colliders[static_cast<std::size_t>(track_fighter)];
+    if (p.done) {
+      for (std::size_t i = 0; i < obstacles.size(); ++i) {
+        links[i]->setWorldTransform(p.link[i]);
+        obstacles[i]->setWorldTransform(p.link[i]);
+        obstacles[i]->setInterpolationWorldTransform(p.before[i]);
+      }
+      placed = &p;
+      return;
+    }
+    placed = nullptr;
     placeTrackFighter();
+    p.link.resize(obstacles.size());
+    p.before.resize(obstacles.size());
+    for (std::size_t i = 0; i < obstacles.size(); ++i) {
+      p.link[i] = links[i]->getWorldTransform();
+      p.before[i] = obstacles[i]->getInterpolationWorldTransform();
+    }
+    p.omega = link_omega;  // placeTrackFighter() left the track fighter's velocities there
+    p.vel = link_vel;
+    p.done = true;  // placed stays null: the multibody's own frames are current
   }
 
   // The track fighter's links and obstacles at its current joint coordinates.
@@ -308,7 +341,10 @@ struct World::Impl {
       mb.clearForcesAndTorques();
       mb.clearConstraintForces();
       if (f == track_fighter) {
-        if (place_track) placeTrackFighter();
+        if (place_track) {
+          placed = nullptr;
+          placeTrackFighter();
+        }
         continue;
       }
       mb.forwardKinematics(scratch_q, scratch_m);
@@ -388,6 +424,12 @@ struct World::Impl {
   // Every link's velocity of fighter `f`, in link frames, into the scratch arrays (one pass
   // over the tree serves all the bones asked for afterwards).
   void computeLinkVelocities(int f) const {
+    if (f == track_fighter && placed) {
+      // Placed from the cache: the multibody's own link frames were not updated.
+      link_omega = placed->omega;
+      link_vel = placed->vel;
+      return;
+    }
     const btMultiBody& mb = *bodies[static_cast<std::size_t>(f)];
     link_omega.resize(mb.getNumLinks() + 1);
     link_vel.resize(mb.getNumLinks() + 1);
@@ -654,7 +696,14 @@ void World::followTrack(std::shared_ptr<const FighterTrack> track) {
     if (track->stride != w.trackStride() || track->coords.size() % static_cast<std::size_t>(w.trackStride()) != 0)
       throw std::invalid_argument("World::followTrack: the track's entries do not fit this model");
   }
+  if (w.placed) {
+    // The cached placement goes with the old track: compute the current one in place.
+    w.placed = nullptr;
+    w.placeTrackFighter();
+  }
   w.track = std::move(track);
+  w.placements.resize(w.track ? static_cast<std::size_t>(w.track->entries()) : 0);
+  for (auto& p : w.placements) p.done = false;
 }
 
 std::uint32_t World::frame() const { return impl_->book.frame; }

@@ -163,6 +163,70 @@ TEST_CASE("two worlds following one track compute the same bytes", "[track]") {
   CHECK(bytes[0] == bytes[1]);
 }
 
+TEST_CASE("following a track again from the same state gives the same frames as the first time", "[track]") {
+  // The second pass places the track fighter from what the first computed at each entry
+  // (World's placement cache); the first computes it. Everything a rollout reads must agree
+  // bit for bit: the state, the hits, the track fighter's bones and their velocities.
+  const Model& m = test::builtinModel();
+  const MatchState start = initialState(m, 0.8);  // in reach: the fighters touch
+  World rec(m);
+  rec.load(start);
+  rec.recordTrack(1);
+  runRandom(rec, 12, 7);
+  auto track = std::make_shared<const FighterTrack>(rec.takeTrack());
+  struct Seen {
+    std::vector<std::uint8_t> bytes;
+    std::vector<double> numbers;  // hits, then the track fighter's head and hand: centres and velocities
+  };
+  auto pass = [&](World& w) {
+    std::vector<Seen> out;
+    w.load(start);
+    for (int i = 0; i < 14; ++i) {  // two frames past the track's end: its last entry held
+      const std::uint32_t f = w.frame();
+      const FrameEvents ev = w.step(scenarioAction(m, Scenario::Random, 21, 0, f), scenarioAction(m, Scenario::Random, 21, 1, f));
+      Seen s;
+      s.bytes = w.save().toBytes(m);
+      for (const Hit& h : ev.hits) s.numbers.insert(s.numbers.end(), {double(h.fighter), double(h.hand), h.speed});
+      for (int bone : {m.head, m.hand[0]}) {
+        const Eigen::Vector3d c = w.boneCenter(1, bone);
+        const BoneVelocity v = w.boneVelocity(1, bone);
+        s.numbers.insert(s.numbers.end(), {c.x(), c.y(), c.z(), v.linear.x(), v.linear.y(), v.linear.z(), v.angular.x(),
+                                           v.angular.y(), v.angular.z()});
+      }
+      out.push_back(s);
+    }
+    return out;
+  };
+  World fresh(m, 1), reused(m, 1);
+  fresh.followTrack(track);
+  reused.followTrack(track);
+  const std::vector<Seen> computed = pass(fresh);
+  pass(reused);
+  const std::vector<Seen> copied = pass(reused);
+  REQUIRE(computed.size() == copied.size());
+  for (std::size_t i = 0; i < computed.size(); ++i) {
+    INFO("frame " << i);
+    CHECK(computed[i].bytes == copied[i].bytes);
+    CHECK(computed[i].numbers == copied[i].numbers);
+  }
+  // A new track drops the cached placements: following another track from the same state
+  // matches a world that never followed the first.
+  World rec2(m);
+  rec2.load(start);
+  rec2.recordTrack(1);
+  runRandom(rec2, 12, 8);
+  auto other = std::make_shared<const FighterTrack>(rec2.takeTrack());
+  World only_other(m, 1);
+  only_other.followTrack(other);
+  reused.followTrack(other);
+  const std::vector<Seen> a = pass(only_other), b = pass(reused);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    INFO("frame " << i << " of the other track");
+    CHECK(a[i].bytes == b[i].bytes);
+    CHECK(a[i].numbers == b[i].numbers);
+  }
+}
+
 TEST_CASE("followTrack refuses tracks that do not fit the world", "[track]") {
   const Model& m = test::builtinModel();
   CHECK_THROWS_AS(World(m, 2), std::invalid_argument);
