@@ -209,8 +209,21 @@ struct World::Impl {
     return t;
   }
 
-  void setPhysics(int f, const FighterState& s) {
+  // `update_links` false: the joint coordinates only, without Bullet's per-link frames (the
+  // track fighter placed from the cache, whose frames come from there).
+  void setPhysics(int f, const FighterState& s, bool update_links = true) {
     btMultiBody& mb = *bodies[static_cast<std::size_t>(f)];
+    auto setPos = [&](int link, const double* q, int n) {
+      if (update_links && n == 1) {
+        mb.setJointPos(link, q[0]);
+        return;
+      }
+      if (update_links) {
+        mb.setJointPosMultiDof(link, q);
+        return;
+      }
+      for (int i = 0; i < n; ++i) mb.getLink(link).m_jointPos[i] = q[i];
+    };
     const btTransform base = baseTransform(f, s.crouch_pos);
     mb.setBasePos(base.getOrigin());
     mb.setWorldToBaseRot(base.getRotation().inverse());
@@ -221,15 +234,15 @@ struct World::Impl {
       const Bone& b = model.bones[i];
       const int link = static_cast<int>(i);
       if (b.joint == JointType::Rail) {
-        mb.setJointPos(link, s.rail_pos);
+        setPos(link, &s.rail_pos, 1);
         mb.setJointVel(link, s.rail_vel);
       } else if (b.joint == JointType::Ball) {
-        mb.setJointPosMultiDof(link, &s.joint_pos[k]);
+        setPos(link, &s.joint_pos[k], 4);
         mb.setJointVelMultiDof(link, &s.joint_vel[v]);
         k += 4;
         v += 3;
       } else {
-        mb.setJointPos(link, s.joint_pos[k]);
+        setPos(link, &s.joint_pos[k], 1);
         mb.setJointVel(link, s.joint_vel[v]);
         k += 1;
         v += 1;
@@ -288,8 +301,8 @@ struct World::Impl {
     coords_scratch.crouch_pos = c[2];
     coords_scratch.joint_pos.assign(c + 3, c + 3 + np);
     coords_scratch.joint_vel.assign(c + 3 + np, c + 3 + np + kActuatedDof);
-    setPhysics(track_fighter, coords_scratch);
     Placement& p = placements[static_cast<std::size_t>(e)];
+    setPhysics(track_fighter, coords_scratch, !p.done);
     const auto& links = colliders[static_cast<std::size_t>(track_fighter)];
     if (p.done) {
       for (std::size_t i = 0; i < obstacles.size(); ++i) {
@@ -698,6 +711,10 @@ void World::followTrack(std::shared_ptr<const FighterTrack> track) {
   }
   if (w.placed) {
     // The cached placement goes with the old track: compute the current one in place.
+    FighterState now;
+    w.getPhysics(w.track_fighter, now);
+    now.crouch_pos = w.bodies[static_cast<std::size_t>(w.track_fighter)]->getBasePos().z();
+    w.setPhysics(w.track_fighter, now);
     w.placed = nullptr;
     w.placeTrackFighter();
   }

@@ -219,6 +219,13 @@ TEST_CASE("following a track again from the same state gives the same frames as 
   World only_other(m, 1);
   only_other.followTrack(other);
   reused.followTrack(other);
+  // Where the last pass left it (placed from the cache), the track fighter still moves as the
+  // world that computed the same frames has it.
+  for (int bone : {m.head, m.hand[1]}) {
+    CHECK(reused.boneVelocity(1, bone).linear == fresh.boneVelocity(1, bone).linear);
+    CHECK(reused.boneVelocity(1, bone).angular == fresh.boneVelocity(1, bone).angular);
+    CHECK(reused.boneCenter(1, bone) == fresh.boneCenter(1, bone));
+  }
   const std::vector<Seen> a = pass(only_other), b = pass(reused);
   for (std::size_t i = 0; i < a.size(); ++i) {
     INFO("frame " << i << " of the other track");
