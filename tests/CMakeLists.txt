@@ -31,7 +31,8 @@ add_executable(control_tests
   control/costs_test.cpp
   control/task_test.cpp
   control/plan_test.cpp
-  control/planner_test.cpp)
+  control/planner_test.cpp
+  control/thread_pool_test.cpp)
 target_link_libraries(control_tests PRIVATE kumite_test_support kumite_game)
 catch_discover_tests(control_tests TEST_PREFIX "control: " PROPERTIES TIMEOUT 900)
 

@@ -6,6 +6,8 @@ namespace kumite {
 
 ThreadPool::ThreadPool(int threads) {
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  size_ = threads;
+  if (threads == 1) return;
   for (int w = 0; w < threads; ++w) workers_.emplace_back([this, w] { run(w); });
 }
 
@@ -21,6 +23,11 @@ ThreadPool::~ThreadPool() {
 void ThreadPool::parallelFor(int count, const std::function<void(int, int)>& fn) {
   if (count <= 0) return;
   std::lock_guard loop(loop_mutex_);
+  if (workers_.empty()) {
+    // One worker: the caller is it, in the order the worker would take the indices.
+    for (int i = 0; i < count; ++i) fn(0, i);
+    return;
+  }
   std::unique_lock lock(mutex_);
   fn_ = &fn;
   count_ = count;

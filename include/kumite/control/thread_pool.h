@@ -11,7 +11,8 @@
 namespace kumite {
 
 /// Worker threads for parallel loops. parallelFor calls from several threads are
-/// serialized (one loop at a time).
+/// serialized (one loop at a time). A pool of one runs its loops on the calling thread (no
+/// hand-off to a worker and back: a local match's two planners each have one).
 class ThreadPool {
  public:
   /// Starts `threads` workers (at least 1; 0 means the hardware concurrency).
@@ -21,15 +22,16 @@ class ThreadPool {
   ThreadPool& operator=(const ThreadPool&) = delete;
 
   /// Number of workers.
-  int size() const { return static_cast<int>(workers_.size()); }
+  int size() const { return size_; }
   /// Runs fn(worker, i) for i in [0, count) on the workers and waits for all of them.
   /// `worker` is in [0, size()), so callers can keep per-worker data.
   void parallelFor(int count, const std::function<void(int worker, int i)>& fn);
 
  private:
   void run(int worker);
-  std::vector<std::thread> workers_;
-  std::mutex loop_mutex_;  // one loop at a time
+  int size_ = 1;
+  std::vector<std::thread> workers_;  // empty for a pool of one
+  std::mutex loop_mutex_;             // one loop at a time
   std::mutex mutex_;
   std::condition_variable wake_, done_;
   const std::function<void(int, int)>* fn_ = nullptr;
