@@ -1,8 +1,19 @@
 #include "bench_common.h"
 
+#include <fstream>
+#include <thread>
+
 #include "kumite/sim/scenario.h"
 
 namespace kumite::bench {
+
+std::string loadNote() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  const std::string threads = std::to_string(std::thread::hardware_concurrency()) + " hardware threads";
+  if (!(in >> a >> b >> c)) return "load average unknown, " + threads;
+  return "load average " + a + ", " + b + ", " + c + " (1, 5, 15 min), " + threads;
+}
 
 std::vector<MatchState> scenarioStates(const Model& model, int frames, std::uint64_t seed, double distance) {
   World w(model);

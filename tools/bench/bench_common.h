@@ -23,6 +23,10 @@ inline double quantile(std::vector<double> v, double q) {
   return v[i];
 }
 
+/// The machine's load as the timings saw it: "load average A, B, C (1, 5, 15 min), N hardware
+/// threads" (from /proc/loadavg; "load average unknown" where there is none).
+std::string loadNote();
+
 /// States from `frames` frames of the seeded random scenario at `distance` (arms meet at 0.8 m).
 std::vector<MatchState> scenarioStates(const Model& model, int frames, std::uint64_t seed, double distance);
 

@@ -85,15 +85,15 @@ int runPlannerBench(const std::vector<std::string>& args) {
   const int repeat = vm["repeat"].as<int>();
   if (repeat < 1 || repeat > 100) throw app::UsageError("--repeat must be between 1 and 100");
   const Model m = loadModelWithRollouts(vm);
-  const int horizon = static_cast<int>(std::lround(m.paper.tau_horizon / m.paper.dt));
+  const int horizon = static_cast<int>(std::lround(m.planner.rollout_horizon / m.paper.dt));
   std::printf(
       "planner: rollouts '%s' (%d substeps, %d solver iterations, opponent %s, collisions %s), fighter 0 punching a passive "
       "guard at 0.75 m,\n"
-      "  %d generations x %d candidates x %d-frame rollouts (%.2f s)\n",
+      "  %d generations x %d candidates x %d-frame rollouts (%.2f s of the plan's %.2f s)\n",
       m.planner.rollouts.c_str(), m.planner.rollout_substeps, m.planner.rollout_solver_iterations,
       m.planner.rollout_opponent_track ? "track" : "simulate", m.planner.rollout_needed_pairs ? "needed" : "all",
-      m.paper.n_cmaes_updates, m.planner.rollout_population, horizon, m.paper.tau_horizon);
-  std::printf("  machine: %u hardware threads\n", std::thread::hardware_concurrency());
+      m.paper.n_cmaes_updates, m.planner.rollout_population, horizon, horizon * m.paper.dt, m.paper.tau_horizon);
+  std::printf("  machine at the start: %s\n", loadNote().c_str());
   const double frame_ms = 1000.0 * m.paper.dt;
   nlohmann::ordered_json json = {{"rollouts", m.planner.rollouts},
                                  {"frames", frames},
@@ -185,6 +185,7 @@ int runPlannerBench(const std::vector<std::string>& args) {
       two);
   std::printf("  real time allows %.1f ms per frame; the share of planning time inside World::step shows what limits it\n",
               frame_ms);
+  std::printf("  machine at the end: %s\n", loadNote().c_str());
   json["speed_two_planners"] = two;
   if (vm.count("json")) app::writeJson(vm["json"].as<std::string>(), json);
   return 0;

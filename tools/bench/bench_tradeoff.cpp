@@ -1,10 +1,11 @@
 // kumite-bench tradeoff: every [rollouts NAME] configuration of params.kv, speed and quality
-// side by side, each as a ratio to the reference configuration (the one params.kv called
-// "baseline": the planner before issue 13). Speed: one planner's ms per frame on 2 threads
-// (kumite-bench planner's scenario) and the two planners of a local match as LocalSession
-// runs them (side by side), as a share of a real-time frame. Quality: kumite-bench quality's
-// trials (Move error, punch hit rates against the passive guard and the blocking AI, median
-// frames to the hit), counted in generations, so they do not depend on the machine's load.
+// side by side, each as a ratio to the reference configuration (by default "fast", the game's
+// choice before the second round of issue 13; "baseline" is the planner before issue 13).
+// Speed: one planner's ms per frame on 2 threads (kumite-bench planner's scenario) and the two
+// planners of a local match as LocalSession runs them (side by side), as a share of a
+// real-time frame and the game speed that allows. Quality: kumite-bench quality's trials
+// (Move error, punch hit rates against the passive guard and the blocking AI, median frames to
+// the hit), counted in generations, so they do not depend on the machine's load.
 
 #include <algorithm>
 #include <cstdio>
@@ -67,9 +68,9 @@ int runTradeoffBench(const std::vector<std::string>& args) {
                                                  "quality trials per task")(
       "frames", po::value<int>()->default_value(60)->value_name("N"), "planning frames to time")(
       "repeat", po::value<int>()->default_value(3)->value_name("R"), "timing runs; the fastest is reported")(
-      "reference", po::value<std::string>()->default_value("baseline")->value_name("NAME"),
-      "the configuration the ratios compare with")("only", po::value<std::string>()->value_name("NAMES"),
-                                                   "comma-separated configurations to run (default: all)")(
+      "reference", po::value<std::string>()->default_value("fast")->value_name("NAME"),
+      "the configuration the ratios compare with (default: fast, the game's choice before this table)")(
+      "only", po::value<std::string>()->value_name("NAMES"), "comma-separated configurations to run (default: all)")(
       "no-timing", "skip the timings (quality only: on a loaded machine the timings mean little)")(
       "json", po::value<std::string>()->value_name("FILE"), "also write the table as JSON");
   app::addDataOption(opts);
@@ -101,6 +102,7 @@ int runTradeoffBench(const std::vector<std::string>& args) {
   const double frame_ms = 1000.0 * base.paper.dt;
   std::printf("tradeoff: %zu rollout configurations, %d quality trials per task%s; ratios to '%s'\n", names.size(), trials,
               timing ? "" : ", no timings", reference.c_str());
+  if (timing) std::printf("  machine: %s\n", loadNote().c_str());
   std::vector<Row> rows;
   for (const std::string& n : names) {
     const Model m = base.withRollouts(n);
@@ -116,43 +118,60 @@ int runTradeoffBench(const std::vector<std::string>& args) {
     rows.push_back(r);
   }
   const Row& ref = *std::find_if(rows.begin(), rows.end(), [&](const Row& r) { return r.name == reference; });
-  std::printf("%-12s %9s %9s %10s %9s %9s %8s %8s %8s %8s\n", "rollouts", "1 pl. ms", "2 pl. ms", "2 pl. frame", "move p50",
-              "move p90", "passive", "blocking", "frames p", "frames b");
+  auto speed = [&](double ms) { return ms > 0 ? std::min(1.0, frame_ms / ms) : 0.0; };
+  std::printf("%-12s %20s %29s %20s %17s %17s\n", "", "one planner, 2 thr.", "two planners side by side", "Move error",
+              "punch hit rate", "frames to hit");
+  std::printf("%-12s %9s %10s %9s %10s %8s %9s %10s %8s %8s %8s %8s\n", "rollouts", "ms", "frame", "ms", "frame", "speed", "p50",
+              "p90", "passive", "blocking", "passive", "blocking");
   nlohmann::ordered_json json = {{"trials", trials},
                                  {"frames", frames},
                                  {"repeat", repeat},
                                  {"reference", reference},
+                                 {"game", base.planner.rollouts},
                                  {"configurations", nlohmann::ordered_json::array()}};
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const Row& r = rows[i];
+  for (const Row& r : rows) {
     const QualitySummary& q = r.q;
-    std::printf("%-12s %9.1f %9.1f %10.0f%% %6.2f cm %6.2f cm %7.0f%% %7.0f%% %8.0f %8.0f\n", r.name.c_str(), r.one_ms, r.two_ms,
-                100 * r.two_ms / frame_ms, q.move_median_cm, q.move_p90_cm, 100 * q.passive_rate, 100 * q.blocking_rate,
-                q.passive_frames, q.blocking_frames);
-    std::printf("%-12s %8.2fx %8.2fx %10s %8.2fx %8.2fx %7.2fx %7.2fx %7.2fx %7.2fx\n", "  ratio", ratio(r.one_ms, ref.one_ms),
-                ratio(r.two_ms, ref.two_ms), "", ratio(q.move_median_cm, ref.q.move_median_cm),
-                ratio(q.move_p90_cm, ref.q.move_p90_cm), ratio(q.passive_rate, ref.q.passive_rate),
-                ratio(q.blocking_rate, ref.q.blocking_rate), ratio(q.passive_frames, ref.q.passive_frames),
-                ratio(q.blocking_frames, ref.q.blocking_frames));
+    const std::string name = r.name + (r.name == base.planner.rollouts ? " *" : "");
+    std::printf("%-12s %9.1f %9.0f%% %9.1f %9.0f%% %7.2fx %6.2f cm %7.2f cm %7.0f%% %7.0f%% %8.0f %8.0f\n", name.c_str(),
+                r.one_ms, 100 * r.one_ms / frame_ms, r.two_ms, 100 * r.two_ms / frame_ms, speed(r.two_ms), q.move_median_cm,
+                q.move_p90_cm, 100 * q.passive_rate, 100 * q.blocking_rate, q.passive_frames, q.blocking_frames);
+    std::printf("%-12s %8.2fx %10s %8.2fx %10s %7.2fx %8.2fx %9.2fx %7.2fx %7.2fx %7.2fx %7.2fx\n", "  ratio",
+                ratio(r.one_ms, ref.one_ms), "", ratio(r.two_ms, ref.two_ms), "", ratio(speed(r.two_ms), speed(ref.two_ms)),
+                ratio(q.move_median_cm, ref.q.move_median_cm), ratio(q.move_p90_cm, ref.q.move_p90_cm),
+                ratio(q.passive_rate, ref.q.passive_rate), ratio(q.blocking_rate, ref.q.blocking_rate),
+                ratio(q.passive_frames, ref.q.passive_frames), ratio(q.blocking_frames, ref.q.blocking_frames));
     json["configurations"].push_back({{"rollouts", r.name},
                                       {"one_planner_ms", r.one_ms},
+                                      {"one_planner_frame_share", r.one_ms / frame_ms},
                                       {"two_planners_ms", r.two_ms},
                                       {"two_planners_frame_share", r.two_ms / frame_ms},
+                                      {"speed_two_planners", speed(r.two_ms)},
                                       {"move_median_cm", q.move_median_cm},
                                       {"move_p90_cm", q.move_p90_cm},
                                       {"passive_hit_rate", q.passive_rate},
                                       {"blocking_hit_rate", q.blocking_rate},
                                       {"passive_median_frames", q.passive_frames},
                                       {"blocking_median_frames", q.blocking_frames},
-                                      {"two_planners_ms_ratio", ratio(r.two_ms, ref.two_ms)}});
+                                      {"one_planner_ms_ratio", ratio(r.one_ms, ref.one_ms)},
+                                      {"two_planners_ms_ratio", ratio(r.two_ms, ref.two_ms)},
+                                      {"move_median_ratio", ratio(q.move_median_cm, ref.q.move_median_cm)},
+                                      {"move_p90_ratio", ratio(q.move_p90_cm, ref.q.move_p90_cm)},
+                                      {"passive_hit_rate_ratio", ratio(q.passive_rate, ref.q.passive_rate)},
+                                      {"blocking_hit_rate_ratio", ratio(q.blocking_rate, ref.q.blocking_rate)},
+                                      {"passive_frames_ratio", ratio(q.passive_frames, ref.q.passive_frames)},
+                                      {"blocking_frames_ratio", ratio(q.blocking_frames, ref.q.blocking_frames)}});
   }
   std::printf(
-      "  1 pl. ms: one planner per frame on 2 threads; 2 pl.: the two planners of a local match side by side on 2 threads "
-      "(fastest of %d runs,\n"
-      "  %d frames); 2 pl. frame: their share of a %.1f ms real-time frame. Quality: kumite-bench quality's set-ups (median "
-      "frames to the hit\n"
-      "  against the passive guard and the blocking AI). Timings depend on the machine's load; quality does not.\n",
-      repeat, frames, frame_ms);
+      "  * the game's choice ([planner] rollouts). One planner: ms per frame on 2 threads and its share of a %.1f ms real-time "
+      "frame;\n"
+      "  two planners: a local match (AI level 3 against level 3) side by side on 2 threads, fastest of %d runs of %d frames, "
+      "and the game\n"
+      "  speed that allows (speed_two_planners). Quality: kumite-bench quality's set-ups, %d trials each; Move error at task "
+      "end; the\n"
+      "  blocking AI's planner uses the same rollouts (a lower hit rate against it: the AI blocks better). Timings depend on "
+      "the\n"
+      "  machine's load; quality does not.\n",
+      frame_ms, repeat, frames, trials);
   if (vm.count("json")) app::writeJson(vm["json"].as<std::string>(), json);
   return 0;
 }

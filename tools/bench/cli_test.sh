@@ -48,5 +48,6 @@ has "$DIR/seek.json" '.frames > 0 and .seeks == 5 and .keyframes >= 1 and .ms.ma
 "$BENCH" quality --trials 1 --only move --threads 1 --json "$DIR/quality.json" >"$DIR/quality.txt" 2>/dev/null || fail "quality run failed"
 has "$DIR/quality.json" '.trials == 1 and .move.error_median_cm >= 0 and (.cmaes.covariance | IN("diagonal", "full")) and (has("punch_passive") | not)'
 "$BENCH" tradeoff --trials 1 --frames 5 --repeat 1 --only baseline --json "$DIR/tradeoff.json" >"$DIR/tradeoff.txt" 2>/dev/null || fail "tradeoff run failed"
-has "$DIR/tradeoff.json" '.reference == "baseline" and (.configurations | map(.rollouts)) == ["baseline"] and .configurations[0].two_planners_ms > 0 and .configurations[0].two_planners_ms_ratio == 1'
+# the reference (fast by default) is measured too, first; its ratios are 1
+has "$DIR/tradeoff.json" '.reference == "fast" and (.configurations | map(.rollouts)) == ["fast", "baseline"] and (.configurations | map(.two_planners_ms > 0 and .speed_two_planners > 0) | all) and .configurations[0].two_planners_ms_ratio == 1 and .configurations[0].blocking_hit_rate_ratio == 1'
 echo "kumite-bench command line: ok"
