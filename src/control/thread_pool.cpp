@@ -22,37 +22,34 @@ ThreadPool::~ThreadPool() {
 
 void ThreadPool::parallelFor(int count, const std::function<void(int, int)>& fn) {
   if (count <= 0) return;
-  std::lock_guard loop(loop_mutex_);
   if (workers_.empty()) {
-    // One worker: the caller is it, in the order the worker would take the indices.
+    // One worker: the caller is it, in the order the worker would take the indices; callers
+    // on several threads take turns (each index of worker 0 runs alone).
+    std::lock_guard inline_lock(inline_mutex_);
     for (int i = 0; i < count; ++i) fn(0, i);
     return;
   }
+  Loop loop{&fn, count, 0, count};
   std::unique_lock lock(mutex_);
-  fn_ = &fn;
-  count_ = count;
-  next_ = 0;
-  active_ = size();
-  ++generation_;
+  loops_.push_back(&loop);
   wake_.notify_all();
-  done_.wait(lock, [this] { return active_ == 0; });
-  fn_ = nullptr;
+  done_.wait(lock, [&] { return loop.pending == 0; });
 }
 
 void ThreadPool::run(int worker) {
-  unsigned long long seen = 0;
   std::unique_lock lock(mutex_);
   for (;;) {
-    wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
+    wake_.wait(lock, [&] { return stop_ || !loops_.empty(); });
     if (stop_) return;
-    seen = generation_;
-    while (next_ < count_) {
-      const int i = next_++;
-      lock.unlock();
-      (*fn_)(worker, i);
-      lock.lock();
-    }
-    if (--active_ == 0) done_.notify_all();
+    // The oldest loop first: a loop's indices go out in order, and a loop that has handed
+    // out its last index leaves the queue (its caller waits for the ones still running).
+    Loop& l = *loops_.front();
+    const int i = l.next++;
+    if (l.next == l.count) loops_.pop_front();
+    lock.unlock();
+    (*l.fn)(worker, i);
+    lock.lock();
+    if (--l.pending == 0) done_.notify_all();
   }
 }
 

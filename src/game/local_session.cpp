@@ -1,10 +1,11 @@
 // LocalSession: the match clock and the authoritative World live on the caller's thread;
 // the planning thread works on frame f while the window shows frame f; the step to f + 1
 // happens when both the clock and the planners are ready. With 2+ threads the two planners
-// plan side by side, each with its own half of the threads (their inputs are the same
-// frame's job, so neither waits for the other); otherwise one after the other, each
-// spreading its rollouts over all of them. Either way the actions are the same: a
-// planner's random numbers do not depend on its thread count.
+// plan side by side (their inputs are the same frame's job, so neither waits for the other),
+// their rollouts sharing one pool of all the threads (share_workers: the planner whose
+// generation ends first helps the other) or each on its own half of them; otherwise one
+// after the other, each spreading its rollouts over all of them. Either way the actions are
+// the same: a planner's random numbers do not depend on its thread count or its workers.
 
 #include "kumite/game/local_session.h"
 
@@ -42,7 +43,7 @@ struct LocalSession::Impl {
   LocalSessionConfig config;
   World world;
   MatchState cur, prev;
-  std::array<std::unique_ptr<ThreadPool>, 2> pools;  // [f]: fighter f's rollout workers (one pool for both one after the other)
+  std::array<std::unique_ptr<ThreadPool>, 2> pools;  // [f]: fighter f's rollout workers (null [1]: [0] serves both)
   std::unique_ptr<ThreadPool> side;                  // two workers that run the planners side by side (null: one after the other)
   std::array<std::unique_ptr<Planner>, 2> planners;
   std::array<std::unique_ptr<AiCommander>, 2> ai;
@@ -69,7 +70,10 @@ struct LocalSession::Impl {
     const int threads = c.threads > 0 ? c.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     if (c.side_by_side && threads >= 2) {
       side = std::make_unique<ThreadPool>(2);
-      pools = {std::make_unique<ThreadPool>(threads / 2), std::make_unique<ThreadPool>(threads - threads / 2)};
+      if (c.share_workers)
+        pools[0] = std::make_unique<ThreadPool>(threads);
+      else
+        pools = {std::make_unique<ThreadPool>(threads / 2), std::make_unique<ThreadPool>(threads - threads / 2)};
     } else {
       pools[0] = std::make_unique<ThreadPool>(threads);
     }

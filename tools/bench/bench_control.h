@@ -26,10 +26,16 @@ struct PlannerTiming {
 };
 /// Times `frames` planning frames of one planner on `threads` threads.
 PlannerTiming timePlanner(const Model& m, int threads, int frames);
+/// How a local match schedules its two planners (LocalSessionConfig).
+enum class Schedule {
+  OneAfterTheOther,  ///< side_by_side off: each planner's rollouts on all the threads in turn
+  SideBySideSplit,   ///< side by side, each planner on its own half of the threads
+  SideBySideShared,  ///< side by side, both planners' rollouts sharing all the threads (the game's)
+};
 /// Wall ms per frame of a headless local match (AI level 3 against level 3, both planners
-/// every frame, generations counted) on `threads` threads, the planners side by side or one
-/// after the other: `frames` frames.
-std::vector<double> timeLocalMatch(const Model& m, int threads, bool side_by_side, int frames);
+/// every frame, generations counted) on `threads` threads, the planners scheduled by
+/// `schedule`: `frames` frames.
+std::vector<double> timeLocalMatch(const Model& m, int threads, Schedule schedule, int frames);
 
 /// What kumite-bench quality measures, for one model.
 struct QualitySummary {

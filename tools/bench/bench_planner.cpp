@@ -48,13 +48,14 @@ PlannerTiming timePlanner(const Model& m, int threads, int frames) {
   return t;
 }
 
-std::vector<double> timeLocalMatch(const Model& m, int threads, bool side_by_side, int frames) {
+std::vector<double> timeLocalMatch(const Model& m, int threads, Schedule schedule, int frames) {
   LocalSessionConfig c;
   c.player_is_ai = true;
   c.ai_level = 3;
   c.seed = 29;
   c.threads = threads;
-  c.side_by_side = side_by_side;
+  c.side_by_side = schedule != Schedule::OneAfterTheOther;
+  c.share_workers = schedule == Schedule::SideBySideShared;
   c.wall_clock_cap = false;
   LocalSession session(m, c);
   std::vector<double> ms;
@@ -103,7 +104,7 @@ int runPlannerBench(const std::vector<std::string>& args) {
                                  {"repeat", repeat},
                                  {"runs", nlohmann::ordered_json::array()},
                                  {"local_match", nlohmann::ordered_json::array()}};
-  app::Progress progress("runs", static_cast<std::uint64_t>(4 * repeat), app::stderrIsTerminal());
+  app::Progress progress("runs", static_cast<std::uint64_t>(5 * repeat), app::stderrIsTerminal());
   std::vector<PlannerTiming> runs;
   std::vector<std::pair<double, double>> spread;  // slowest and fastest mean per thread count
   std::uint64_t done = 0;
@@ -124,11 +125,12 @@ int runPlannerBench(const std::vector<std::string>& args) {
     spread.emplace_back(worst_mean, best_mean);
   }
   // The two planners of a local match, as LocalSession schedules them, on 2 threads.
-  std::array<std::vector<double>, 2> match;  // [0] one after the other, [1] side by side: the fastest run's frames
-  std::array<double, 2> match_mean{}, match_worst{};
-  for (int side = 0; side < 2; ++side)
+  constexpr std::array<Schedule, 3> kSchedules{Schedule::OneAfterTheOther, Schedule::SideBySideSplit, Schedule::SideBySideShared};
+  std::array<std::vector<double>, 3> match;  // per schedule: the fastest run's frames
+  std::array<double, 3> match_mean{}, match_worst{};
+  for (std::size_t side = 0; side < kSchedules.size(); ++side)
     for (int r = 0; r < repeat; ++r) {
-      std::vector<double> ms = timeLocalMatch(m, 2, side == 1, frames);
+      std::vector<double> ms = timeLocalMatch(m, 2, kSchedules[side], frames);
       const double mean = ms.empty() ? 0 : std::accumulate(ms.begin(), ms.end(), 0.0) / static_cast<double>(ms.size());
       if (r == 0 || mean < match_mean[side]) {
         match[side] = std::move(ms);
@@ -165,10 +167,10 @@ int runPlannerBench(const std::vector<std::string>& args) {
       "two planners of a local match (AI level 3 against level 3, %d frames, 2 threads, generations counted):\n%22s %12s %12s "
       "%12s %16s\n",
       frames, "schedule", "ms/frame", "frame used", "p95 ms", "2 planners speed");
-  for (int side = 0; side < 2; ++side) {
+  for (std::size_t side = 0; side < kSchedules.size(); ++side) {
     const double mean = match_mean[side], p95 = quantile(match[side], 0.95);
     const double speed = mean > 0 ? std::min(1.0, frame_ms / mean) : 0;
-    const char* name = side ? "side by side" : "one after the other";
+    const char* name = side == 0 ? "one after the other" : side == 1 ? "side by side, split" : "side by side, shared";
     std::printf("%22s %12.1f %11.0f%% %12.1f %15.2fx   (slowest run %.1f ms)\n", name, mean, 100 * mean / frame_ms, p95, speed,
                 match_worst[side]);
     json["local_match"].push_back({{"schedule", name},
@@ -178,10 +180,12 @@ int runPlannerBench(const std::vector<std::string>& args) {
                                    {"speed_two_planners", speed},
                                    {"slowest_run_ms_per_frame", match_worst[side]}});
   }
-  const double two = match_mean[1] > 0 ? std::min(1.0, frame_ms / match_mean[1]) : 0;
+  const double two = match_mean[2] > 0 ? std::min(1.0, frame_ms / match_mean[2]) : 0;
   std::printf(
-      "  speed_two_planners = %.2fx (side by side, as a local match runs them; 1.00x: both planners within one real-time "
-      "frame)\n",
+      "  speed_two_planners = %.2fx (side by side sharing the workers, as a local match runs them; 1.00x: both planners "
+      "within one real-time frame)\n"
+      "  split: each planner on its own thread; shared: both planners' rollouts on both threads, the one whose generation "
+      "ends first helping the other\n",
       two);
   std::printf("  real time allows %.1f ms per frame; the share of planning time inside World::step shows what limits it\n",
               frame_ms);

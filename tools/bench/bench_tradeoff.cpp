@@ -111,7 +111,7 @@ int runTradeoffBench(const std::vector<std::string>& args) {
     std::fprintf(stderr, "tradeoff: %s\n", n.c_str());
     if (timing) {
       r.one_ms = fastestMean(repeat, [&] { return timePlanner(m, 2, frames).ms; });
-      r.two_ms = fastestMean(repeat, [&] { return timeLocalMatch(m, 2, true, frames); });
+      r.two_ms = fastestMean(repeat, [&] { return timeLocalMatch(m, 2, Schedule::SideBySideShared, frames); });
     }
     ThreadPool pool(2);
     r.q = measureQuality(m, pool, trials);

@@ -31,8 +31,8 @@ has "$DIR/substeps.json" '.reference == 8 and (.rows | map(.substeps)) == [2, 4]
 "$BENCH" planner --frames 5 --repeat 2 --json "$DIR/planner.json" >"$DIR/planner.txt" || fail "planner run failed"
 grep -q "fastest of 2 runs" "$DIR/planner.txt" || fail "planner did not say how many runs it kept the fastest of"
 grep -q "slowest run" "$DIR/planner.txt" || fail "planner did not print the slowest run"
-# 2 thread counts of one planner + the local match's 2 schedules, each with its slowest run
-has "$DIR/planner.json" '.repeat == 2 and (.runs | map(.threads)) == [1, 2] and (.local_match | length) == 2'
+# 2 thread counts of one planner + the local match's 3 schedules, each with its slowest run
+has "$DIR/planner.json" '.repeat == 2 and (.runs | map(.threads)) == [1, 2] and (.local_match | length) == 3'
 has "$DIR/planner.json" '[.runs[], .local_match[]] | map(.slowest_run_ms_per_frame >= .ms_per_frame and .ms_per_frame > 0) | all'
 has "$DIR/planner.json" '.speed_two_planners > 0 and .speed_two_planners <= 1'
 "$BENCH" ai --versus spam --levels 1 --frames 30 --matches 1 --json "$DIR/ai.json" >"$DIR/ai.txt" || fail "ai --versus run failed"

@@ -23,8 +23,9 @@ struct LocalSessionConfig {
   int threads = 0;             ///< planner worker threads (0: hardware concurrency)
   bool player_is_ai = false;   ///< the local fighter is also driven by an AI commander (demos, tests)
   bool wall_clock_cap = true;  ///< cap planning by wall time (live play); off: generations only (reproducible)
-  bool side_by_side =
-      true;  ///< with 2+ threads the two planners plan at once, each on half of them; off: one after the other on all
+  bool side_by_side = true;    ///< with 2+ threads the two planners plan at once; off: one after the other on all of them
+  bool share_workers =
+      true;  ///< side by side: both planners' rollouts share one pool of all the threads; off: each has its own half
   std::optional<SparringOptions> sparring;  ///< practice: the opponent is this sparring partner, not the AI commander
 };
 
