@@ -34,8 +34,9 @@ enum class Schedule {
 };
 /// Wall ms per frame of a headless local match (AI level 3 against level 3, both planners
 /// every frame, generations counted) on `threads` threads, the planners scheduled by
-/// `schedule`: `frames` frames.
-std::vector<double> timeLocalMatch(const Model& m, int threads, Schedule schedule, int frames);
+/// `schedule`: `frames` frames. `cpu_ms`, if given, gets the process's CPU ms per frame (all
+/// threads: what the two planners cost whatever the machine's load, which wall time is not).
+std::vector<double> timeLocalMatch(const Model& m, int threads, Schedule schedule, int frames, double* cpu_ms = nullptr);
 
 /// What kumite-bench quality measures, for one model.
 struct QualitySummary {

@@ -1,4 +1,5 @@
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <numeric>
@@ -48,7 +49,7 @@ PlannerTiming timePlanner(const Model& m, int threads, int frames) {
   return t;
 }
 
-std::vector<double> timeLocalMatch(const Model& m, int threads, Schedule schedule, int frames) {
+std::vector<double> timeLocalMatch(const Model& m, int threads, Schedule schedule, int frames, double* cpu_ms) {
   LocalSessionConfig c;
   c.player_is_ai = true;
   c.ai_level = 3;
@@ -59,11 +60,15 @@ std::vector<double> timeLocalMatch(const Model& m, int threads, Schedule schedul
   c.wall_clock_cap = false;
   LocalSession session(m, c);
   std::vector<double> ms;
+  const std::clock_t cpu0 = std::clock();
   for (int f = 0; f < frames; ++f) {
     const double t0 = nowSeconds();
     if (!session.stepBlocking() && session.current().result != MatchResult::Running) break;
     ms.push_back(1000 * (nowSeconds() - t0));
   }
+  if (cpu_ms)
+    *cpu_ms =
+        ms.empty() ? 0 : 1000.0 * static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC / static_cast<double>(ms.size());
   return ms;
 }
 
@@ -127,10 +132,12 @@ int runPlannerBench(const std::vector<std::string>& args) {
   // The two planners of a local match, as LocalSession schedules them, on 2 threads.
   constexpr std::array<Schedule, 3> kSchedules{Schedule::OneAfterTheOther, Schedule::SideBySideSplit, Schedule::SideBySideShared};
   std::array<std::vector<double>, 3> match;  // per schedule: the fastest run's frames
-  std::array<double, 3> match_mean{}, match_worst{};
+  std::array<double, 3> match_mean{}, match_worst{}, match_cpu{};
   for (std::size_t side = 0; side < kSchedules.size(); ++side)
     for (int r = 0; r < repeat; ++r) {
-      std::vector<double> ms = timeLocalMatch(m, 2, kSchedules[side], frames);
+      double cpu = 0;
+      std::vector<double> ms = timeLocalMatch(m, 2, kSchedules[side], frames, &cpu);
+      if (r == 0 || cpu < match_cpu[side]) match_cpu[side] = cpu;
       const double mean = ms.empty() ? 0 : std::accumulate(ms.begin(), ms.end(), 0.0) / static_cast<double>(ms.size());
       if (r == 0 || mean < match_mean[side]) {
         match[side] = std::move(ms);
@@ -165,27 +172,31 @@ int runPlannerBench(const std::vector<std::string>& args) {
   }
   std::printf(
       "two planners of a local match (AI level 3 against level 3, %d frames, 2 threads, generations counted):\n%22s %12s %12s "
-      "%12s %16s\n",
-      frames, "schedule", "ms/frame", "frame used", "p95 ms", "2 planners speed");
+      "%12s %16s %12s\n",
+      frames, "schedule", "ms/frame", "frame used", "p95 ms", "2 planners speed", "CPU ms/frame");
   for (std::size_t side = 0; side < kSchedules.size(); ++side) {
     const double mean = match_mean[side], p95 = quantile(match[side], 0.95);
     const double speed = mean > 0 ? std::min(1.0, frame_ms / mean) : 0;
     const char* name = side == 0 ? "one after the other" : side == 1 ? "side by side, split" : "side by side, shared";
-    std::printf("%22s %12.1f %11.0f%% %12.1f %15.2fx   (slowest run %.1f ms)\n", name, mean, 100 * mean / frame_ms, p95, speed,
-                match_worst[side]);
+    std::printf("%22s %12.1f %11.0f%% %12.1f %15.2fx %12.1f   (slowest run %.1f ms)\n", name, mean, 100 * mean / frame_ms, p95,
+                speed, match_cpu[side], match_worst[side]);
     json["local_match"].push_back({{"schedule", name},
                                    {"ms_per_frame", mean},
                                    {"p95_ms", p95},
                                    {"frame_used", mean / frame_ms},
                                    {"speed_two_planners", speed},
-                                   {"slowest_run_ms_per_frame", match_worst[side]}});
+                                   {"slowest_run_ms_per_frame", match_worst[side]},
+                                   {"cpu_ms_per_frame", match_cpu[side]}});
   }
   const double two = match_mean[2] > 0 ? std::min(1.0, frame_ms / match_mean[2]) : 0;
   std::printf(
       "  speed_two_planners = %.2fx (side by side sharing the workers, as a local match runs them; 1.00x: both planners "
       "within one real-time frame)\n"
       "  split: each planner on its own thread; shared: both planners' rollouts on both threads, the one whose generation "
-      "ends first helping the other\n",
+      "ends first helping the other;\n"
+      "  CPU ms/frame: the whole process's CPU time per frame (least of the runs), both planners on all threads: on 2 idle "
+      "cores no schedule's\n"
+      "  ms/frame can be below half of it, and unlike ms/frame it hardly depends on the machine's load\n",
       two);
   std::printf("  real time allows %.1f ms per frame; the share of planning time inside World::step shows what limits it\n",
               frame_ms);
