@@ -31,8 +31,8 @@ has "$DIR/substeps.json" '.reference == 8 and (.rows | map(.substeps)) == [2, 4]
 "$BENCH" planner --frames 5 --repeat 2 --json "$DIR/planner.json" >"$DIR/planner.txt" || fail "planner run failed"
 grep -q "fastest of 2 runs" "$DIR/planner.txt" || fail "planner did not say how many runs it kept the fastest of"
 grep -q "slowest run" "$DIR/planner.txt" || fail "planner did not print the slowest run"
-# 2 thread counts of one planner + the local match's 2 schedules, each with its slowest run
-has "$DIR/planner.json" '.repeat == 2 and (.runs | map(.threads)) == [1, 2] and (.local_match | length) == 2'
+# 2 thread counts of one planner + the local match's 3 schedules, each with its slowest run
+has "$DIR/planner.json" '.repeat == 2 and (.runs | map(.threads)) == [1, 2] and (.local_match | length) == 3'
 has "$DIR/planner.json" '[.runs[], .local_match[]] | map(.slowest_run_ms_per_frame >= .ms_per_frame and .ms_per_frame > 0) | all'
 has "$DIR/planner.json" '.speed_two_planners > 0 and .speed_two_planners <= 1'
 "$BENCH" ai --versus spam --levels 1 --frames 30 --matches 1 --json "$DIR/ai.json" >"$DIR/ai.txt" || fail "ai --versus run failed"
@@ -48,5 +48,6 @@ has "$DIR/seek.json" '.frames > 0 and .seeks == 5 and .keyframes >= 1 and .ms.ma
 "$BENCH" quality --trials 1 --only move --threads 1 --json "$DIR/quality.json" >"$DIR/quality.txt" 2>/dev/null || fail "quality run failed"
 has "$DIR/quality.json" '.trials == 1 and .move.error_median_cm >= 0 and (.cmaes.covariance | IN("diagonal", "full")) and (has("punch_passive") | not)'
 "$BENCH" tradeoff --trials 1 --frames 5 --repeat 1 --only baseline --json "$DIR/tradeoff.json" >"$DIR/tradeoff.txt" 2>/dev/null || fail "tradeoff run failed"
-has "$DIR/tradeoff.json" '.reference == "baseline" and (.configurations | map(.rollouts)) == ["baseline"] and .configurations[0].two_planners_ms > 0 and .configurations[0].two_planners_ms_ratio == 1'
+# the reference (fast by default) is measured too, first; its ratios are 1
+has "$DIR/tradeoff.json" '.reference == "fast" and (.configurations | map(.rollouts)) == ["fast", "baseline"] and (.configurations | map(.two_planners_ms > 0 and .speed_two_planners > 0) | all) and .configurations[0].two_planners_ms_ratio == 1 and .configurations[0].blocking_hit_rate_ratio == 1'
 echo "kumite-bench command line: ok"
