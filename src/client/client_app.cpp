@@ -550,7 +550,6 @@ void ClientApp::render() {
   if (!options_.hud) return;
   HudInput hud(vp, palette_, cur);
   hud.local = me;
-  hud.points_to_win = model_.score.points_to_win;
   hud.score_rules = model_.score;
   hud.round_label = round_label_;
   hud.opponent_name = opponent_name_;

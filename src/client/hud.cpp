@@ -89,7 +89,7 @@ void Hud::scorePanel(sf::RenderTarget& t, const HudInput& in, int fighter, bool 
   // Progress towards points_to_win.
   const float bw = 150 * s, bh = 9 * s, by = y + h - 24 * s, bx = right ? x + pad : x + w - pad - bw;
   rect(t, bx, by, bw, bh, sf::Color(255, 255, 255, 40));
-  const float frac = std::clamp(float(score) / float(std::max(1, in.points_to_win)), 0.f, 1.f);
+  const float frac = std::clamp(float(score) / float(std::max(1, in.score_rules.points_to_win)), 0.f, 1.f);
   rect(t, right ? bx : bx + bw * (1 - frac), by, bw * frac, bh, sfColour(c));
   // Under the panel: arms still weak from a hard hit (the arm-hit rule), then arms still
   // recovering from their own scoring hit ([score] recovery_torque).
@@ -203,7 +203,7 @@ void Hud::draw(sf::RenderTarget& t, const HudInput& in) const {
 
   scorePanel(t, in, in.local, false);
   scorePanel(t, in, 1 - in.local, true);
-  text(t, in.round_label.empty() ? "first to " + std::to_string(in.points_to_win) : in.round_label, W / 2, 18 * s,
+  text(t, in.round_label.empty() ? "first to " + std::to_string(in.score_rules.points_to_win) : in.round_label, W / 2, 18 * s,
        unsigned(15 * s), kGrey, false, 0.5f);
 
   // Bottom line: the hands' tasks (left), the speed and the help hint (right).

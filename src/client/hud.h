@@ -39,8 +39,7 @@ struct HudInput {
   const Palette& palette;
   const MatchState& state;  ///< the newest confirmed state (scores, result)
   int local = 0;
-  int points_to_win = 100;
-  ScoreParams score_rules;  ///< the match's scoring rules (the arms' recovery under the panels)
+  ScoreParams score_rules;  ///< the match's scoring rules (points to win; the arms' recovery under the panels)
   std::string round_label;  ///< over the scores instead of "first to N" (empty: that)
   std::string opponent_name = "AI";
   FighterTasks local_tasks{};

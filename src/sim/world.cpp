@@ -214,15 +214,12 @@ struct World::Impl {
   void setPhysics(int f, const FighterState& s, bool update_links = true) {
     btMultiBody& mb = *bodies[static_cast<std::size_t>(f)];
     auto setPos = [&](int link, const double* q, int n) {
-      if (update_links && n == 1) {
+      if (!update_links)
+        for (int i = 0; i < n; ++i) mb.getLink(link).m_jointPos[i] = q[i];
+      else if (n == 1)
         mb.setJointPos(link, q[0]);
-        return;
-      }
-      if (update_links) {
+      else
         mb.setJointPosMultiDof(link, q);
-        return;
-      }
-      for (int i = 0; i < n; ++i) mb.getLink(link).m_jointPos[i] = q[i];
     };
     const btTransform base = baseTransform(f, s.crouch_pos);
     mb.setBasePos(base.getOrigin());

@@ -2,6 +2,7 @@
 // out of the dynamics.
 
 #include <catch2/catch.hpp>
+#include <memory>
 
 #include "../support.h"
 #include "kumite/sim/scenario.h"
@@ -21,6 +22,16 @@ std::vector<MatchState> runRandom(World& w, int frames, std::uint64_t seed) {
     out.push_back(w.save());
   }
   return out;
+}
+
+// Fighter `fighter`'s track over `frames` frames of the random scenario `seed` from `start`.
+std::shared_ptr<const FighterTrack> randomTrack(const Model& m, const MatchState& start, int fighter, int frames,
+                                                std::uint64_t seed) {
+  World rec(m);
+  rec.load(start);
+  rec.recordTrack(fighter);
+  runRandom(rec, frames, seed);
+  return std::make_shared<const FighterTrack>(rec.takeTrack());
 }
 
 // The same rail and joint coordinates, bit for bit.
@@ -146,11 +157,7 @@ TEST_CASE("a track fighter pushes what it runs into with its own speed", "[track
 TEST_CASE("two worlds following one track compute the same bytes", "[track]") {
   const Model& m = test::builtinModel();
   const MatchState start = initialState(m, 0.8);  // in reach: the fighters touch
-  World rec(m);
-  rec.load(start);
-  rec.recordTrack(0);
-  runRandom(rec, 30, 5);
-  auto track = std::make_shared<const FighterTrack>(rec.takeTrack());
+  const auto track = randomTrack(m, start, 0, 30, 5);
   std::vector<std::vector<std::uint8_t>> bytes;
   for (int run = 0; run < 2; ++run) {
     World follow(m, 0);
@@ -169,11 +176,7 @@ TEST_CASE("following a track again from the same state gives the same frames as 
   // bit for bit: the state, the hits, the track fighter's bones and their velocities.
   const Model& m = test::builtinModel();
   const MatchState start = initialState(m, 0.8);  // in reach: the fighters touch
-  World rec(m);
-  rec.load(start);
-  rec.recordTrack(1);
-  runRandom(rec, 12, 7);
-  auto track = std::make_shared<const FighterTrack>(rec.takeTrack());
+  const auto track = randomTrack(m, start, 1, 12, 7);
   struct Seen {
     std::vector<std::uint8_t> bytes;
     std::vector<double> numbers;  // hits, then the track fighter's head and hand: centres and velocities
@@ -211,11 +214,7 @@ TEST_CASE("following a track again from the same state gives the same frames as 
   }
   // A new track drops the cached placements: following another track from the same state
   // matches a world that never followed the first.
-  World rec2(m);
-  rec2.load(start);
-  rec2.recordTrack(1);
-  runRandom(rec2, 12, 8);
-  auto other = std::make_shared<const FighterTrack>(rec2.takeTrack());
+  const auto other = randomTrack(m, start, 1, 12, 8);
   World only_other(m, 1);
   only_other.followTrack(other);
   reused.followTrack(other);
