@@ -110,12 +110,15 @@ grep -q '^menu: kumite --ai [123]$' "$scratch/m.out" || fail "the main menu afte
 # the main menu opens with the host window's options and the script goes on in it. The joiner
 # is a headless bot; nothing leaves the machine (no router, no STUN).
 export KUMITE_NO_DISCOVERY=1
+# The match has to end by frame 300: the host's one punch, or the level-2 joiner's, which
+# punches every 20 frames (level 1, every 90, left a loaded machine at 0:0 by frame 150 when
+# the host window's time cap had cut its punch short).
 cat >"$scratch/h.txt" <<EOS
 frame 1 click left head
-frame 150 report
-frame 151 click left $menu
-frame 152 report
-frame 153 quit
+frame 300 report
+frame 301 click left $menu
+frame 302 report
+frame 303 quit
 EOS
 timeout 200 "$kumite" host --port 0 --bind 127.0.0.1 --distance 0.7 --data "$scratch/data" --mute --size 960x540 \
   --script "$scratch/h.txt" >"$scratch/h.out" 2>"$scratch/h.err" &
@@ -130,13 +133,13 @@ if [[ -z $port ]]; then
   fail "the host window never said its port: $(cat "$scratch/h.err")"
   kill "$host_pid" 2>/dev/null
 else
-  timeout 200 "$kumite" join "127.0.0.1:$port" --headless --ai 1 --generations 1 --threads 1 --data "$scratch/data" \
+  timeout 200 "$kumite" join "127.0.0.1:$port" --headless --ai 2 --threads 1 --data "$scratch/data" \
     >"$scratch/hj.out" 2>"$scratch/hj.err" &
   join_pid=$!
   wait "$host_pid" || fail "the host window failed: $(cat "$scratch/h.err")"
   wait "$join_pid"
   over=$(grep -m1 '^script ' "$scratch/h.out")
-  [[ $(field "$over" result) == *_wins || $(field "$over" result) == draw ]] || fail "the network match did not end by frame 150: $over"
+  [[ $(field "$over" result) == *_wins || $(field "$over" result) == draw ]] || fail "the network match did not end by frame 300: $over"
   grep -q '^menu page=main selected=0 entry=Play_against_the_AI ' "$scratch/h.out" ||
     fail "Menu on the host's summary did not open the main menu: $(cat "$scratch/h.out" "$scratch/h.err")"
 fi
