@@ -263,7 +263,6 @@ void loadParams(Model& m, const std::filesystem::path& path) {
   q.max_interval = positive(pl, "max_interval");
   if (q.max_interval <= q.min_interval) f.fail(pl, "max_interval", "must be above min_interval");
   q.cmaes_sigma_punch = positive(pl, "cmaes_sigma_punch");
-  q.cmaes_sigma_move = positive(pl, "cmaes_sigma_move");
   q.cmaes_sigma_null = positive(pl, "cmaes_sigma_null");
   q.cmaes_rate_scale = positive(pl, "cmaes_rate_scale");
   q.hand_relax_sigma_scale = positive(pl, "hand_relax_sigma_scale");
@@ -294,6 +293,7 @@ void loadParams(Model& m, const std::filesystem::path& path) {
     c.horizon = positive(s, "horizon_s");
     if (c.horizon > a.tau_horizon + 1e-9) f.fail(s, "horizon_s", "must be at most tau_horizon_s (the plan's span)");
     if (c.horizon < 2 * a.dt - 1e-9) f.fail(s, "horizon_s", "must cover at least 2 frames");
+    c.sigma_move = positive(s, "cmaes_sigma_move");
     m.rollout_configs.push_back(c);
   }
   if (m.rollout_configs.empty()) f.fail(pl, "rollouts", "params.kv needs at least one [rollouts NAME] section");
@@ -506,6 +506,7 @@ Model Model::withRollouts(const std::string& name) const {
     m.planner.rollout_needed_pairs = c.needed_pairs;
     m.planner.rollout_population = c.population;
     m.planner.rollout_horizon = c.horizon;
+    m.planner.cmaes_sigma_move = c.sigma_move;
     return m;
   }
   throw std::invalid_argument("no [rollouts " + name + "] configuration");

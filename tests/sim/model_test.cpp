@@ -91,6 +91,7 @@ TEST_CASE("a broken data file is refused naming the file, the field and the prob
       {"params.kv", "\ncollisions = all", "\ncollisions = some", "rollouts.baseline.collisions", "must be all or needed"},
       {"params.kv", "\npopulation = 16", "\npopulation = 17", "rollouts.baseline.population", "must be in [8, 16]"},
       {"params.kv", "\nrollouts = fast", "\nrollouts = turbo", "planner.rollouts", "no [rollouts turbo] section"},
+      {"params.kv", "cmaes_sigma_move = 0.03", "cmaes_sigma_move = 0", "rollouts.fast.cmaes_sigma_move", "must be > 0"},
       {"params.kv", "[rollouts baseline]", "[rollouts]", "params.kv", "needs a name"},
       {"params.kv", "cover_chance = 0.6", "cover_chance = 1.5", "ai.level3.cover_chance", "must be in [0, 1]"},
       {"params.kv", "recovery_power = 2", "recovery_power = 0", "score.recovery_power", "must be > 0"},
@@ -107,6 +108,16 @@ TEST_CASE("a broken data file is refused naming the file, the field and the prob
     CHECK(msg.find(c.expect) != std::string::npos);
     CHECK(msg.find(c.expect2) != std::string::npos);
   }
+}
+
+TEST_CASE("a rollouts configuration carries its Move step size into the planner", "[model]") {
+  const Model& m = test::builtinModel();
+  CHECK(m.planner.rollouts == "fast");
+  CHECK(m.planner.cmaes_sigma_move == Approx(0.03));
+  const Model b = m.withRollouts("baseline");
+  CHECK(b.planner.cmaes_sigma_move == Approx(0.1));
+  CHECK(b.planner.rollout_horizon == Approx(0.6));
+  CHECK(b.withRollouts("fast").planner.cmaes_sigma_move == Approx(0.03));
 }
 
 TEST_CASE("a missing data folder or file is refused with its path", "[model]") {

@@ -38,14 +38,19 @@ enum class Schedule {
 /// threads: what the two planners cost whatever the machine's load, which wall time is not).
 std::vector<double> timeLocalMatch(const Model& m, int threads, Schedule schedule, int frames, double* cpu_ms = nullptr);
 
-/// What kumite-bench quality measures, for one model.
+/// What kumite-bench quality measures, for one model beside a reference model. Against the
+/// blocking AI a trial has two planners, so it is measured both ways: this model's punches
+/// against the reference's blocking AI (a higher rate: it punches better), and the reference's
+/// punches against this model's blocking AI (a lower rate: it blocks better).
 struct QualitySummary {
   double move_median_cm = 0, move_p90_cm = 0;
-  double passive_rate = 0, blocking_rate = 0;
+  double passive_rate = 0, blocking_rate = 0;      ///< this model's punches: passive guard, the reference's blocking AI
   double passive_frames = 0, blocking_frames = 0;  ///< median frames to the hit
+  double let_through_rate = 0;                     ///< the reference's punches scoring against this model's blocking AI
 };
-/// Runs `trials` trials of each task (move, punch vs the passive guard, punch vs the blocking AI).
-QualitySummary measureQuality(const Model& m, ThreadPool& pool, int trials);
+/// Runs `trials` trials of each task (move, punch vs the passive guard, punch vs the
+/// reference's blocking AI, the reference's punch vs this model's blocking AI).
+QualitySummary measureQuality(const Model& m, const Model& reference, ThreadPool& pool, int trials);
 
 /// Planning time per frame at the paper's budget on 1 and 2 threads, and what it allows.
 int runPlannerBench(const std::vector<std::string>& args);

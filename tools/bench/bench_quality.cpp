@@ -264,20 +264,23 @@ void curveTrials(const Model& m, const Model& blocker, ThreadPool& pool, int tri
 
 }  // namespace
 
-QualitySummary measureQuality(const Model& m, ThreadPool& pool, int trials) {
-  const Model blocker = blockingAi(m);
+QualitySummary measureQuality(const Model& m, const Model& reference, ThreadPool& pool, int trials) {
+  const Model own_blocker = blockingAi(m), ref_blocker = blockingAi(reference);
   std::vector<double> err;
-  std::vector<PunchTrial> passive, blocking;
-  app::Progress progress("quality trials", static_cast<std::uint64_t>(3 * trials), app::stderrIsTerminal());
+  std::vector<PunchTrial> passive, blocking, let_through;
+  app::Progress progress("quality trials", static_cast<std::uint64_t>(4 * trials), app::stderrIsTerminal());
   std::uint64_t done = 0;
   for (int i = 0; i < trials; ++i, progress.update(++done)) err.push_back(moveTrial(m, pool, i).end_error);
   for (int i = 0; i < trials; ++i, progress.update(++done))
-    passive.push_back(punchTrial(m, blocker, pool, i, false, kPunchDistance));
+    passive.push_back(punchTrial(m, own_blocker, pool, i, false, kPunchDistance));
   for (int i = 0; i < trials; ++i, progress.update(++done))
-    blocking.push_back(punchTrial(m, blocker, pool, i, true, kPunchDistance));
+    blocking.push_back(punchTrial(m, ref_blocker, pool, i, true, kPunchDistance));
+  for (int i = 0; i < trials; ++i, progress.update(++done))
+    let_through.push_back(punchTrial(reference, own_blocker, pool, i, true, kPunchDistance));
   progress.finish();
   const PunchSummary p = summarize(passive), b = summarize(blocking);
-  return {100 * quantile(err, 0.5), 100 * quantile(err, 0.9), p.rate, b.rate, p.median_frames, b.median_frames};
+  return {100 * quantile(err, 0.5), 100 * quantile(err, 0.9), p.rate, b.rate, p.median_frames, b.median_frames,
+          summarize(let_through).rate};
 }
 
 int runQualityBench(const std::vector<std::string>& args) {

@@ -1,11 +1,13 @@
 // kumite-bench tradeoff: every [rollouts NAME] configuration of params.kv, speed and quality
-// side by side, each as a ratio to the reference configuration (by default "fast", the game's
-// choice before the second round of issue 13; "baseline" is the planner before issue 13).
+// side by side, each as a ratio to the reference configuration (by default "baseline", the
+// planner at the paper's budget, as it was before issue 13).
 // Speed: one planner's ms per frame on 2 threads (kumite-bench planner's scenario) and the two
 // planners of a local match as LocalSession runs them (side by side), as a share of a
 // real-time frame and the game speed that allows. Quality: kumite-bench quality's trials
 // (Move error, punch hit rates against the passive guard and the blocking AI, median frames to
-// the hit), counted in generations, so they do not depend on the machine's load.
+// the hit), counted in generations, so they do not depend on the machine's load. A blocking
+// trial has two planners, so each configuration plays it both ways against the reference: its
+// punches against the reference's blocking AI, and the reference's punches against its own.
 
 #include <algorithm>
 #include <cstdio>
@@ -68,8 +70,8 @@ int runTradeoffBench(const std::vector<std::string>& args) {
                                                  "quality trials per task")(
       "frames", po::value<int>()->default_value(60)->value_name("N"), "planning frames to time")(
       "repeat", po::value<int>()->default_value(3)->value_name("R"), "timing runs; the fastest is reported")(
-      "reference", po::value<std::string>()->default_value("fast")->value_name("NAME"),
-      "the configuration the ratios compare with (default: fast, the game's choice before this table)")(
+      "reference", po::value<std::string>()->default_value("baseline")->value_name("NAME"),
+      "the configuration the ratios compare with (default: baseline, the planner at the paper's budget)")(
       "only", po::value<std::string>()->value_name("NAMES"), "comma-separated configurations to run (default: all)")(
       "no-timing", "skip the timings (quality only: on a loaded machine the timings mean little)")(
       "json", po::value<std::string>()->value_name("FILE"), "also write the table as JSON");
@@ -103,6 +105,7 @@ int runTradeoffBench(const std::vector<std::string>& args) {
   std::printf("tradeoff: %zu rollout configurations, %d quality trials per task%s; ratios to '%s'\n", names.size(), trials,
               timing ? "" : ", no timings", reference.c_str());
   if (timing) std::printf("  machine: %s\n", loadNote().c_str());
+  const Model ref_model = base.withRollouts(reference);
   std::vector<Row> rows;
   for (const std::string& n : names) {
     const Model m = base.withRollouts(n);
@@ -114,15 +117,15 @@ int runTradeoffBench(const std::vector<std::string>& args) {
       r.two_ms = fastestMean(repeat, [&] { return timeLocalMatch(m, 2, Schedule::SideBySideShared, frames); });
     }
     ThreadPool pool(2);
-    r.q = measureQuality(m, pool, trials);
+    r.q = measureQuality(m, ref_model, pool, trials);
     rows.push_back(r);
   }
   const Row& ref = *std::find_if(rows.begin(), rows.end(), [&](const Row& r) { return r.name == reference; });
   auto speed = [&](double ms) { return ms > 0 ? std::min(1.0, frame_ms / ms) : 0.0; };
-  std::printf("%-12s %20s %29s %20s %17s %17s\n", "", "one planner, 2 thr.", "two planners side by side", "Move error",
-              "punch hit rate", "frames to hit");
-  std::printf("%-12s %9s %10s %9s %10s %8s %9s %10s %8s %8s %8s %8s\n", "rollouts", "ms", "frame", "ms", "frame", "speed", "p50",
-              "p90", "passive", "blocking", "passive", "blocking");
+  std::printf("%-12s %20s %29s %20s %17s %17s %9s\n", "", "one planner, 2 thr.", "two planners side by side", "Move error",
+              "punch hit rate", "frames to hit", "blocks");
+  std::printf("%-12s %9s %10s %9s %10s %8s %9s %10s %8s %8s %8s %8s %9s\n", "rollouts", "ms", "frame", "ms", "frame", "speed",
+              "p50", "p90", "passive", "blocking", "passive", "blocking", "let thr.");
   nlohmann::ordered_json json = {{"trials", trials},
                                  {"frames", frames},
                                  {"repeat", repeat},
@@ -132,14 +135,16 @@ int runTradeoffBench(const std::vector<std::string>& args) {
   for (const Row& r : rows) {
     const QualitySummary& q = r.q;
     const std::string name = r.name + (r.name == base.planner.rollouts ? " *" : "");
-    std::printf("%-12s %9.1f %9.0f%% %9.1f %9.0f%% %7.2fx %6.2f cm %7.2f cm %7.0f%% %7.0f%% %8.0f %8.0f\n", name.c_str(),
-                r.one_ms, 100 * r.one_ms / frame_ms, r.two_ms, 100 * r.two_ms / frame_ms, speed(r.two_ms), q.move_median_cm,
-                q.move_p90_cm, 100 * q.passive_rate, 100 * q.blocking_rate, q.passive_frames, q.blocking_frames);
-    std::printf("%-12s %8.2fx %10s %8.2fx %10s %7.2fx %8.2fx %9.2fx %7.2fx %7.2fx %7.2fx %7.2fx\n", "  ratio",
+    std::printf("%-12s %9.1f %9.0f%% %9.1f %9.0f%% %7.2fx %6.2f cm %7.2f cm %7.0f%% %7.0f%% %8.0f %8.0f %8.0f%%\n",
+                name.c_str(), r.one_ms, 100 * r.one_ms / frame_ms, r.two_ms, 100 * r.two_ms / frame_ms, speed(r.two_ms),
+                q.move_median_cm, q.move_p90_cm, 100 * q.passive_rate, 100 * q.blocking_rate, q.passive_frames,
+                q.blocking_frames, 100 * q.let_through_rate);
+    std::printf("%-12s %8.2fx %10s %8.2fx %10s %7.2fx %8.2fx %9.2fx %7.2fx %7.2fx %7.2fx %7.2fx %8.2fx\n", "  ratio",
                 ratio(r.one_ms, ref.one_ms), "", ratio(r.two_ms, ref.two_ms), "", ratio(speed(r.two_ms), speed(ref.two_ms)),
                 ratio(q.move_median_cm, ref.q.move_median_cm), ratio(q.move_p90_cm, ref.q.move_p90_cm),
                 ratio(q.passive_rate, ref.q.passive_rate), ratio(q.blocking_rate, ref.q.blocking_rate),
-                ratio(q.passive_frames, ref.q.passive_frames), ratio(q.blocking_frames, ref.q.blocking_frames));
+                ratio(q.passive_frames, ref.q.passive_frames), ratio(q.blocking_frames, ref.q.blocking_frames),
+                ratio(q.let_through_rate, ref.q.let_through_rate));
     json["configurations"].push_back({{"rollouts", r.name},
                                       {"one_planner_ms", r.one_ms},
                                       {"one_planner_frame_share", r.one_ms / frame_ms},
@@ -152,6 +157,7 @@ int runTradeoffBench(const std::vector<std::string>& args) {
                                       {"blocking_hit_rate", q.blocking_rate},
                                       {"passive_median_frames", q.passive_frames},
                                       {"blocking_median_frames", q.blocking_frames},
+                                      {"let_through_rate", q.let_through_rate},
                                       {"one_planner_ms_ratio", ratio(r.one_ms, ref.one_ms)},
                                       {"two_planners_ms_ratio", ratio(r.two_ms, ref.two_ms)},
                                       {"move_median_ratio", ratio(q.move_median_cm, ref.q.move_median_cm)},
@@ -159,7 +165,8 @@ int runTradeoffBench(const std::vector<std::string>& args) {
                                       {"passive_hit_rate_ratio", ratio(q.passive_rate, ref.q.passive_rate)},
                                       {"blocking_hit_rate_ratio", ratio(q.blocking_rate, ref.q.blocking_rate)},
                                       {"passive_frames_ratio", ratio(q.passive_frames, ref.q.passive_frames)},
-                                      {"blocking_frames_ratio", ratio(q.blocking_frames, ref.q.blocking_frames)}});
+                                      {"blocking_frames_ratio", ratio(q.blocking_frames, ref.q.blocking_frames)},
+                                      {"let_through_rate_ratio", ratio(q.let_through_rate, ref.q.let_through_rate)}});
   }
   std::printf(
       "  * the game's choice ([planner] rollouts). One planner: ms per frame on 2 threads and its share of a %.1f ms real-time "
@@ -167,8 +174,10 @@ int runTradeoffBench(const std::vector<std::string>& args) {
       "  two planners: a local match (AI level 3 against level 3) side by side on 2 threads, fastest of %d runs of %d frames, "
       "and the game\n"
       "  speed that allows (speed_two_planners). Quality: kumite-bench quality's set-ups, %d trials each; Move error at task "
-      "end; the\n"
-      "  blocking AI's planner uses the same rollouts (a lower hit rate against it: the AI blocks better). Timings depend on "
+      "end;\n"
+      "  'blocking': these punches against the blocking AI on the reference's rollouts (higher: it punches better); 'let "
+      "thr.': the\n"
+      "  reference's punches scoring against this configuration's blocking AI (lower: it blocks better). Timings depend on "
       "the\n"
       "  machine's load; quality does not.\n",
       frame_ms, repeat, frames, trials);

@@ -47,7 +47,7 @@ has "$DIR/cmaes.json" '.runs | map(.reached == false or .best < 1e-10) | all'
 has "$DIR/seek.json" '.frames > 0 and .seeks == 5 and .keyframes >= 1 and .ms.max >= .ms.mean and .ms.mean > 0 and (.target_met | type) == "boolean"'
 "$BENCH" quality --trials 1 --only move --threads 1 --json "$DIR/quality.json" >"$DIR/quality.txt" 2>/dev/null || fail "quality run failed"
 has "$DIR/quality.json" '.trials == 1 and .move.error_median_cm >= 0 and (.cmaes.covariance | IN("diagonal", "full")) and (has("punch_passive") | not)'
-"$BENCH" tradeoff --trials 1 --frames 5 --repeat 1 --only baseline --json "$DIR/tradeoff.json" >"$DIR/tradeoff.txt" 2>/dev/null || fail "tradeoff run failed"
-# the reference (fast by default) is measured too, first; its ratios are 1
-has "$DIR/tradeoff.json" '.reference == "fast" and (.configurations | map(.rollouts)) == ["fast", "baseline"] and (.configurations | map(.two_planners_ms > 0 and .speed_two_planners > 0) | all) and .configurations[0].two_planners_ms_ratio == 1 and .configurations[0].blocking_hit_rate_ratio == 1'
+"$BENCH" tradeoff --trials 1 --frames 5 --repeat 1 --only fast --json "$DIR/tradeoff.json" >"$DIR/tradeoff.txt" 2>/dev/null || fail "tradeoff run failed"
+# the reference (baseline by default) is measured too, first; its ratios are 1, and it plays the blocking trials against itself both ways alike
+has "$DIR/tradeoff.json" '.reference == "baseline" and (.configurations | map(.rollouts)) == ["baseline", "fast"] and (.configurations | map(.two_planners_ms > 0 and .speed_two_planners > 0 and (.let_through_rate | type) == "number") | all) and .configurations[0].two_planners_ms_ratio == 1 and .configurations[0].blocking_hit_rate == .configurations[0].let_through_rate'
 echo "kumite-bench command line: ok"

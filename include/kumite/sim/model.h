@@ -140,7 +140,7 @@ struct PlannerParams {
   double min_interval = 1.0 / 30;      ///< s: shortest knot interval
   double max_interval = 0.6;           ///< s: longest knot interval
   double cmaes_sigma_punch = 0.4;      ///< CMA-ES step size when a Punch starts, in units of σ_Pose / σ_time
-  double cmaes_sigma_move = 0.1;       ///< the same when a Move starts
+  double cmaes_sigma_move = 0.1;       ///< the same when a Move starts (set by the [rollouts] configuration)
   double cmaes_sigma_null = 0.5;       ///< the same at the start and when tasks end
   double hand_relax_sigma_scale = 10;  ///< multiplies σ_HandRelaxPosition in the punch cost
   double sigma_path = 0.03;            ///< m: σ of a curved punch's fist off its path (path-following cost)
@@ -171,6 +171,7 @@ struct RolloutConfig {
   bool needed_pairs = false;   ///< collisions = needed (true) or all
   int population = 16;         ///< candidates per generation
   double horizon = 0.6;        ///< s simulated per rollout (the plan still spans τ_Horizon)
+  double sigma_move = 0.1;     ///< CMA-ES step size when a Move starts (PlannerParams::cmaes_sigma_move)
 };
 
 /// One difficulty level of the AI commander.
