@@ -110,6 +110,12 @@ struct Planner::Impl {
         moved = true;
       }
     }
+    // One step size serves both arms: a new task on one hand (an AI's block or cover moves
+    // its target every few frames) must not shrink the search of the other hand's punch
+    // under way (kumite-bench ai, one match a side: with cmaes_sigma_move 0.03 and no such
+    // floor the levels no longer ordered, level 2 against level 1 31:31 where 0.1 gave 96:22).
+    for (std::size_t h = 0; h < 2 && sigma > 0; ++h)
+      if (tasks[h] == last_tasks[h] && tasks[h].kind == TaskKind::Punch) sigma = std::max(sigma, cma->sigma());
     last_tasks = tasks;
     if (moved) cma->setMean(mean);
     if (sigma > 0) cma->setSigma(sigma);
@@ -318,6 +324,8 @@ const Plan& Planner::best() const {
     impl_->best = Plan::constant(impl_->model.guardTargets(), impl_->points, impl_->model.paper.tau_horizon, impl_->timing);
   return *impl_->best;
 }
+
+double Planner::stepSize() const { return impl_->cma ? impl_->cma->sigma() : 0.0; }
 
 void Planner::reset() {
   impl_->best.reset();

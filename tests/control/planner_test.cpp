@@ -49,6 +49,31 @@ TEST_CASE("a Move task brings the hand within a few sigma_Move of a reachable ta
   CHECK(best < 3 * m.paper.sigma_move);
 }
 
+TEST_CASE("a new Move on one hand does not shrink the step size of the other hand's punch", "[planner]") {
+  const Model& m = test::builtinModel();
+  REQUIRE(m.planner.cmaes_sigma_move < m.planner.cmaes_sigma_punch / 4);
+  ThreadPool pool(1);
+  for (const bool punching : {true, false}) {
+    Planner p(m, 0, pool, 11);
+    World w(m);
+    w.load(initialState(m, 0.9));
+    FighterTasks tasks{};
+    tasks[0] = punching ? Task::punch(HitTarget::Head, 0) : Task::move(w.handPosition(0, 0), 0);
+    const PlanBudget budget{m.paper.n_cmaes_updates, 0};
+    w.step(p.plan(w.save(), tasks, {}, {}, budget).action, Action::guard(m));
+    tasks[1] = Task::move(w.handPosition(0, 1) + w.fighterFrame(0).linear() * Eigen::Vector3d(0.05, 0, 0.05), 1);
+    p.plan(w.save(), tasks, {}, {}, budget);
+    INFO("other hand punching: " << punching << ", step size " << p.stepSize());
+    // With a punch under way the step size carries on near the punch's; without one the
+    // new Move's restarts it at cmaes_sigma_move (a few generations change it by far less
+    // than the factor between the two).
+    if (punching)
+      CHECK(p.stepSize() > 2 * m.planner.cmaes_sigma_move);
+    else
+      CHECK(p.stepSize() < 2 * m.planner.cmaes_sigma_move);
+  }
+}
+
 TEST_CASE("a punch lands on a passive opponent holding its guard", "[planner]") {
   const Model& m = test::builtinModel();
   ThreadPool pool(2);

@@ -135,12 +135,20 @@ int runTradeoffBench(const std::vector<std::string>& args) {
   for (const Row& r : rows) {
     const QualitySummary& q = r.q;
     const std::string name = r.name + (r.name == base.planner.rollouts ? " *" : "");
-    std::printf("%-12s %9.1f %9.0f%% %9.1f %9.0f%% %7.2fx %6.2f cm %7.2f cm %7.0f%% %7.0f%% %8.0f %8.0f %8.0f%%\n",
-                name.c_str(), r.one_ms, 100 * r.one_ms / frame_ms, r.two_ms, 100 * r.two_ms / frame_ms, speed(r.two_ms),
-                q.move_median_cm, q.move_p90_cm, 100 * q.passive_rate, 100 * q.blocking_rate, q.passive_frames,
-                q.blocking_frames, 100 * q.let_through_rate);
-    std::printf("%-12s %8.2fx %10s %8.2fx %10s %7.2fx %8.2fx %9.2fx %7.2fx %7.2fx %7.2fx %7.2fx %8.2fx\n", "  ratio",
-                ratio(r.one_ms, ref.one_ms), "", ratio(r.two_ms, ref.two_ms), "", ratio(speed(r.two_ms), speed(ref.two_ms)),
+    // Without timings the speed columns print "-", not zeros.
+    auto cell = [&](const char* fmt, double v) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, fmt, v);
+      return std::string(timing ? buf : "-");
+    };
+    std::printf("%-12s %9s %10s %9s %10s %8s %6.2f cm %7.2f cm %7.0f%% %7.0f%% %8.0f %8.0f %8.0f%%\n", name.c_str(),
+                cell("%.1f", r.one_ms).c_str(), cell("%.0f%%", 100 * r.one_ms / frame_ms).c_str(),
+                cell("%.1f", r.two_ms).c_str(), cell("%.0f%%", 100 * r.two_ms / frame_ms).c_str(),
+                cell("%.2fx", speed(r.two_ms)).c_str(), q.move_median_cm, q.move_p90_cm, 100 * q.passive_rate,
+                100 * q.blocking_rate, q.passive_frames, q.blocking_frames, 100 * q.let_through_rate);
+    std::printf("%-12s %9s %10s %9s %10s %8s %8.2fx %9.2fx %7.2fx %7.2fx %7.2fx %7.2fx %8.2fx\n", "  ratio",
+                cell("%.2fx", ratio(r.one_ms, ref.one_ms)).c_str(), "", cell("%.2fx", ratio(r.two_ms, ref.two_ms)).c_str(),
+                "", cell("%.2fx", ratio(speed(r.two_ms), speed(ref.two_ms))).c_str(),
                 ratio(q.move_median_cm, ref.q.move_median_cm), ratio(q.move_p90_cm, ref.q.move_p90_cm),
                 ratio(q.passive_rate, ref.q.passive_rate), ratio(q.blocking_rate, ref.q.blocking_rate),
                 ratio(q.passive_frames, ref.q.passive_frames), ratio(q.blocking_frames, ref.q.blocking_frames),

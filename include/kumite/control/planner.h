@@ -61,6 +61,9 @@ class Planner {
   int opponentFrames() const;
   /// The best plan found last.
   const Plan& best() const;
+  /// CMA-ES's step size after the last planning frame (one for both arms, in units of
+  /// σ_Pose / σ_time); 0 before the first.
+  double stepSize() const;
   /// Forgets the plan and the CMA-ES state (a new match).
   void reset();
 
