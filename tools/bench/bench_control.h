@@ -49,7 +49,8 @@ struct QualitySummary {
   double let_through_rate = 0;                     ///< the reference's punches scoring against this model's blocking AI
 };
 /// Runs `trials` trials of each task (move, punch vs the passive guard, punch vs the
-/// reference's blocking AI, the reference's punch vs this model's blocking AI).
+/// reference's blocking AI, the reference's punch vs this model's blocking AI; `m` and
+/// `reference` are told apart by their [planner] rollouts name).
 QualitySummary measureQuality(const Model& m, const Model& reference, ThreadPool& pool, int trials);
 
 /// Planning time per frame at the paper's budget on 1 and 2 threads, and what it allows.

@@ -268,19 +268,21 @@ QualitySummary measureQuality(const Model& m, const Model& reference, ThreadPool
   const Model own_blocker = blockingAi(m), ref_blocker = blockingAi(reference);
   std::vector<double> err;
   std::vector<PunchTrial> passive, blocking, let_through;
-  app::Progress progress("quality trials", static_cast<std::uint64_t>(4 * trials), app::stderrIsTerminal());
+  // The reference against itself: both ways are the same trials.
+  const bool same = m.planner.rollouts == reference.planner.rollouts;
+  app::Progress progress("quality trials", static_cast<std::uint64_t>((same ? 3 : 4) * trials), app::stderrIsTerminal());
   std::uint64_t done = 0;
   for (int i = 0; i < trials; ++i, progress.update(++done)) err.push_back(moveTrial(m, pool, i).end_error);
   for (int i = 0; i < trials; ++i, progress.update(++done))
     passive.push_back(punchTrial(m, own_blocker, pool, i, false, kPunchDistance));
   for (int i = 0; i < trials; ++i, progress.update(++done))
     blocking.push_back(punchTrial(m, ref_blocker, pool, i, true, kPunchDistance));
-  for (int i = 0; i < trials; ++i, progress.update(++done))
+  for (int i = 0; i < trials && !same; ++i, progress.update(++done))
     let_through.push_back(punchTrial(reference, own_blocker, pool, i, true, kPunchDistance));
   progress.finish();
   const PunchSummary p = summarize(passive), b = summarize(blocking);
   return {100 * quantile(err, 0.5), 100 * quantile(err, 0.9), p.rate, b.rate, p.median_frames, b.median_frames,
-          summarize(let_through).rate};
+          same ? b.rate : summarize(let_through).rate};
 }
 
 int runQualityBench(const std::vector<std::string>& args) {

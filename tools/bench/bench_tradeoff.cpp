@@ -122,6 +122,12 @@ int runTradeoffBench(const std::vector<std::string>& args) {
   }
   const Row& ref = *std::find_if(rows.begin(), rows.end(), [&](const Row& r) { return r.name == reference; });
   auto speed = [&](double ms) { return ms > 0 ? std::min(1.0, frame_ms / ms) : 0.0; };
+  // Without timings the speed columns print "-", not zeros.
+  auto cell = [&](const char* fmt, double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, fmt, v);
+    return std::string(timing ? buf : "-");
+  };
   std::printf("%-12s %20s %29s %20s %17s %17s %9s\n", "", "one planner, 2 thr.", "two planners side by side", "Move error",
               "punch hit rate", "frames to hit", "blocks");
   std::printf("%-12s %9s %10s %9s %10s %8s %9s %10s %8s %8s %8s %8s %9s\n", "rollouts", "ms", "frame", "ms", "frame", "speed",
@@ -135,12 +141,6 @@ int runTradeoffBench(const std::vector<std::string>& args) {
   for (const Row& r : rows) {
     const QualitySummary& q = r.q;
     const std::string name = r.name + (r.name == base.planner.rollouts ? " *" : "");
-    // Without timings the speed columns print "-", not zeros.
-    auto cell = [&](const char* fmt, double v) {
-      char buf[32];
-      std::snprintf(buf, sizeof buf, fmt, v);
-      return std::string(timing ? buf : "-");
-    };
     std::printf("%-12s %9s %10s %9s %10s %8s %6.2f cm %7.2f cm %7.0f%% %7.0f%% %8.0f %8.0f %8.0f%%\n", name.c_str(),
                 cell("%.1f", r.one_ms).c_str(), cell("%.0f%%", 100 * r.one_ms / frame_ms).c_str(),
                 cell("%.1f", r.two_ms).c_str(), cell("%.0f%%", 100 * r.two_ms / frame_ms).c_str(),
