@@ -58,6 +58,7 @@ std::vector<std::uint8_t> MatchState::toBytes(const Model& model) const {
       w.i32(h.last_hit_frame);
       w.u8(h.last_hit_points);
       w.u8(static_cast<std::uint8_t>(h.last_hit_target));
+      w.i32(h.last_blocked_frame);
     }
     w.i32(f.score);
     w.u16(f.hits);
@@ -115,6 +116,7 @@ MatchState MatchState::fromBytes(std::span<const std::uint8_t> bytes, const Mode
       const auto target = r.u8();
       if (target > static_cast<std::uint8_t>(HitTarget::Chest)) r.fail("unknown hit target " + std::to_string(target));
       h.last_hit_target = static_cast<HitTarget>(target);
+      h.last_blocked_frame = r.i32();
     }
     f.score = r.i32();
     if (f.score < 0) r.fail("negative score");

@@ -251,6 +251,8 @@ void loadParams(Model& m, const std::filesystem::path& path) {
   arm.torque_factor = f.number(ah, "torque_factor");
   if (!(arm.torque_factor >= 0 && arm.torque_factor <= 1)) f.fail(ah, "torque_factor", "must be in [0, 1]");
   arm.frames = count(ah, "weak_frames", 0, 3000);
+  arm.block_speed_min = f.number(ah, "block_speed_min");
+  if (!(arm.block_speed_min >= 0)) f.fail(ah, "block_speed_min", "must be >= 0 (0 turns blocking off)");
 
   const KvSection& pl = f.section("planner");
   PlannerParams& q = m.planner;
@@ -455,6 +457,7 @@ void writeSimulation(const Model& m, ByteWriter& w) {
   w.f64(m.arm_hit.speed_min);
   w.f64(m.arm_hit.torque_factor);
   w.i32(m.arm_hit.frames);
+  w.f64(m.arm_hit.block_speed_min);
 }
 
 void writeControl(const Model& m, ByteWriter& w) {

@@ -159,6 +159,7 @@ void walkState(MatchState& s, const Model* model, F&& f) {
       add(hk + "last_hit_frame", hp + "last_hit_frame", fi, part, "last hit frame", "", &hs.last_hit_frame);
       add(hk + "last_hit_points", hp + "last_hit_points", fi, part, "last hit points", "", &hs.last_hit_points);
       add(hk + "last_hit_target", hp + "last_hit_target", fi, part, "last hit target", "", &hs.last_hit_target);
+      add(hk + "last_blocked_frame", hp + "last_blocked_frame", fi, part, "last blocked frame", "", &hs.last_blocked_frame);
     }
     add(k + "score", p + "score", fi, "", "score", "points", &fs.score);
     add(k + "hits", p + "hits", fi, "", "hits", "", &fs.hits);

@@ -499,11 +499,13 @@ struct World::Impl {
     for (std::size_t i = 0; i < arm_bones.size(); ++i) p[i] = linkVelocity(f, arm_bones[i]);
   }
 
-  // Calls visit(f, hand, bone, closing) for every contact point within contact distance
-  // between a hand of fighter f and a bone of the other fighter that struck(bone) accepts;
-  // closing is the speed at which the hand approached that bone at the point, from the
-  // velocities before the substep (hand_vel(f, hand), bone_vel(other, bone)), when the impact
-  // had not yet been resolved by the solver. Scoring hits and arm hits measure it the same way.
+  // Calls visit(f, hand, bone, closing, advance) for every contact point within contact
+  // distance between a hand of fighter f and a bone of the other fighter that struck(bone)
+  // accepts; closing is the speed at which the hand approached that bone at the point, from
+  // the velocities before the substep (hand_vel(f, hand), bone_vel(other, bone)), when the
+  // impact had not yet been resolved by the solver; advance is how much of it is the hand's
+  // own motion minus the bone's (positive: the hand moved in more than the bone moved to
+  // meet it). Scoring hits, arm hits and blocks measure it the same way.
   template <class Struck, class HandVel, class BoneVel, class Visit>
   void forEachHandContact(Struck struck, HandVel hand_vel, BoneVel bone_vel, Visit visit) {
     const int nm = dispatcher.getNumManifolds();
@@ -534,28 +536,42 @@ struct World::Impl {
         const Eigen::Vector3d v_struck = vs.linear + vs.angular.cross(point - vs.com);
         // m_normalWorldOnB points from body 1 towards body 0.
         const Eigen::Vector3d towards_struck = hand_is_0 ? -eig(pt.m_normalWorldOnB) : eig(pt.m_normalWorldOnB);
-        visit(f, hand, sb, (v_hand - v_struck).dot(towards_struck));
+        visit(f, hand, sb, (v_hand - v_struck).dot(towards_struck), (v_hand + v_struck).dot(towards_struck));
       }
     }
   }
 
-  // After a substep: a hand of one fighter touching an upper arm or forearm of the other,
-  // closing at ArmHitParams::speed_min or faster, weakens that arm (arm_hits.h). No points,
-  // no events: the state's arm_weak_until is the whole effect. `pre` as in scoreContacts.
-  void weakenHitArms(const std::array<std::array<BodyVel, 4>, 2>& pre) {
-    if (model.arm_hit.frames <= 0) return;
-    // A hit is hard when any of its points closes fast enough; weakening twice in one frame
-    // is the same as once.
+  // After a substep, a hand of one fighter touching an arm of the other (arm_hits.h):
+  // - on an upper arm or forearm, closing at ArmHitParams::speed_min or faster, it weakens
+  //   that arm (the state's arm_weak_until);
+  // - on any arm bone, the hand included, closing at block_speed_min or faster, it has been
+  //   blocked (its last_blocked_frame); when two hands meet, both have.
+  // No points, no events. `pre` as in scoreContacts.
+  void armContacts(const std::array<std::array<BodyVel, 4>, 2>& pre) {
+    const bool weakening = model.arm_hit.frames > 0, blocking = model.arm_hit.block_speed_min > 0;
+    if (!weakening && !blocking) return;
+    // A contact counts when any of its points closes fast enough; counting it twice in one
+    // frame is the same as once.
     forEachHandContact(
-        [&](int bone) { return takesArmHits(model, bone); },
+        [&](int bone) { return armOf(model, bone) >= 0; },
         [&](int f, int hand) -> const BodyVel& { return pre[static_cast<std::size_t>(f)][static_cast<std::size_t>(hand)]; },
         [&](int f, int bone) -> const BodyVel& {
+          if (const int hand = handOf(bone); hand >= 0) return pre[static_cast<std::size_t>(f)][static_cast<std::size_t>(hand)];
           const auto slot = static_cast<std::size_t>(std::find(arm_bones.begin(), arm_bones.end(), bone) - arm_bones.begin());
           return arm_pre[static_cast<std::size_t>(f)][slot];
         },
-        [&](int f, int, int bone, double closing) {
-          if (hardArmHit(model.arm_hit, closing))
-            weakenArm(model.arm_hit, book.fighters[static_cast<std::size_t>(1 - f)], armOf(model, bone), book.frame);
+        [&](int f, int hand, int bone, double closing, double advance) {
+          FighterState& struck = book.fighters[static_cast<std::size_t>(1 - f)];
+          if (weakening && takesArmHits(model, bone) && hardArmHit(model.arm_hit, closing))
+            weakenArm(model.arm_hit, struck, armOf(model, bone), book.frame);
+          if (blocking && closing >= model.arm_hit.block_speed_min) {
+            // When two hands meet, the one that moved in more struck the other: it is blocked.
+            const int other = handOf(bone);
+            const bool first = other < 0 || advance >= 0;
+            const int striker = first ? f : 1 - f, striking_hand = first ? hand : other;
+            book.fighters[static_cast<std::size_t>(striker)].hands[static_cast<std::size_t>(striking_hand)].last_blocked_frame =
+                static_cast<std::int32_t>(book.frame);
+          }
         });
   }
 
@@ -574,7 +590,7 @@ struct World::Impl {
         [&](int f, int bone) -> const BodyVel& {
           return pre[static_cast<std::size_t>(f)][targetOf(bone) == HitTarget::Head ? 2u : 3u];
         },
-        [&](int f, int hand, int bone, double closing) {
+        [&](int f, int hand, int bone, double closing, double) {
           Touch& t = touch[static_cast<std::size_t>(f)][static_cast<std::size_t>(hand)];
           t.touching = true;
           if (closing > t.closing || t.target == HitTarget::None) {
@@ -664,7 +680,7 @@ FrameEvents World::step(const Action& a, const Action& b) {
     if (tf != 1) w.applyActuators(1, b, h);
     w.world.stepSimulation(h, 0, h);
     w.scoreContacts(pre, ev);
-    w.weakenHitArms(pre);
+    w.armContacts(pre);
     if (w.recording >= 0) w.recordEntry(w.recording);
   }
   if (tf >= 0) w.followEntry(n);

@@ -52,6 +52,32 @@ TEST_CASE("a task ends when it runs out or, for a punch, when it lands on its ta
   CHECK(tasks[1].kind == TaskKind::Null);
 }
 
+TEST_CASE("a punch ends when its hand was blocked since it was given; a move does not", "[task][block]") {
+  const TaskLifecycle life(test::builtinModel());
+  FighterState fighter;
+  FighterTasks tasks{};
+  tasks[0] = Task::punch(HitTarget::Head, 10);
+  tasks[1] = Task::move(Eigen::Vector3d(0, 0, 1), 10);
+  // Blocked before the punch was given: an earlier punch's block.
+  fighter.hands[0].last_blocked_frame = 9;
+  fighter.hands[1].last_blocked_frame = 11;
+  life.expire(tasks, fighter, 12);
+  CHECK(tasks[0].kind == TaskKind::Punch);
+  CHECK_FALSE(TaskLifecycle::blocked(tasks[0], fighter.hands[0]));
+  CHECK(tasks[1].kind == TaskKind::Move);  // a hand that bumps an arm while moving keeps moving
+  CHECK_FALSE(TaskLifecycle::blocked(tasks[1], fighter.hands[1]));
+  // The other hand's block does not end this one's punch.
+  fighter.hands[1].last_blocked_frame = 12;
+  life.expire(tasks, fighter, 13);
+  CHECK(tasks[0].kind == TaskKind::Punch);
+  fighter.hands[0].last_blocked_frame = 10;  // blocked in the frame it was given
+  CHECK(TaskLifecycle::blocked(tasks[0], fighter.hands[0]));
+  CHECK(life.ended(tasks[0], fighter.hands[0], 11));
+  life.expire(tasks, fighter, 13);
+  CHECK(tasks[0].kind == TaskKind::Null);
+  CHECK(tasks[1].kind == TaskKind::Move);
+}
+
 TEST_CASE("a task stamped for a later frame has not ended before it begins", "[task]") {
   const TaskLifecycle life(test::builtinModel());
   const Task t = TaskLifecycle::given(Task::punch(HitTarget::Chest, 3), 40);

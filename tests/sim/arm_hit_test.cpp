@@ -219,3 +219,39 @@ TEST_CASE("recovery: an arm whose hand just scored swings slower than a rested o
   CHECK(just_hit < 0.7 * rested);
   CHECK(recovered == rested);  // bit for bit once recovered
 }
+
+TEST_CASE("blocked punches: a hand striking the opponent's arm at block_speed_min or faster is blocked in the World",
+          "[arm_hit][block]") {
+  const Model& m = test::builtinModel();
+  REQUIRE(m.arm_hit.block_speed_min > 0);
+  // Fighter 0's right hand at 5 m/s into fighter 1's left forearm, and into its left hand.
+  for (const char* name : {"forearm_l", "hand_l"}) {
+    INFO(name);
+    World w(m);
+    w.load(test::strikeBoneState(m, bone(m, name), 5.0, 0.03, m.guardTargets()));
+    const std::uint32_t from = w.frame();
+    CHECK(test::holdAndStep(w, 6).empty());
+    const MatchState s = w.save();
+    const std::int32_t at = s.fighters[0].hands[1].last_blocked_frame;
+    CHECK(at >= static_cast<std::int32_t>(from));
+    CHECK(at < static_cast<std::int32_t>(s.frame));
+    CHECK(s.fighters[0].hands[0].last_blocked_frame == -1);  // the other hand struck nothing
+    // The hand that was struck, still in its guard, is not blocked.
+    CHECK(s.fighters[1].hands[0].last_blocked_frame == -1);
+    CHECK(s.fighters[1].hands[1].last_blocked_frame == -1);
+  }
+}
+
+TEST_CASE("blocked punches: a slow touch on an arm, or any touch with the rule off, blocks nothing", "[arm_hit][block]") {
+  Model off = test::builtinModel();
+  off.arm_hit.block_speed_min = 0;
+  for (const auto& [model, speed] : {std::pair<const Model*, double>{&test::builtinModel(), 0.5}, {&off, 5.0}}) {
+    INFO("block_speed_min " << model->arm_hit.block_speed_min << ", strike at " << speed << " m/s");
+    World w(*model);
+    w.load(test::strikeBoneState(*model, bone(*model, "forearm_l"), speed, 0.03, model->guardTargets()));
+    test::holdAndStep(w, 6);
+    const MatchState s = w.save();
+    for (const auto& f : s.fighters)
+      for (const auto& h : f.hands) CHECK(h.last_blocked_frame == -1);
+  }
+}

@@ -44,7 +44,7 @@ TEST_CASE("golden hash of the scripted 300-frame sparring scenario", "[determini
   for (std::uint32_t f = 0; f < 300; ++f) stepScenario(w, Scenario::Sparring, 0, f);
   const MatchState s = w.save();
   CHECK(s.frame == 300);
-  CHECK(hashHex(s.hash(m)) == "ed290c99d17d1e31");
+  CHECK(hashHex(s.hash(m)) == "fd73275d8efc7c1b");
 }
 
 TEST_CASE("sync test: every frame steps the same from its bytes in a fresh or a used World", "[determinism]") {

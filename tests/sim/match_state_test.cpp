@@ -26,6 +26,7 @@ MatchState busyState() {
   s.fighters[1].hands[1].last_hit_frame = 42;
   s.fighters[1].hands[1].last_hit_points = 7;
   s.fighters[1].hands[1].last_hit_target = HitTarget::Head;
+  s.fighters[0].hands[0].last_blocked_frame = 40;
   s.fighters[0].arm_weak_until[1] = static_cast<std::int32_t>(s.frame) + 3;
   s.fighters[0].crouch_pos = -0.05;  // one rising, one half-way down and still going
   s.fighters[0].crouch_vel = 0.3;
@@ -87,6 +88,8 @@ TEST_CASE("changing any single field of a state changes its hash", "[state]") {
                          auto& t = s.fighters[f].hands[hnd].last_hit_target;
                          t = t == HitTarget::Chest ? HitTarget::Head : HitTarget::Chest;
                        }});
+      edits.push_back(
+          {q + "last_blocked_frame", [f, hnd](MatchState& s) { s.fighters[f].hands[hnd].last_blocked_frame += 1; }});
     }
     edits.push_back({p + "score", [f](MatchState& s) { s.fighters[f].score += 1; }});
     edits.push_back({p + "hits", [f](MatchState& s) { s.fighters[f].hits += 1; }});
@@ -154,7 +157,12 @@ TEST_CASE("wrong magic, version or model hash is refused with the reason", "[sta
   bad = bytes;
   bad[4] = 2;
   CHECK_THROWS_WITH(MatchState::fromBytes(bad, m),
-                    Catch::Contains("state version 2, this build reads 3") && Catch::Contains("older build"));
+                    Catch::Contains("state version 2, this build reads 4") && Catch::Contains("older build"));
+  // Nor is one of the layout before blocked punches (version 3).
+  bad = bytes;
+  bad[4] = 3;
+  CHECK_THROWS_WITH(MatchState::fromBytes(bad, m),
+                    Catch::Contains("state version 3, this build reads 4") && Catch::Contains("older build"));
   bad = bytes;
   bad[6] ^= 0x10;
   CHECK_THROWS_WITH(MatchState::fromBytes(bad, m), Catch::Contains("model hash"));

@@ -100,6 +100,7 @@ TEST_CASE("a broken data file is refused naming the file, the field and the prob
       {"params.kv", "strike_cover = 1", "strike_cover = 1.5", "ai.level3.strike_cover", "must be in [0, 1]"},
       {"params.kv", "torque_factor = 0.35", "torque_factor = 1.5", "arm_hit.torque_factor", "must be in [0, 1]"},
       {"params.kv", "weak_frames = 45", "weak_frames = -1", "arm_hit.weak_frames", "must be in [0, 3000]"},
+      {"params.kv", "block_speed_min = 1.5", "block_speed_min = -1", "arm_hit.block_speed_min", "must be >= 0"},
   };
   for (const Case& c : cases) {
     const std::string msg = test::loadErrorWithEdit(c.file, c.from, c.to);

@@ -8,7 +8,8 @@
 //   on the AI's head or chest (control/ai.h readThreat) at least reaction_frames + 1 frames
 //   before the punch ended (landed or ran out); "stopped" = of those, the share that did
 //   not score;
-// - punches thrown and where the hits land: per fighter, the punches it started and the pelvis
+// - punches thrown, blocked, and where the hits land: per fighter, the punches it started, those
+//   that ended blocked (control/task.h: its hand struck an arm of the other), and the pelvis
 //   gap (rail distance) at each of its scoring hits, to tell hits taken at home from hits taken
 //   while stepping in.
 
@@ -39,6 +40,7 @@ struct Watch {
   int frames = 0, clinch = 0;
   std::array<int, 2> seen{}, stopped{};        // [f]: punches fighter f could have seen coming, and those that did not score
   std::array<int, 2> thrown{};                 // [f]: punches fighter f started
+  std::array<int, 2> blocked{};                // [f]: of those, the ones that ended blocked
   std::array<std::vector<double>, 2> hit_gap;  // [f]: pelvis gap at each of fighter f's scoring hits
 };
 
@@ -72,7 +74,11 @@ class Watcher {
           if (e.kind == SessionEvent::Kind::Hit && e.hit.fighter == a && e.hit.hand == h && p.live) p.scored = true;
         const bool is_punch = t.kind == TaskKind::Punch && life_.active(t, s.frame);
         punch_on |= is_punch;
-        if (p.live && (!is_punch || t.start_frame != p.start)) close(a, h, s.frame, w);
+        if (p.live && (!is_punch || t.start_frame != p.start)) {
+          const HandState& hand = s.fighters[static_cast<std::size_t>(a)].hands[static_cast<std::size_t>(h)];
+          w.blocked[static_cast<std::size_t>(a)] += !p.scored && hand.last_blocked_frame >= static_cast<std::int32_t>(p.start);
+          close(a, h, s.frame, w);
+        }
         if (is_punch && !p.live) {
           p = PunchWatch{true, t.start_frame, -1, false};
           ++w.thrown[static_cast<std::size_t>(a)];
@@ -167,6 +173,7 @@ void merge(Watch& into, const Watch& w) {
   into.clinch += w.clinch;
   for (std::size_t f = 0; f < 2; ++f) {
     into.thrown[f] += w.thrown[f];
+    into.blocked[f] += w.blocked[f];
     into.hit_gap[f].insert(into.hit_gap[f].end(), w.hit_gap[f].begin(), w.hit_gap[f].end());
   }
 }
@@ -279,8 +286,11 @@ int runAiBench(const std::vector<std::string>& args) {
       merge(all, t.watch);
       const std::vector<double>& gap_ai = t.watch.hit_gap[1];
       const std::vector<double>& gap_pl = t.watch.hit_gap[0];
-      std::printf("         punches thrown ai %d, player %d; hits land at a pelvis gap of (median) ai %s, player %s\n",
-                  t.watch.thrown[1], t.watch.thrown[0], metres(gap_ai).c_str(), metres(gap_pl).c_str());
+      std::printf(
+          "         punches thrown ai %d (%d blocked), player %d (%d blocked); hits land at a pelvis gap of (median) ai %s, "
+          "player %s\n",
+          t.watch.thrown[1], t.watch.blocked[1], t.watch.thrown[0], t.watch.blocked[0], metres(gap_ai).c_str(),
+          metres(gap_pl).c_str());
       json["levels"].push_back(
           {{"level", lv},
            {"points_ai", t.points_a},
@@ -292,6 +302,8 @@ int runAiBench(const std::vector<std::string>& args) {
            {"draws", t.draws},
            {"thrown_ai", t.watch.thrown[1]},
            {"thrown_player", t.watch.thrown[0]},
+           {"blocked_ai", t.watch.blocked[1]},
+           {"blocked_player", t.watch.blocked[0]},
            {"hit_gap_median_ai_m", gap_ai.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(quantile(gap_ai, 0.5))},
            {"hit_gap_median_player_m", gap_pl.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(quantile(gap_pl, 0.5))},
            {"seen", seen[static_cast<std::size_t>(lv - 1)]},

@@ -58,6 +58,7 @@ struct MoveTrial {
 
 struct PunchTrial {
   bool scored = false;
+  bool blocked = false;  // the punch ended blocked (TaskLifecycle::blocked) before it scored
   double path_distance = 0;   // m: the fist's mean distance to the trial's drawn path (curved trials)
   bool other_target = false;  // scored, but on the other target
   double speed = 0;
@@ -134,13 +135,21 @@ PunchTrial punchTrial(const Model& m, const Model& blocker, ThreadPool& pool, in
   const int frames = lead + static_cast<int>(std::lround(m.paper.tau_max_task / m.paper.dt));
   PunchPath path;
   int measured = 0;
-  for (int f = 0; f < frames && !r.scored; ++f) {
+  const TaskLifecycle lifecycle(m);
+  for (int f = 0; f < frames && !r.scored && !r.blocked; ++f) {
     if (f == lead) {
       if (curve) path = curvePath(w, hand, target, *curve);
       tasks[static_cast<std::size_t>(hand)] = follow ? Task::curvedPunch(target, path, static_cast<std::uint32_t>(f))
                                                      : Task::punch(target, static_cast<std::uint32_t>(f));
     }
     const MatchState s = w.save();
+    if (f > lead) {  // the match's rule: a punch that was blocked is over
+      lifecycle.expire(tasks, s.fighters[0], s.frame);
+      if (tasks[static_cast<std::size_t>(hand)].kind == TaskKind::Null) {
+        r.blocked = true;
+        break;
+      }
+    }
     Action b = Action::guard(m);
     if (blocking) {
       ai.decide(w, opp_tasks, opp_rail);  // from the screen: it sees the punch when the fist moves
@@ -174,6 +183,7 @@ PunchTrial punchTrial(const Model& m, const Model& blocker, ThreadPool& pool, in
 struct PunchSummary {
   double rate = 0, median_speed = 0, median_points = 0, median_frames = 0;
   double head_rate = 0, chest_rate = 0, other_rate = 0;
+  double blocked_rate = 0;  // punches that ended blocked
 };
 
 PunchSummary summarize(const std::vector<PunchTrial>& t) {
@@ -193,8 +203,13 @@ PunchSummary summarize(const std::vector<PunchTrial>& t) {
     if (t[i].scored) (is_head ? head : chest) += 1;
   }
   int other = 0;
-  for (const auto& x : t) other += !x.scored && x.other_target;
+  int blocked = 0;
+  for (const auto& x : t) {
+    other += !x.scored && x.other_target;
+    blocked += x.blocked;
+  }
   s.other_rate = double(other) / static_cast<double>(t.size());
+  s.blocked_rate = double(blocked) / static_cast<double>(t.size());
   s.head_rate = heads ? double(head) / heads : 0;
   s.chest_rate = chests ? double(chest) / chests : 0;
   return s;
@@ -373,12 +388,11 @@ int runQualityBench(const std::vector<std::string>& args) {
     progress.finish();
     const PunchSummary s = summarize(t);
     std::printf(
-        "  punch at %.2f m%s vs %-13s scoring hits %5.1f%% (head %.0f%%, chest %.0f%%; %.0f%% hit the other target instead), "
-        "median impact %.2f m/s, "
-        "median points %.0f, median frames to hit %.0f\n",
+        "  punch at %.2f m%s vs %-13s scoring hits %5.1f%% (head %.0f%%, chest %.0f%%; %.0f%% hit the other target instead, "
+        "%.0f%% blocked), median impact %.2f m/s, median points %.0f, median frames to hit %.0f\n",
         distance, crouch > 0 ? (" ducked " + std::to_string(crouch).substr(0, 4) + " m").c_str() : "",
         blocking ? "blocking AI:" : "passive guard:", 100 * s.rate, 100 * s.head_rate, 100 * s.chest_rate, 100 * s.other_rate,
-        s.median_speed, s.median_points, s.median_frames);
+        100 * s.blocked_rate, s.median_speed, s.median_points, s.median_frames);
     json[blocking ? "punch_blocking" : "punch_passive"] = {{"crouch_m", crouch},
                                                            {"hit_rate", s.rate},
                                                            {"median_speed", s.median_speed},
@@ -386,7 +400,8 @@ int runQualityBench(const std::vector<std::string>& args) {
                                                            {"median_frames", s.median_frames},
                                                            {"head_rate", s.head_rate},
                                                            {"chest_rate", s.chest_rate},
-                                                           {"other_target_rate", s.other_rate}};
+                                                           {"other_target_rate", s.other_rate},
+                                                           {"blocked_rate", s.blocked_rate}};
   }
   if (only.empty() || only == "curve") curveTrials(m, blocker, pool, trials, distance, json);
   if (vm.count("json")) app::writeJson(vm["json"].as<std::string>(), json);

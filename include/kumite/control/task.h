@@ -73,7 +73,8 @@ using FighterTasks = std::array<Task, 2>;
 /// The life of a task, the one rule every user of tasks follows (costs, the AI, the local
 /// session, the peer planner): a task is given at a frame the session stamps, is active from
 /// then for τ_MaxTask, and becomes Null when it ran out or, for a punch, when it landed (the
-/// paper: "if current task is completed, or time spent on task has passed τ_MaxTask").
+/// paper: "if current task is completed, or time spent on task has passed τ_MaxTask") or
+/// was blocked (ours: a blocked punch is over, it is not pulled back and thrown again).
 class TaskLifecycle {
  public:
   /// The lifecycle under `model`'s τ_MaxTask.
@@ -87,7 +88,10 @@ class TaskLifecycle {
   /// True when `task` is a punch that landed on its target since it was given (`hand` is the
   /// state of the hand pursuing it).
   static bool landed(const Task& task, const HandState& hand);
-  /// True when `task` has ended by `frame`: it landed, or its τ_MaxTask ran out.
+  /// True when `task` is a punch whose hand was blocked (struck an arm of the opponent,
+  /// data/params.kv [arm_hit] block_speed_min) since it was given.
+  static bool blocked(const Task& task, const HandState& hand);
+  /// True when `task` has ended by `frame`: it landed, it was blocked, or its τ_MaxTask ran out.
   bool ended(const Task& task, const HandState& hand, std::uint32_t frame) const;
   /// Ends (sets to Null) every task of `tasks` that has ended by `frame`; `fighter` is the
   /// state of the fighter pursuing them.

@@ -28,6 +28,7 @@ struct HandState {
   std::int32_t last_hit_frame = -1;  ///< frame of this hand's last scoring hit, -1 if none
   std::uint8_t last_hit_points = 0;  ///< points of that hit
   HitTarget last_hit_target = HitTarget::None;
+  std::int32_t last_blocked_frame = -1;  ///< frame this hand last struck the opponent's arm hard enough to be blocked, -1 if never
 
   friend bool operator==(const HandState&, const HandState&) = default;
 };
@@ -54,8 +55,9 @@ struct FighterState {
 /// The whole match at the start of frame `frame`.
 struct MatchState {
   /// Version of the byte layout; bump it whenever the layout changes. 2: arm_weak_until;
-  /// 3: the crouch (crouch_pos, crouch_vel, the action's crouch command).
-  static constexpr std::uint16_t kVersion = 3;
+  /// 3: the crouch (crouch_pos, crouch_vel, the action's crouch command);
+  /// 4: each hand's last_blocked_frame.
+  static constexpr std::uint16_t kVersion = 4;
 
   std::uint32_t frame = 0;
   double start_distance = 1.0;  ///< m between the pelvises at rail position 0

@@ -128,6 +128,7 @@ struct ArmHitParams {
   double speed_min = 0;      ///< m/s closing speed of the opponent's hand at which an arm hit is hard
   double torque_factor = 1;  ///< the weakened arm's torque limits are multiplied by this
   int frames = 0;            ///< frames the arm stays weakened after the hit (0: the rule is off)
+  double block_speed_min = 0;  ///< m/s: a hand striking any bone of the opponent's arm this fast is blocked (0: never)
 };
 
 /// The planner's own settings: what the paper leaves undefined, chosen and documented in
