@@ -340,6 +340,8 @@ void ClientApp::drainSessionEvents(double wall_now) {
   const MatchState& cur = session_.current();
   if (cur.frame < last_frame_) effects_.clear();  // a new match (or an instant replay)
   last_frame_ = cur.frame;
+  for (const auto& [f, h] : blocks_.update(cur))
+    effects_.blocked(view_.handPosition(f, h), lighter(f == session_.localFighter() ? palette_.player : palette_.opponent, 0.6));
   if (controls_.ui().restarts != restarts_seen_) {  // a new match: the summary counts afresh
     restarts_seen_ = controls_.ui().restarts;
     tally_.reset();

@@ -109,6 +109,7 @@ class ClientApp {
   std::unique_ptr<SceneRenderer> renderer_;
   Hud hud_;
   Effects effects_;
+  BlockWatch blocks_;  ///< which fists were blocked since the last drawn frame
   HitSounds& sounds_;
   FrameTiming timing_;
   Eigen::Vector2d mouse_ = Eigen::Vector2d(-1, -1);

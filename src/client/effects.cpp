@@ -42,6 +42,28 @@ void Effects::hit(const Eigen::Vector3d& where, int points, const Rgb& spark, co
   flash_ = std::max(flash_, 0.12 + 0.03 * strength);
 }
 
+void Effects::blocked(const Eigen::Vector3d& where, const Rgb& text) {
+  Popup pop;
+  pop.anchor = where;
+  pop.points = 0;
+  pop.colour = text;
+  pop.life = 0.9;
+  popups_.push_back(pop);
+}
+
+std::vector<std::pair<int, int>> BlockWatch::update(const MatchState& state) {
+  std::vector<std::pair<int, int>> out;
+  const bool fresh = state.frame < frame_;
+  frame_ = state.frame;
+  for (std::size_t f = 0; f < 2; ++f)
+    for (std::size_t h = 0; h < 2; ++h) {
+      const std::int32_t at = state.fighters[f].hands[h].last_blocked_frame;
+      if (!fresh && at > seen_[f][h]) out.emplace_back(static_cast<int>(f), static_cast<int>(h));
+      seen_[f][h] = at;
+    }
+  return out;
+}
+
 void Effects::update(double wall_seconds) {
   const double dt = std::max(0.0, wall_seconds);
   for (Particle& p : particles_) {

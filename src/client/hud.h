@@ -20,7 +20,7 @@ namespace kumite::client {
 /// A points popup placed on screen.
 struct ScreenPopup {
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
-  int points = 0;
+  int points = 0;  ///< 0: "blocked"
   Rgb colour;
   double alpha = 1;
 };

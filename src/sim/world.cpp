@@ -545,7 +545,7 @@ struct World::Impl {
   // - on an upper arm or forearm, closing at ArmHitParams::speed_min or faster, it weakens
   //   that arm (the state's arm_weak_until);
   // - on any arm bone, the hand included, closing at block_speed_min or faster, it has been
-  //   blocked (its last_blocked_frame); when two hands meet, both have.
+  //   blocked (its last_blocked_frame); when two hands meet, the one that moved in more.
   // No points, no events. `pre` as in scoreContacts.
   void armContacts(const std::array<std::array<BodyVel, 4>, 2>& pre) {
     const bool weakening = model.arm_hit.frames > 0, blocking = model.arm_hit.block_speed_min > 0;

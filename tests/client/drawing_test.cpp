@@ -113,6 +113,39 @@ TEST_CASE("hit effects burst, rise and fade", "[drawing]") {
   CHECK(fx.flash() == 0);
 }
 
+TEST_CASE("a blocked fist shows \"blocked\" once, counted from the states the client sees", "[drawing][block]") {
+  Effects fx;
+  fx.blocked({0.3, 0, 1.4}, {200, 200, 255});
+  REQUIRE(fx.popups().size() == 1);
+  CHECK(fx.popups()[0].points == 0);  // the HUD draws "blocked" for it
+  CHECK(fx.particles().empty());
+  CHECK(fx.flash() == 0);
+  fx.update(1.0);
+  CHECK(fx.popups().empty());
+
+  BlockWatch watch;
+  MatchState s;
+  s.frame = 10;
+  s.fighters[0].hands[0].last_blocked_frame = 8;  // joined mid-match: an old block is not news
+  CHECK(watch.update(s).empty());
+  s.frame = 14;  // the client skipped frames: a block during any of them shows
+  s.fighters[1].hands[0].last_blocked_frame = 12;
+  CHECK(watch.update(s) == std::vector<std::pair<int, int>>{{1, 0}});
+  s.frame = 15;
+  CHECK(watch.update(s).empty());  // the same block is not shown twice
+  s.fighters[0].hands[1].last_blocked_frame = 14;
+  s.fighters[1].hands[0].last_blocked_frame = 14;
+  CHECK(watch.update(s) == std::vector<std::pair<int, int>>{{0, 1}, {1, 0}});
+  // A state from an earlier frame (a new match, an instant replay) starts afresh: blocks
+  // already in it are not new.
+  s.frame = 3;
+  s.fighters[0].hands[1].last_blocked_frame = 2;
+  CHECK(watch.update(s).empty());
+  s.frame = 5;
+  s.fighters[0].hands[1].last_blocked_frame = 4;
+  CHECK(watch.update(s) == std::vector<std::pair<int, int>>{{0, 1}});
+}
+
 TEST_CASE("hit sounds are short, loud enough, decaying and heavier for harder hits", "[drawing]") {
   const auto rms = [](const std::vector<std::int16_t>& s, std::size_t from, std::size_t to) {
     double sum = 0;
