@@ -199,8 +199,8 @@ void Hud::draw(sf::RenderTarget& t, const HudInput& in) const {
     rect(t, 0, 0, W, H, sf::Color(255, 250, 235, static_cast<sf::Uint8>(std::lround(std::min(1.0, in.flash) * 140))));
   for (const ScreenPopup& p : in.popups)
     if (p.points > 0)
-      text(t, "+" + std::to_string(p.points), float(p.pixel.x()), float(p.pixel.y()), unsigned((26 + 2 * p.points) * s),
-           p.colour, true, 0.5f, p.alpha);
+      text(t, "+" + std::to_string(p.points), float(p.pixel.x()), float(p.pixel.y()), unsigned((26 + 2 * p.points) * s), p.colour,
+           true, 0.5f, p.alpha);
     else
       text(t, "blocked", float(p.pixel.x()), float(p.pixel.y()), unsigned(20 * s), p.colour, true, 0.5f, p.alpha);
 

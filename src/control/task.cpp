@@ -53,7 +53,8 @@ bool TaskLifecycle::blocked(const Task& task, const HandState& hand) {
 bool TaskLifecycle::ended(const Task& task, const HandState& hand, std::uint32_t frame) const {
   // A task stamped for a later frame (network play: the next frame to plan) has not begun,
   // so it has not ended either.
-  return task.kind != TaskKind::Null && (landed(task, hand) || blocked(task, hand) || frame >= task.start_frame + static_cast<std::uint32_t>(frames_));
+  return task.kind != TaskKind::Null &&
+         (landed(task, hand) || blocked(task, hand) || frame >= task.start_frame + static_cast<std::uint32_t>(frames_));
 }
 
 void TaskLifecycle::expire(FighterTasks& tasks, const FighterState& fighter, std::uint32_t frame) const {

@@ -47,7 +47,7 @@ struct Watch {
 // One punch of one hand, as the watcher follows it.
 struct PunchWatch {
   bool live = false;
-  std::uint32_t start = 0;
+  Task task;                         // the punch, as given
   std::int64_t first_incoming = -1;  // first frame the screen showed its fist closing in
   bool scored = false;
 };
@@ -74,13 +74,13 @@ class Watcher {
           if (e.kind == SessionEvent::Kind::Hit && e.hit.fighter == a && e.hit.hand == h && p.live) p.scored = true;
         const bool is_punch = t.kind == TaskKind::Punch && life_.active(t, s.frame);
         punch_on |= is_punch;
-        if (p.live && (!is_punch || t.start_frame != p.start)) {
+        if (p.live && (!is_punch || t.start_frame != p.task.start_frame)) {
           const HandState& hand = s.fighters[static_cast<std::size_t>(a)].hands[static_cast<std::size_t>(h)];
-          w.blocked[static_cast<std::size_t>(a)] += !p.scored && hand.last_blocked_frame >= static_cast<std::int32_t>(p.start);
+          w.blocked[static_cast<std::size_t>(a)] += !p.scored && TaskLifecycle::blocked(p.task, hand);
           close(a, h, s.frame, w);
         }
         if (is_punch && !p.live) {
-          p = PunchWatch{true, t.start_frame, -1, false};
+          p = PunchWatch{true, t, -1, false};
           ++w.thrown[static_cast<std::size_t>(a)];
         }
         if (p.live && p.first_incoming < 0 &&

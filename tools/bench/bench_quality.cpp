@@ -58,7 +58,7 @@ struct MoveTrial {
 
 struct PunchTrial {
   bool scored = false;
-  bool blocked = false;  // the punch ended blocked (TaskLifecycle::blocked) before it scored
+  bool blocked = false;       // the punch ended blocked (TaskLifecycle::blocked) before it scored
   double path_distance = 0;   // m: the fist's mean distance to the trial's drawn path (curved trials)
   bool other_target = false;  // scored, but on the other target
   double speed = 0;
@@ -135,20 +135,18 @@ PunchTrial punchTrial(const Model& m, const Model& blocker, ThreadPool& pool, in
   const int frames = lead + static_cast<int>(std::lround(m.paper.tau_max_task / m.paper.dt));
   PunchPath path;
   int measured = 0;
-  const TaskLifecycle lifecycle(m);
-  for (int f = 0; f < frames && !r.scored && !r.blocked; ++f) {
+  for (int f = 0; f < frames && !r.scored; ++f) {
     if (f == lead) {
       if (curve) path = curvePath(w, hand, target, *curve);
       tasks[static_cast<std::size_t>(hand)] = follow ? Task::curvedPunch(target, path, static_cast<std::uint32_t>(f))
                                                      : Task::punch(target, static_cast<std::uint32_t>(f));
     }
     const MatchState s = w.save();
-    if (f > lead) {  // the match's rule: a punch that was blocked is over
-      lifecycle.expire(tasks, s.fighters[0], s.frame);
-      if (tasks[static_cast<std::size_t>(hand)].kind == TaskKind::Null) {
-        r.blocked = true;
-        break;
-      }
+    // The match's rule (TaskLifecycle): a punch that was blocked is over.
+    if (f > lead &&
+        TaskLifecycle::blocked(tasks[static_cast<std::size_t>(hand)], s.fighters[0].hands[static_cast<std::size_t>(hand)])) {
+      r.blocked = true;
+      break;
     }
     Action b = Action::guard(m);
     if (blocking) {
